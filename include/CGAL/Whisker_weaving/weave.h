@@ -172,54 +172,50 @@ void extract_mesh(W& w, const Quad_surface& S, Weave_result& r) {
       }
   }
   d.non_simplicial_meets += w.surface_surface_glues;
-  // faces (as node sets) of more than two hexes: node identifications after
-  // both pairs were glued made two glued faces the same quad. One entry per
-  // glued pair or surface face, sorted by a 64-bit hash of the node set.
+  // Faces (as node sets) of more than two hexes: node identifications after
+  // both pairs were glued made two glued faces the same quad. The hex
+  // neighbour slots cannot show this (both pairs are consistent glues), so the
+  // node sets are compared. One entry per glued pair or surface face; each
+  // repeated node set adds one meet. Equal node sets have the same smallest
+  // node, so the entries are bucketed by it (one counting sort, exact) and
+  // only the entries of one bucket, a handful, are compared with each other.
   {
-    auto key = [&](std::size_t h, int k) {
-      std::array<int, 4> f{{m.hexes[h][F[k][0]], m.hexes[h][F[k][1]], m.hexes[h][F[k][2]], m.hexes[h][F[k][3]]}};
-      std::sort(f.begin(), f.end());
-      return f;
-    };
-    // 64-bit hashes of the node sets, radix-sorted; only faces whose hash is
-    // repeated are compared on their node sets
-    auto hash_of = [](const std::array<int, 4>& f) {
-      std::uint64_t x = 1469598103934665603ull;
-      for (int v : f) x = (x ^ std::uint64_t(std::uint32_t(v))) * 1099511628211ull;
-      return x;
-    };
     auto glued_once = [&](std::size_t h, int k) {
       int nb = r.neighbours[h][k];
       return !(nb >= 0 && std::size_t(nb) < h);  // a pair is entered from its first hex only
     };
-    std::vector<std::uint64_t> hs, tmp;
-    hs.reserve(4 * m.hexes.size());
+    auto key = [&](int code) {  // code = hex * 6 + face
+      const auto& c = m.hexes[std::size_t(code / 6)];
+      const auto& Fk = F[code % 6];
+      std::array<int, 4> f{{c[Fk[0]], c[Fk[1]], c[Fk[2]], c[Fk[3]]}};
+      std::sort(f.begin(), f.end());
+      return f;
+    };
+    auto smallest = [&](std::size_t h, int k) {
+      const auto& c = m.hexes[h];
+      return std::min(std::min(c[F[k][0]], c[F[k][1]]), std::min(c[F[k][2]], c[F[k][3]]));
+    };
+    // end[v + 1] counts the entries whose smallest node is v; after the prefix
+    // sum end[v] is where v's bucket starts in `entry`, after the placement
+    // where it ends
+    std::vector<int> end(m.points.size() + 1, 0);
     for (std::size_t h = 0; h < m.hexes.size(); ++h)
       for (int k = 0; k < 6; ++k)
-        if (glued_once(h, k)) hs.push_back(hash_of(key(h, k)));
-    tmp.resize(hs.size());
-    for (int shift = 0; shift < 64; shift += 16) {  // LSD radix sort, 16 bits a pass
-      std::vector<std::size_t> count(65537, 0);
-      for (std::uint64_t x : hs) ++count[((x >> shift) & 0xffff) + 1];
-      for (std::size_t i = 1; i < count.size(); ++i) count[i] += count[i - 1];
-      for (std::uint64_t x : hs) tmp[count[(x >> shift) & 0xffff]++] = x;
-      hs.swap(tmp);
-    }
-    std::vector<std::uint64_t> repeated;
-    for (std::size_t i = 1; i < hs.size(); ++i)
-      if (hs[i] == hs[i - 1] && (repeated.empty() || repeated.back() != hs[i])) repeated.push_back(hs[i]);
-    if (!repeated.empty()) {
-      std::vector<std::pair<std::uint64_t, std::array<int, 4>>> cand;
-      for (std::size_t h = 0; h < m.hexes.size(); ++h)
-        for (int k = 0; k < 6; ++k)
-          if (glued_once(h, k)) {
-            auto f = key(h, k);
-            std::uint64_t x = hash_of(f);
-            if (std::binary_search(repeated.begin(), repeated.end(), x)) cand.push_back({x, f});
-          }
-      std::sort(cand.begin(), cand.end());
-      for (std::size_t i = 1; i < cand.size(); ++i)
-        if (cand[i] == cand[i - 1]) ++d.non_simplicial_meets;  // another glued pair on the same quad
+        if (glued_once(h, k)) ++end[std::size_t(smallest(h, k)) + 1];
+    std::partial_sum(end.begin(), end.end(), end.begin());
+    std::vector<int> entry(std::size_t(end.back()));
+    for (std::size_t h = 0; h < m.hexes.size(); ++h)
+      for (int k = 0; k < 6; ++k)
+        if (glued_once(h, k)) entry[std::size_t(end[std::size_t(smallest(h, k))]++)] = int(h) * 6 + k;
+    std::vector<std::array<int, 4>> bucket;
+    for (std::size_t v = 0, b = 0; v + 1 < end.size(); b = std::size_t(end[v]), ++v) {
+      const std::size_t e = std::size_t(end[v]);
+      if (e - b < 2) continue;
+      bucket.clear();
+      for (std::size_t i = b; i < e; ++i) bucket.push_back(key(entry[i]));
+      std::sort(bucket.begin(), bucket.end());
+      for (std::size_t i = 1; i < bucket.size(); ++i)
+        if (bucket[i] == bucket[i - 1]) ++d.non_simplicial_meets;  // another glued pair on the same quad
     }
   }
 }
@@ -350,7 +346,9 @@ Weave_result weave(const Quad_surface& surface, const WeavingPolicy& policy,
   rep.joins = w.counters.joins;
   rep.auto_joins = w.counters.auto_joins;
   rep.rejected_by_reason = w.counters.rejected_by_reason;
-  if (!w.fv.empty() || !w.hn.empty()) internal::extract_mesh(w, surface, result);
+  const bool has_mesh = !w.fv.empty() || !w.hn.empty();
+  w.release_front();  // the extraction needs only nodes and hexes: lowers the peak memory
+  if (has_mesh) internal::extract_mesh(w, surface, result);
   rep.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   visitor.on_finished(rep.complete, result.mesh.hexes.size());
   return result;

@@ -33,6 +33,7 @@
 #include <map>
 #include <numeric>
 #include <string>
+#include <type_traits>
 #include <utility>
 #include <vector>
 
@@ -298,6 +299,16 @@ class Weaver {
       for (int i = 0; i < 4; ++i) ftw[q][i] = adj.neighbor[q][i] * 4 + adj.neighbor_edge[q][i];
     }
     return true;
+  }
+
+  /// Frees the front faces and the curve buffers (the weave is over; nodes
+  /// and hexes stay for the extraction of the mesh).
+  void release_front() {
+    auto release = [](auto& v) { std::decay_t<decltype(v)>().swap(v); };
+    release(fv); release(ftw); release(fs); release(fowner); release(falive);
+    release(journal); release(killed); release(reg); release(fmark);
+    release(pf); release(pe); release(pn); release(pp); release(plive); release(plinked);
+    release(doublet_cand); release(glue_work); release(splice_dead);
   }
 
   // ---------------------------------------------------------------- front queries
@@ -737,7 +748,9 @@ class Weaver {
   int new_pass(int f, int e) {
     pf.push_back(f); pe.push_back(e); pn.push_back(-1); pp.push_back(-1);
     plive.push_back(1); plinked.push_back(1);
-    if (reg.size() < 2 * fv.size()) reg.resize(4 * fv.size() + 1024, -1);  // geometric growth
+    // sized for every face the front can hold without reallocating (init()
+    // reserves for the whole weave), so it is filled once, not regrown
+    if (reg.size() < 2 * fv.size()) reg.resize(2 * std::max(fv.capacity(), 2 * fv.size()), -1);
     int id = int(pf.size()) - 1;
     reg[2 * f + (e & 1)] = id;
     return id;
@@ -803,7 +816,7 @@ class Weaver {
   /// bound), and marks the smaller side's nodes with `stamp` when mark is true.
   std::pair<std::size_t, std::size_t> sides(bool mark, bool& a_smaller) {
     ++stamp;
-    if (fmark.size() < fv.size()) fmark.resize(2 * fv.size() + 1024, 0);
+    if (fmark.size() < fv.size()) fmark.resize(std::max(fv.capacity(), 2 * fv.size()), 0);  // as reg
     const int MC = stamp * 4 + 1, MA = stamp * 4 + 2, MB = stamp * 4 + 3;
     int p = head;
     for (std::size_t i = 0; i < clen; ++i, p = pn[p]) fmark[pf[p]] = MC;

@@ -3,6 +3,7 @@
 // Node placement: smooth() and untangle() on structured block meshes.
 
 #include <CGAL/Whisker_weaving/Hex_mesh.h>
+#include <CGAL/Whisker_weaving/optimize_quality.h>
 #include <CGAL/Whisker_weaving/quality.h>
 #include <CGAL/Whisker_weaving/smooth.h>
 #include <CGAL/Whisker_weaving/untangle.h>
@@ -195,7 +196,7 @@ TEST_CASE("smooth never inverts a valid mesh", "[smooth]") {
     CHECK(inverted_count(m) == 0);
     CHECK(surface_bit_identical(in, m));
     CHECK(r.sj_min_after >= r.sj_min_before);
-    CHECK(r.sj_mean_after >= r.sj_mean_before - 0.01);
+    CHECK(r.sj_mean_after >= r.sj_mean_before);  // keep_mean: the mean never decreases on a valid mesh
   }
 }
 
@@ -278,4 +279,83 @@ TEST_CASE("smooth gives the same result on 1 and 2 threads", "[smooth]") {
   CHECK(ra.moves_accepted == rb.moves_accepted);
   CHECK(std::memcmp(a.points.data(), b.points.data(), a.points.size() * sizeof(WW::Point_3d)) == 0);
   CHECK(rb.inverted_after <= rb.inverted_before);
+}
+
+TEST_CASE("quality energy gradient matches finite differences", "[smooth][optimize_quality]") {
+  WW::Hex_mesh m = block(3, 3, 3, shell_sector);
+  scramble(m, 0.3, 31);
+  REQUIRE(inverted_count(m) == 0);
+  std::vector<int> var(m.points.size(), -1), nodes;
+  for (std::size_t i = 0; i < m.points.size(); ++i)
+    if (!m.on_surface[i]) {
+      var[i] = int(nodes.size());
+      nodes.push_back(int(i));
+    }
+  for (double c : {0.0, 2.0}) {
+    HG::Quality_energy E(m.points, m.hexes, var, nodes, 1);
+    E.penalty = c;
+    E.penalty_from = 1.0 / 0.9;  // penalise almost every hex
+    Eigen::VectorXd x(3 * nodes.size()), g(x.size()), gd(x.size());
+    for (std::size_t k = 0; k < nodes.size(); ++k)
+      for (int a = 0; a < 3; ++a) x[3 * k + a] = m.points[nodes[k]][a];
+    const double E0 = E(x, g);
+    REQUIRE(std::isfinite(E0));
+    for (Eigen::Index i = 0; i < x.size(); ++i) {
+      Eigen::VectorXd xp = x, xm = x;
+      const double h = 1e-6;
+      xp[i] += h;
+      xm[i] -= h;
+      const double fp = E(xp, gd), fm = E(xm, gd);
+      REQUIRE(g[i] == Approx((fp - fm) / (2 * h)).epsilon(1e-4).margin(1e-5));
+    }
+  }
+}
+
+TEST_CASE("optimize_quality raises the mean, never lowers the minimum, keeps the surface", "[smooth][optimize_quality]") {
+  for (auto f : {Map(box), Map(cylinder_sector), Map(shell_sector), Map(thick_c)}) {
+    WW::Hex_mesh m = block(6, 8, 5, f);
+    scramble(m, 0.3, 32);
+    const WW::Hex_mesh in = m;
+    REQUIRE(inverted_count(m) == 0);
+    WW::Quality_optimize_report r = WW::optimize_quality(m);
+    const WW::Quality_report q = WW::compute_quality(m);
+    INFO("sj min " << r.sj_min_before << " -> " << r.sj_min_after << ", mean " << r.sj_mean_before << " -> "
+                   << r.sj_mean_after << ", stage " << r.chosen_stage << ", " << r.iterations << " its");
+    CHECK(inverted_count(m) == 0);
+    CHECK(surface_bit_identical(in, m));
+    CHECK(r.chosen_stage >= 0);
+    CHECK(r.sj_min_after >= r.sj_min_before);
+    CHECK(r.sj_mean_after > r.sj_mean_before + 0.02);
+    CHECK(r.sj_min_after == Approx(q.sj_min).margin(1e-12));
+    CHECK(r.sj_mean_after == Approx(q.sj_mean).margin(1e-9));
+  }
+}
+
+TEST_CASE("optimize_quality leaves a tangled mesh alone", "[smooth][optimize_quality]") {
+  WW::Hex_mesh m = block(5, 5, 5, box);
+  scramble(m, 1.0, 33);
+  REQUIRE(inverted_count(m) > 0);
+  const WW::Hex_mesh in = m;
+  WW::Quality_optimize_report r = WW::optimize_quality(m);
+  CHECK(r.chosen_stage == -1);
+  CHECK_FALSE(r.message.empty());
+  CHECK(std::memcmp(m.points.data(), in.points.data(), m.points.size() * sizeof(WW::Point_3d)) == 0);
+}
+
+TEST_CASE("untangle + quality optimisation beats untangle alone on the mean", "[smooth][untangle][optimize_quality]") {
+  WW::Hex_mesh m = block(6, 6, 6, thick_c);
+  scramble(m, 1.0, 34);
+  REQUIRE(inverted_count(m) > 0);
+  WW::Hex_mesh a = m, b = m;
+  WW::Untangle_options plain;
+  plain.optimize_quality = false;
+  WW::Untangle_report ra = WW::untangle(a, plain);
+  WW::Untangle_report rb = WW::untangle(b);
+  INFO("without: min " << ra.sj_min_after << " mean " << ra.sj_mean_after << "; with: min " << rb.sj_min_after
+                       << " mean " << rb.sj_mean_after);
+  CHECK(ra.inverted_after == 0);
+  CHECK(rb.inverted_after == 0);
+  CHECK(rb.quality_improved);
+  CHECK(rb.sj_mean_after > ra.sj_mean_after);
+  CHECK(surface_bit_identical(m, b));
 }

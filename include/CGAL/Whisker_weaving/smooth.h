@@ -38,6 +38,10 @@ struct Smooth_options {
   /// decreases); when false only moves that increase the number of inverted
   /// hexes around the node are rejected
   bool smart = true;
+  /// on a mesh without inverted hex (at the call), also reject a move that
+  /// lowers the sum of the scaled Jacobians of the hexes around the node, so
+  /// that the mean scaled Jacobian never decreases either (used with `smart`)
+  bool keep_mean = true;
   /// worker threads for the Laplacian sweeps (<= 0: all hardware threads);
   /// the result does not depend on it
   int threads = 0;
@@ -115,7 +119,10 @@ inline double node_condition_energy(const Hex_mesh& mesh, const Node_hex_adjacen
 /// inverted hexes incident to the node — hence a valid mesh is never made
 /// invalid — and, with `smart` (the default), if it does not lower the
 /// minimum scaled Jacobian of the incident hexes either (unless it reduces
-/// the number of inverted ones), so the global minimum never decreases.
+/// the number of inverted ones), so the global minimum never decreases; and,
+/// with `keep_mean` on a mesh that has no inverted hex at the call, if it
+/// does not lower the sum of the incident scaled Jacobians, so the mean
+/// never decreases either.
 /// Then, if `optimize`, the nodes of the hexes with a scaled Jacobian below
 /// `optimize_threshold` (and no inverted incident hex) descend the sum of
 /// the condition numbers of the corners around them, with the same
@@ -171,6 +178,12 @@ inline Smooth_report smooth(Hex_mesh& mesh, const Smooth_options& opt = {}) {
     }
     return q;
   };
+  const bool keep_mean = opt.smart && opt.keep_mean && rep.inverted_before == 0;
+  auto cached_sum = [&](std::size_t v) {
+    double s = 0;
+    for (std::size_t j = adj.begin(v); j < adj.end(v); ++j) s += sj[static_cast<std::size_t>(adj.hexes[j])];
+    return s;
+  };
   auto update_flags = [&](std::size_t v) {
     for (std::size_t j = adj.begin(v); j < adj.end(v); ++j) {
       std::size_t h = static_cast<std::size_t>(adj.hexes[j]);
@@ -178,8 +191,22 @@ inline Smooth_report smooth(Hex_mesh& mesh, const Smooth_options& opt = {}) {
     }
   };
   // acceptance rule of a move of v, given the quality before the move
-  auto acceptable = [&](std::size_t v, std::pair<int, double> before) {
+  // (and, with keep_mean, the sum of the incident scaled Jacobians before)
+  auto acceptable = [&](std::size_t v, std::pair<int, double> before, double sum_before) {
     if (!opt.smart) return internal::hex_geometry::node_invalid_count(mesh, adj, v) <= before.first;
+    if (keep_mean) {
+      int bad = 0;
+      double mn = 2.0, sum = 0;
+      internal::hex_geometry::Vec3 q[8];
+      for (std::size_t k = adj.begin(v); k < adj.end(v); ++k) {
+        internal::hex_geometry::gather_hex(mesh.points, mesh.hexes[static_cast<std::size_t>(adj.hexes[k])], q);
+        const double x = internal::hex_geometry::hex_scaled_jacobian(q);
+        if (!(x > 0)) ++bad;
+        mn = (std::min)(mn, x);
+        sum += x;
+      }
+      return bad == 0 && mn >= before.second && sum >= sum_before;
+    }
     auto q = internal::hex_geometry::node_local_quality(mesh, adj, v);
     return q.first < before.first || (q.first == before.first && q.second >= before.second);
   };
@@ -225,11 +252,12 @@ inline Smooth_report smooth(Hex_mesh& mesh, const Smooth_options& opt = {}) {
           const double len = std::sqrt(internal::hex_geometry::norm2(d));
           if (len <= 1e-14 * (L > 0 ? L : 1.0)) continue;
           const std::pair<int, double> q0 = cached_quality(v);
+          const double s0 = keep_mean ? cached_sum(v) : 0.0;
           bool ok = false;
           double f = 1.0;
           for (int tr = 0; tr < 3 && !ok; ++tr, f *= 0.5) {
             mesh.points[v] = internal::hex_geometry::add(p0, internal::hex_geometry::scale(d, f));
-            if (acceptable(v, q0)) {
+            if (acceptable(v, q0, s0)) {
               ok = true;
               update_flags(v);
               tmax[static_cast<std::size_t>(t)] = (std::max)(tmax[static_cast<std::size_t>(t)], f * len);
@@ -264,6 +292,7 @@ inline Smooth_report smooth(Hex_mesh& mesh, const Smooth_options& opt = {}) {
         if (!mark[v]) continue;
         const std::pair<int, double> q0 = cached_quality(v);
         if (q0.first > 0) continue;  // condition numbers are meaningless there
+        const double s0 = keep_mean ? cached_sum(v) : 0.0;
         double E0 = internal::hex_geometry::node_condition_energy(mesh, adj, v);
         if (!std::isfinite(E0)) continue;
         const internal::hex_geometry::Vec3 p0 = mesh.points[v];
@@ -292,7 +321,7 @@ inline Smooth_report smooth(Hex_mesh& mesh, const Smooth_options& opt = {}) {
           for (int t = 0; t < 8 && !ok; ++t, s *= 0.5) {
             mesh.points[v] = internal::hex_geometry::sub(pc, internal::hex_geometry::scale(g, s / gn));
             double E1 = internal::hex_geometry::node_condition_energy(mesh, adj, v);
-            if (E1 < E0 && acceptable(v, q0)) {
+            if (E1 < E0 && acceptable(v, q0, s0)) {
               ok = true;
               E0 = E1;
             }

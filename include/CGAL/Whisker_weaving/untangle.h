@@ -12,6 +12,7 @@
 
 #include <CGAL/Whisker_weaving/Hex_mesh.h>
 #include <CGAL/Whisker_weaving/internal/hex_geometry.h>
+#include <CGAL/Whisker_weaving/optimize_quality.h>
 
 #include <Eigen/Core>
 #include <LBFGS.h>
@@ -57,6 +58,12 @@ struct Untangle_options {
   std::size_t worst_max_hexes = 2000;
   /// local optimisation steps per node in the final pass
   int worst_node_steps = 6;
+  /// when the L-BFGS stage leaves no inverted hex, run `optimize_quality()`
+  /// (global scaled-Jacobian optimisation) before the final pass; the final
+  /// pass then only targets the hexes below `quality.target_min`
+  bool optimize_quality = true;
+  /// parameters of that optimisation (its `threads` is overridden by `threads`)
+  Quality_optimize_options quality;
   /// keep the input positions when the result is lexicographically worse
   /// (more inverted hexes, or as many and a lower minimum scaled Jacobian)
   bool never_worse = true;
@@ -89,6 +96,10 @@ struct Untangle_report {
   std::size_t free_nodes = 0;
   /// number of node moves accepted by the final pass
   std::size_t worst_pass_moves = 0;
+  /// wall-clock time of the quality optimisation (0 when it did not run)
+  double seconds_quality = 0;
+  /// true when `optimize_quality()` ran and kept one of its stages
+  bool quality_improved = false;
   /// true when the result was discarded because it was worse than the input
   bool reverted = false;
   /// human readable summary (e.g. why nothing was done)
@@ -394,8 +405,12 @@ inline std::size_t optimize_worst_hexes(Hex_mesh& mesh, const Node_hex_adjacency
 /// the 8 corner tetrahedra of every hex (reference: the unit cube corner) and
 /// minimised by L-BFGS for a decreasing sequence of \f$\varepsilon\f$ (the
 /// paper's update rule). Energy and gradient are evaluated on several threads.
-/// A final pass moves the free nodes of the hexes with the lowest scaled
-/// Jacobian to maximise the minimum scaled Jacobian of their neighbourhood.
+/// When no hex is inverted any more, `optimize_quality()` then maximises the
+/// scaled Jacobians globally (option `optimize_quality`). A final pass moves
+/// the free nodes of the hexes with the lowest scaled Jacobian (below
+/// `worst_threshold`, or below `quality.target_min` after a successful
+/// quality optimisation) to maximise the minimum scaled Jacobian of their
+/// neighbourhood.
 ///
 /// With `never_worse`, a result with more inverted hexes than the input (or
 /// as many and a lower minimum) is discarded and the input positions kept.
@@ -505,11 +520,23 @@ inline Untangle_report untangle(Hex_mesh& mesh, const Untangle_options& opt = {}
   rep.evaluations = energy.evaluations;
   rep.seconds_lbfgs = std::chrono::duration<double>(Clock::now() - t1).count();
 
+  // ---- global quality optimisation, when nothing is inverted
+  double worst_threshold = opt.worst_threshold;
+  if (opt.optimize_quality) {
+    const auto tq = Clock::now();
+    Quality_optimize_options qo = opt.quality;
+    qo.threads = T;
+    const Quality_optimize_report qr = optimize_quality(work, qo);
+    rep.quality_improved = qr.chosen_stage >= 0;
+    if (rep.quality_improved) worst_threshold = (std::min)(worst_threshold, qo.target_min);
+    rep.seconds_quality = std::chrono::duration<double>(Clock::now() - tq).count();
+  }
+
   // ---- final pass on the worst hexes
   const auto t2 = Clock::now();
   if (opt.worst_passes > 0) {
     internal::hex_geometry::Node_hex_adjacency adj = internal::hex_geometry::make_node_hex_adjacency(work);
-    rep.worst_pass_moves = internal::hex_geometry::optimize_worst_hexes(work, adj, opt.worst_passes, opt.worst_threshold,
+    rep.worst_pass_moves = internal::hex_geometry::optimize_worst_hexes(work, adj, opt.worst_passes, worst_threshold,
                                                           opt.worst_max_hexes, opt.worst_node_steps, T);
   }
   rep.seconds_worst_pass = std::chrono::duration<double>(Clock::now() - t2).count();

@@ -1,0 +1,410 @@
+// Copyright (c) 2026 Whisker Weaving contributors.
+// SPDX-License-Identifier: GPL-3.0-or-later
+#ifndef CGAL_WHISKER_WEAVING_OPTIMIZE_QUALITY_H
+#define CGAL_WHISKER_WEAVING_OPTIMIZE_QUALITY_H
+
+/// \file optimize_quality.h
+/// Global shape optimisation of the interior nodes of a valid hex mesh, aimed
+/// at the scaled Jacobian: L-BFGS on a barrier energy built from the 9
+/// normalised Jacobian determinants of every hex (Verdict's 8 corners and
+/// centre). Surface nodes never move; the result never has an inverted hex
+/// and never a lower minimum scaled Jacobian than the input.
+
+#include <CGAL/Whisker_weaving/Hex_mesh.h>
+#include <CGAL/Whisker_weaving/internal/hex_geometry.h>
+
+#include <Eigen/Core>
+#include <LBFGS.h>
+
+#include <algorithm>
+#include <array>
+#include <chrono>
+#include <cmath>
+#include <cstddef>
+#include <exception>
+#include <limits>
+#include <string>
+#include <vector>
+
+namespace CGAL {
+namespace Whisker_weaving {
+
+/// \ingroup PkgWhiskerWeavingRef
+/// Parameters of `optimize_quality()`.
+struct Quality_optimize_options {
+  /// exponent of the soft minimum over the 9 normalised determinants of a
+  /// hex: \f$M_h = (\sum_k n_k^{-q})^{1/q}\f$ (about 1 / scaled Jacobian)
+  double soft_min_exponent = 8.0;
+  /// scaled Jacobian the minimum should reach: hexes whose soft minimum is
+  /// below it are penalised in the second stage, and candidates reaching it
+  /// are preferred (see `optimize_quality()`)
+  double target_min = 0.25;
+  /// weights of the penalty \f$c\,(M_h - 1/\tau)_+^3\f$ of the stages after
+  /// the first (\f$\tau\f$ = `target_min`); one stage per weight
+  std::vector<double> penalty_weights = {10.0, 1.0};
+  /// maximal number of L-BFGS iterations of one stage
+  int max_iterations = 400;
+  /// an L-BFGS stage stops when the energy decreases by less than this
+  /// relative amount in one iteration
+  double delta = 1e-7;
+  /// worker threads for the energy/gradient (<= 0: all hardware threads)
+  int threads = 0;
+};
+
+/// \ingroup PkgWhiskerWeavingRef
+/// What `optimize_quality()` did.
+struct Quality_optimize_report {
+  double sj_min_before = 0;   ///< minimum scaled Jacobian over the hexes, before
+  double sj_min_after = 0;    ///< minimum scaled Jacobian over the hexes, after
+  double sj_mean_before = 0;  ///< mean scaled Jacobian over the hexes, before
+  double sj_mean_after = 0;   ///< mean scaled Jacobian over the hexes, after
+  int iterations = 0;         ///< L-BFGS iterations over all stages
+  std::size_t evaluations = 0;  ///< energy/gradient evaluations
+  /// index of the stage whose result was kept (0: mean stage, 1..: penalty
+  /// stages), -1 when the input was kept
+  int chosen_stage = -1;
+  double seconds = 0;  ///< wall-clock time of the call
+  std::string message;  ///< human readable summary (e.g. why nothing was done)
+};
+
+namespace internal {
+namespace hex_geometry {
+
+/// Normalised determinant \f$n = \det(a,b,c)/(|a||b||c|)\f$ of a frame and
+/// its gradient with respect to a, b, c; false when not positive.
+inline bool qo_frame(const double* a, const double* b, const double* c, double& nd, double* ga, double* gb,
+                     double* gc) {
+  const double bc[3] = {b[1] * c[2] - b[2] * c[1], b[2] * c[0] - b[0] * c[2], b[0] * c[1] - b[1] * c[0]};
+  const double ca[3] = {c[1] * a[2] - c[2] * a[1], c[2] * a[0] - c[0] * a[2], c[0] * a[1] - c[1] * a[0]};
+  const double ab[3] = {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
+  const double D = a[0] * bc[0] + a[1] * bc[1] + a[2] * bc[2];
+  const double la2 = a[0] * a[0] + a[1] * a[1] + a[2] * a[2];
+  const double lb2 = b[0] * b[0] + b[1] * b[1] + b[2] * b[2];
+  const double lc2 = c[0] * c[0] + c[1] * c[1] + c[2] * c[2];
+  const double L = std::sqrt(la2 * lb2 * lc2);
+  if (!(L > 0) || !(D > 1e-12 * L)) return false;
+  nd = D / L;
+  for (int k = 0; k < 3; ++k) {
+    ga[k] = bc[k] / L - nd * a[k] / la2;
+    gb[k] = ca[k] / L - nd * b[k] / lb2;
+    gc[k] = ab[k] / L - nd * c[k] / lc2;
+  }
+  return true;
+}
+
+/// Energy of one hex, \f$M + c\,(M - M_0)_+^3\f$ with the soft minimum
+/// \f$M = (\sum_k n_k^{-q})^{1/q}\f$ over the 9 normalised determinants;
+/// adds its gradient to gq. Returns false when a determinant is not positive.
+inline bool qo_hex(const double q[8][3], double qexp, double c, double M0, double& E, double gq[8][3]) {
+  const auto& F = hex_corner_frames();
+  double nd[9], G[9][3][3];
+  for (int k = 0; k < 8; ++k) {
+    const int o = F[k][0];
+    double e1[3], e2[3], e3[3];
+    for (int a = 0; a < 3; ++a) {
+      e1[a] = q[F[k][1]][a] - q[o][a];
+      e2[a] = q[F[k][2]][a] - q[o][a];
+      e3[a] = q[F[k][3]][a] - q[o][a];
+    }
+    if (!qo_frame(e1, e2, e3, nd[k], G[k][0], G[k][1], G[k][2])) return false;
+  }
+  // centre frame (principal axes), as in Verdict
+  static constexpr int P[3][4] = {{1, 2, 5, 6}, {2, 3, 6, 7}, {4, 5, 6, 7}};
+  static constexpr int Mi[3][4] = {{0, 3, 4, 7}, {0, 1, 4, 5}, {0, 1, 2, 3}};
+  double x[3][3];
+  for (int j = 0; j < 3; ++j)
+    for (int a = 0; a < 3; ++a) {
+      x[j][a] = 0;
+      for (int i = 0; i < 4; ++i) x[j][a] += q[P[j][i]][a] - q[Mi[j][i]][a];
+    }
+  if (!qo_frame(x[0], x[1], x[2], nd[8], G[8][0], G[8][1], G[8][2])) return false;
+  double mn = nd[0];
+  for (int k = 1; k < 9; ++k) mn = (std::min)(mn, nd[k]);
+  double S = 0, t[9];
+  for (int k = 0; k < 9; ++k) {
+    t[k] = std::pow(mn / nd[k], qexp);
+    S += t[k];
+  }
+  const double M = std::pow(S, 1.0 / qexp) / mn;
+  const double ex = M - M0;
+  const bool pen = c > 0 && ex > 0;
+  E = M + (pen ? c * ex * ex * ex : 0.0);
+  const double dE = 1.0 + (pen ? 3.0 * c * ex * ex : 0.0);
+  double w[9];
+  for (int k = 0; k < 9; ++k) w[k] = -dE * M * t[k] / (S * nd[k]);  // dE/dn_k
+  for (int k = 0; k < 8; ++k) {
+    const int o = F[k][0];
+    for (int a = 0; a < 3; ++a) {
+      const double g1 = w[k] * G[k][0][a], g2 = w[k] * G[k][1][a], g3 = w[k] * G[k][2][a];
+      gq[F[k][1]][a] += g1;
+      gq[F[k][2]][a] += g2;
+      gq[F[k][3]][a] += g3;
+      gq[o][a] -= g1 + g2 + g3;
+    }
+  }
+  for (int j = 0; j < 3; ++j)
+    for (int a = 0; a < 3; ++a) {
+      const double g = w[8] * G[8][j][a];
+      for (int i = 0; i < 4; ++i) {
+        gq[P[j][i]][a] += g;
+        gq[Mi[j][i]][a] -= g;
+      }
+    }
+  return true;
+}
+
+/// The global energy over the hexes with a free node; +infinity as soon as
+/// a determinant is not positive (a barrier: the line search backs off).
+class Quality_energy {
+ public:
+  Quality_energy(const std::vector<Point_3d>& points, const std::vector<std::array<int, 8>>& hexes,
+                 const std::vector<int>& var_of_node, const std::vector<int>& node_of_var, int nthreads)
+      : node_of_var_(node_of_var), nthreads_(nthreads) {
+    P_.resize(3 * points.size());
+    for (std::size_t i = 0; i < points.size(); ++i)
+      for (int a = 0; a < 3; ++a) P_[3 * i + a] = points[i][a];
+    for (const auto& h : hexes) {
+      bool active = false;
+      for (int v : h) active = active || var_of_node[static_cast<std::size_t>(v)] >= 0;
+      if (active) act_.push_back(h);
+    }
+    const std::size_t nv = node_of_var.size();
+    goff_.assign(nv + 1, 0);
+    for (const auto& h : act_)
+      for (int v : h)
+        if (var_of_node[static_cast<std::size_t>(v)] >= 0) ++goff_[static_cast<std::size_t>(var_of_node[static_cast<std::size_t>(v)]) + 1];
+    for (std::size_t i = 0; i < nv; ++i) goff_[i + 1] += goff_[i];
+    gidx_.resize(goff_[nv]);
+    std::vector<std::size_t> fill(goff_.begin(), goff_.end() - 1);
+    for (std::size_t h = 0; h < act_.size(); ++h)
+      for (int i = 0; i < 8; ++i) {
+        const int x = var_of_node[static_cast<std::size_t>(act_[h][i])];
+        if (x >= 0) gidx_[fill[static_cast<std::size_t>(x)]++] = static_cast<int>(h * 8 + static_cast<std::size_t>(i));
+      }
+    hgrad_.assign(act_.size() * 24, 0.0);
+  }
+
+  double qexp = 8;            ///< soft-min exponent
+  double penalty = 0;         ///< penalty weight c
+  double penalty_from = 4;    ///< M_0 = 1 / target
+  std::size_t evaluations = 0;  ///< energy/gradient evaluations
+
+  /// writes x into the free nodes
+  void set_x(const Eigen::VectorXd& x) {
+    for (std::size_t k = 0; k < node_of_var_.size(); ++k)
+      for (int a = 0; a < 3; ++a)
+        P_[3 * static_cast<std::size_t>(node_of_var_[k]) + a] = x[static_cast<Eigen::Index>(3 * k + a)];
+  }
+
+  /// energy (and gradient) at x
+  double operator()(const Eigen::VectorXd& x, Eigen::VectorXd& grad) {
+    ++evaluations;
+    set_x(x);
+    const int T = (std::max)(nthreads_, 1);
+    std::vector<double> part(static_cast<std::size_t>(T), 0.0);
+    std::vector<char> bad(static_cast<std::size_t>(T), 0);
+    parallel_chunks(act_.size(), T, [&](std::size_t b, std::size_t e, int t) {
+      double s = 0;
+      for (std::size_t h = b; h < e; ++h) {
+        double q[8][3], gq[8][3] = {};
+        for (int i = 0; i < 8; ++i)
+          for (int a = 0; a < 3; ++a) q[i][a] = P_[3 * static_cast<std::size_t>(act_[h][i]) + a];
+        double Eh = 0;
+        if (!qo_hex(q, qexp, penalty, penalty_from, Eh, gq)) {
+          bad[static_cast<std::size_t>(t)] = 1;
+          return;
+        }
+        s += Eh;
+        for (int i = 0; i < 8; ++i)
+          for (int a = 0; a < 3; ++a) hgrad_[24 * h + 3 * static_cast<std::size_t>(i) + static_cast<std::size_t>(a)] = gq[i][a];
+      }
+      part[static_cast<std::size_t>(t)] = s;
+    });
+    double E = 0;
+    for (int t = 0; t < T; ++t) {
+      if (bad[static_cast<std::size_t>(t)]) {
+        grad.setZero();
+        return std::numeric_limits<double>::infinity();
+      }
+      E += part[static_cast<std::size_t>(t)];
+    }
+    for (std::size_t v = 0; v < node_of_var_.size(); ++v) {
+      double g[3] = {0, 0, 0};
+      for (std::size_t k = goff_[v]; k < goff_[v + 1]; ++k)
+        for (int a = 0; a < 3; ++a) g[a] += hgrad_[3 * static_cast<std::size_t>(gidx_[k]) + static_cast<std::size_t>(a)];
+      for (int a = 0; a < 3; ++a) grad[static_cast<Eigen::Index>(3 * v + static_cast<std::size_t>(a))] = g[a];
+    }
+    return std::isfinite(E) ? E : std::numeric_limits<double>::infinity();
+  }
+
+ private:
+  const std::vector<int>& node_of_var_;
+  int nthreads_;
+  std::vector<double> P_;
+  std::vector<std::array<int, 8>> act_;
+  std::vector<std::size_t> goff_;
+  std::vector<int> gidx_;
+  std::vector<double> hgrad_;
+};
+
+/// LBFGS++ functor adaptor keeping the best point seen (a failed line search
+/// throws in LBFGS++; no progress is lost).
+struct Quality_best_tracker {
+  Quality_energy* E;     ///< the energy
+  Eigen::VectorXd best;  ///< best point seen
+  double best_f = std::numeric_limits<double>::infinity();  ///< its energy
+  /// energy and gradient at x, remembering the best point
+  double operator()(const Eigen::VectorXd& x, Eigen::VectorXd& g) {
+    const double f = (*E)(x, g);
+    if (f < best_f) {
+      best_f = f;
+      best = x;
+    }
+    return f;
+  }
+};
+
+}  // namespace hex_geometry
+}  // namespace internal
+
+/// \ingroup PkgWhiskerWeavingRef
+/// Improves the scaled Jacobians of a valid hex mesh by moving its interior
+/// nodes (`on_surface[i] == 0`); surface nodes are never written to.
+///
+/// Every hex gets the energy \f$M_h = (\sum_{k=1}^{9} n_k^{-q})^{1/q}\f$, a
+/// soft version of 1 / (its scaled Jacobian), where \f$n_k\f$ are Verdict's
+/// 9 normalised Jacobian determinants (8 corners and the centre); the energy
+/// is infinite when one of them is not positive, so L-BFGS (whose line
+/// search backs off from infinite values) cannot invert a hex. Stage 0
+/// minimises \f$\sum_h M_h\f$ (raises the mean); each further stage, from
+/// the result of the previous, adds \f$c\,(M_h - 1/\tau)_+^3\f$ with \f$c\f$
+/// from `penalty_weights` and \f$\tau\f$ = `target_min` (lifts the hexes
+/// below the target without touching the others). Of the input and the
+/// stage results, the one kept is the one with no inverted hex, a minimum not
+/// below the input's, and the largest (min(minimum, `target_min`), mean)
+/// in lexicographic order.
+///
+/// A mesh with an inverted hex, or without free nodes, is left untouched
+/// (`message` says so).
+inline Quality_optimize_report optimize_quality(Hex_mesh& mesh, const Quality_optimize_options& opt = {}) {
+  namespace HG = internal::hex_geometry;
+  using Clock = std::chrono::steady_clock;
+  const auto t0 = Clock::now();
+  Quality_optimize_report rep;
+  auto finish = [&]() {
+    rep.seconds = std::chrono::duration<double>(Clock::now() - t0).count();
+    return rep;
+  };
+  if (!HG::indices_valid(mesh)) {
+    rep.message = "hex refers to a node index out of range; nothing done";
+    return finish();
+  }
+  const int T = HG::thread_count(opt.threads);
+  const HG::Sj_stats before = HG::sj_stats(mesh, T);
+  rep.sj_min_before = rep.sj_min_after = before.min;
+  rep.sj_mean_before = rep.sj_mean_after = before.mean;
+  if (mesh.hexes.empty() || before.inverted > 0) {
+    rep.message = mesh.hexes.empty() ? "no hex" : "the mesh has inverted hexes; nothing done (untangle first)";
+    return finish();
+  }
+  const std::size_t N = mesh.points.size();
+  std::vector<int> var_of_node(N, -1), node_of_var;
+  {
+    std::vector<char> used(N, 0);
+    for (const auto& h : mesh.hexes)
+      for (int v : h) used[static_cast<std::size_t>(v)] = 1;
+    for (std::size_t i = 0; i < N; ++i)
+      if (used[i] && !mesh.is_surface_node(i)) {
+        var_of_node[i] = static_cast<int>(node_of_var.size());
+        node_of_var.push_back(static_cast<int>(i));
+      }
+  }
+  if (node_of_var.empty()) {
+    rep.message = "no free node (every node of a hex is a surface node): nothing can move";
+    return finish();
+  }
+  // normalised frame: centred, average edge length 1 (the energy is scale
+  // invariant; this only conditions the L-BFGS tolerances)
+  const double L = HG::average_edge_length(mesh);
+  if (!(L > 0) || !std::isfinite(L)) {
+    rep.message = "degenerate mesh (zero average edge length); nothing done";
+    return finish();
+  }
+  HG::Vec3 c{{0, 0, 0}};
+  for (const auto& p : mesh.points) c = HG::add(c, p);
+  c = HG::scale(c, 1.0 / static_cast<double>(N));
+  std::vector<Point_3d> work(N);
+  for (std::size_t i = 0; i < N; ++i) work[i] = HG::scale(HG::sub(mesh.points[i], c), 1.0 / L);
+  HG::Quality_energy energy(work, mesh.hexes, var_of_node, node_of_var, T);
+  energy.qexp = opt.soft_min_exponent;
+  energy.penalty_from = opt.target_min > 0 ? 1.0 / opt.target_min : 1e300;
+  const Eigen::Index n = static_cast<Eigen::Index>(3 * node_of_var.size());
+  Eigen::VectorXd x(n), g(n);
+  for (std::size_t k = 0; k < node_of_var.size(); ++k)
+    for (int a = 0; a < 3; ++a) x[static_cast<Eigen::Index>(3 * k + static_cast<std::size_t>(a))] = work[static_cast<std::size_t>(node_of_var[k])][a];
+
+  // candidates are compared in the input frame
+  std::vector<Point_3d> saved(node_of_var.size());
+  for (std::size_t k = 0; k < node_of_var.size(); ++k) saved[k] = mesh.points[static_cast<std::size_t>(node_of_var[k])];
+  auto write = [&](const Eigen::VectorXd& y) {
+    for (std::size_t k = 0; k < node_of_var.size(); ++k) {
+      HG::Vec3 p;
+      for (int a = 0; a < 3; ++a) p[a] = y[static_cast<Eigen::Index>(3 * k + static_cast<std::size_t>(a))];
+      mesh.points[static_cast<std::size_t>(node_of_var[k])] = HG::add(c, HG::scale(p, L));
+    }
+  };
+  auto key = [&](const HG::Sj_stats& s) { return std::make_pair((std::min)(s.min, opt.target_min), s.mean); };
+  HG::Sj_stats best = before;
+  Eigen::VectorXd best_x;
+  bool have_best = false;
+
+  LBFGSpp::LBFGSParam<double> param;
+  param.m = 8;
+  param.epsilon = 1e-8;
+  param.epsilon_rel = 0;
+  param.past = 1;
+  param.delta = opt.delta;
+  param.max_iterations = opt.max_iterations;
+  param.max_linesearch = 40;
+  LBFGSpp::LBFGSSolver<double> solver(param);
+  const int stages = 1 + static_cast<int>(opt.penalty_weights.size());
+  for (int s = 0; s < stages; ++s) {
+    energy.penalty = s == 0 ? 0.0 : opt.penalty_weights[static_cast<std::size_t>(s - 1)];
+    HG::Quality_best_tracker tr{&energy, x};
+    tr.best_f = energy(x, g);
+    if (!std::isfinite(tr.best_f)) break;
+    double fx = tr.best_f;
+    int its = 0;
+    try {
+      its = solver.minimize(tr, x, fx);
+    } catch (const std::exception&) {
+      its = 0;  // line search gave up: keep the best point seen
+    }
+    rep.iterations += its;
+    x = tr.best;
+    write(x);
+    const HG::Sj_stats st = HG::sj_stats(mesh, T);
+    if (st.inverted == 0 && st.min >= before.min && key(st) > key(best)) {
+      best = st;
+      best_x = x;
+      have_best = true;
+      rep.chosen_stage = s;
+    }
+  }
+  rep.evaluations = energy.evaluations;
+  if (have_best) {
+    write(best_x);
+  } else {
+    for (std::size_t k = 0; k < node_of_var.size(); ++k) mesh.points[static_cast<std::size_t>(node_of_var[k])] = saved[k];
+  }
+  const HG::Sj_stats after = HG::sj_stats(mesh, T);
+  rep.sj_min_after = after.min;
+  rep.sj_mean_after = after.mean;
+  rep.message = have_best ? "improved" : "no stage improved on the input; input positions kept";
+  return finish();
+}
+
+}  // namespace Whisker_weaving
+}  // namespace CGAL
+
+#endif

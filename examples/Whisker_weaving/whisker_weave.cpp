@@ -11,6 +11,7 @@
 #include <CGAL/Whisker_weaving/resolve_degeneracies.h>
 #include <CGAL/Whisker_weaving/simplify_loops.h>
 #include <CGAL/Whisker_weaving/smooth.h>
+#include <CGAL/Whisker_weaving/split_high_valence_edges.h>
 #include <CGAL/Whisker_weaving/surface_stc.h>
 #include <CGAL/Whisker_weaving/untangle.h>
 #include <CGAL/Whisker_weaving/validate_surface.h>
@@ -391,23 +392,47 @@ int main(int argc, char** argv) {
     // ---------------------------------------------------------------- place & improve
     t = now();
     WW::Validity_report topo = WW::check_hex_mesh(mesh, &surface, true);
+    std::size_t edge_splits = 0;
     if (topo.valid) {
       say("smoothing and untangling\n");
       WW::smooth(mesh);
       seconds["smooth"] = now() - t;
       t = now();
-      WW::Untangle_report ur = WW::untangle(mesh);
-      if (ur.inverted_after > 0 || ur.sj_min_after < 0.2) {
-        // a harder pass: tighter L-BFGS convergence and more worst-element passes
-        WW::Untangle_options hard;
-        hard.lbfgs_delta = 1e-6;
-        hard.max_lbfgs_iterations = 300;
-        hard.max_outer_iterations = 60;
-        hard.worst_passes = 30;
-        hard.worst_threshold = 0.5;
-        WW::untangle(mesh, hard);
-      }
+      auto untangle_hard_if_needed = [&mesh]() {
+        WW::Untangle_report ur = WW::untangle(mesh);
+        if (ur.inverted_after > 0 || ur.sj_min_after < 0.2) {
+          // a harder pass: tighter L-BFGS convergence and more worst-element passes
+          WW::Untangle_options hard;
+          hard.lbfgs_delta = 1e-6;
+          hard.max_lbfgs_iterations = 300;
+          hard.max_outer_iterations = 60;
+          hard.worst_passes = 30;
+          hard.worst_threshold = 0.5;
+          ur = WW::untangle(mesh, hard);
+        }
+        return ur;
+      };
+      WW::Untangle_report ur = untangle_hard_if_needed();
       seconds["untangle"] = now() - t;
+      // Hexes still inverted: no motion of interior nodes found a position for
+      // them. Where they sit on an interior edge shared by many hexes, split
+      // that edge (a pillow through it) and untangle again.
+      t = now();
+      for (int round = 0; round < 3 && ur.inverted_after > 0; ++round) {
+        WW::Edge_split_options eo;
+        // edges above valence 10 first; lower the bar when that was not enough
+        eo.max_valence = std::max<std::size_t>(eo.max_valence - std::size_t(2 * round), 6);
+        for (std::size_t h = 0; h < mesh.hexes.size(); ++h)
+          if (WW::is_inverted(WW::internal::hex_points(mesh, h))) eo.near_hexes.push_back(int(h));
+        WW::Edge_split_report es = WW::split_high_valence_edges(mesh, eo);
+        if (es.splits == 0) break;
+        edge_splits += es.splits;
+        say("  %zu inverted hexes: split %zu interior edges of valence up to %zu, untangling again\n",
+            eo.near_hexes.size(), es.splits, es.max_valence_before);
+        WW::smooth(mesh);
+        ur = untangle_hard_if_needed();
+      }
+      if (edge_splits) seconds["edge_split"] = now() - t;
       // polish: guarded smoothing (never inverts a hex, never lowers the minimum)
       t = now();
       WW::Smooth_options polish;
@@ -440,6 +465,7 @@ int main(int argc, char** argv) {
     js.integer("inverted", long(q.inverted));
     js.integer("below_0_2", long(q.below_0_2));
     js.integer("below_0_5", long(q.below_0_5));
+    js.integer("edge_splits", long(edge_splits));
     js.array("sj_histogram_edges", q.histogram_edges);
     js.array("sj_histogram", q.sj_histogram);
     js.close();

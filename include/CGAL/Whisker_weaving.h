@@ -32,6 +32,7 @@
 #include <CGAL/Whisker_weaving/hex_mesh_validity.h>
 #include <CGAL/Whisker_weaving/smooth.h>
 #include <CGAL/Whisker_weaving/untangle.h>
+#include <CGAL/Whisker_weaving/split_high_valence_edges.h>
 #include <CGAL/Whisker_weaving/optimize_quality.h>
 #include <CGAL/Whisker_weaving/IO/read_surface.h>
 #include <CGAL/Whisker_weaving/IO/write_surface.h>

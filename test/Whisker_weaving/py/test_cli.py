@@ -126,7 +126,8 @@ MUST = ["good/box_1x1x1.off", "good/box_2x2x2.off", "good/box_2x2x2_one_flipped.
         "good/box_6x2x3.off", "good/box_10x10x10.off", "small/tetra_dice.off"]
 # surfaces that mesh after loop simplification and degeneracy resolution (default mode only)
 MUST_MODIFIED = ["small/eppstein.off", "small/fig10.off", "small/geode_template.off", "small/octagonal_spindle.off",
-                 "small/schneiders_pyramid.off", "good/bent_pipe.off", "good/cylinder.off", "good/box_holes.off"]
+                 "small/schneiders_pyramid.off", "good/bent_pipe.off", "good/cylinder.off", "good/box_holes.off",
+                 "good/l_bracket.off"]
 EXPECT_HEXES = {"box_1x1x1": 1, "box_2x2x2": 8, "box_2x2x2_one_flipped": 8, "box_3x4x5": 60, "box_6x2x3": 36,
                 "box_10x10x10": 1000, "small/tetra_dice": 4}
 for rel in MUST:

@@ -1,0 +1,360 @@
+// Copyright (c) 2026 Whisker Weaving contributors.
+// SPDX-License-Identifier: GPL-3.0-or-later
+#ifndef CGAL_WHISKER_WEAVING_SPLIT_HIGH_VALENCE_EDGES_H
+#define CGAL_WHISKER_WEAVING_SPLIT_HIGH_VALENCE_EDGES_H
+
+/// \file split_high_valence_edges.h
+/// A connectivity fix for what no node motion can repair: an interior edge
+/// shared by many hexes. The hexes around an interior edge of valence k share
+/// its 360 degrees; with k = 15 each gets 24 degrees on average, and the
+/// constraints of the neighbouring edges can leave no untangled position at
+/// all (the weave produces such edges near nodes where many sheets meet).
+///
+/// The fix is a pillow (paper §5.1) whose shrink set is a contiguous half of
+/// the ring of hexes around the edge: the new sheet passes through the edge
+/// and splits it into two edges of valence about k/2 + 2 each (the two pillow
+/// hexes on the ring's cut faces contain both copies). Everything else stays
+/// a valid hex mesh, and the mesh boundary is unchanged (interior edges only).
+
+#include <CGAL/Whisker_weaving/Error.h>
+#include <CGAL/Whisker_weaving/Hex_mesh.h>
+#include <CGAL/Whisker_weaving/pillow.h>
+
+#include <algorithm>
+#include <cmath>
+#include <array>
+#include <cstddef>
+#include <cstdint>
+#include <map>
+#include <set>
+#include <string>
+#include <unordered_map>
+#include <utility>
+#include <vector>
+
+namespace CGAL {
+namespace Whisker_weaving {
+
+/// \ingroup PkgWhiskerWeavingRef
+/// Options of `split_high_valence_edges()`.
+struct Edge_split_options {
+  /// interior edges shared by more than this many hexes are split
+  std::size_t max_valence = 10;
+  /// when not empty, only edges of these hexes are considered (e.g. the
+  /// hexes left inverted by `untangle()`); when empty, every interior edge
+  std::vector<int> near_hexes;
+  /// at most this many splits (each adds about k + 3 hexes for an edge of
+  /// valence k)
+  std::size_t max_splits = 20;
+  /// where the node copies go (see `Pillow_options`)
+  Pillow_options pillow;
+};
+
+/// \ingroup PkgWhiskerWeavingRef
+/// What `split_high_valence_edges()` did.
+struct Edge_split_report {
+  /// edges split
+  std::size_t splits = 0;
+  /// hexes before and after
+  std::size_t hexes_before = 0, hexes_after = 0;
+  /// the largest valence of an interior edge considered, before and after
+  std::size_t max_valence_before = 0, max_valence_after = 0;
+};
+
+namespace internal {
+
+inline std::uint64_t split_edge_key(int a, int b) {
+  if (a > b) std::swap(a, b);
+  return (std::uint64_t(std::uint32_t(a)) << 32) | std::uint32_t(b);
+}
+
+/// edge key -> the hexes having that edge; boundary edges (edges of a face
+/// that only one hex has) are marked in `on_boundary`
+struct Edge_rings {
+  std::unordered_map<std::uint64_t, std::vector<int>> hexes;
+  std::unordered_map<std::uint64_t, char> on_boundary;
+};
+
+inline Edge_rings make_edge_rings(const Hex_mesh& mesh) {
+  Edge_rings r;
+  // sorted face -> (number of hexes having it, the face as a node cycle)
+  std::map<std::array<int, 4>, std::pair<int, std::array<int, 4>>> faces;
+  for (std::size_t h = 0; h < mesh.hexes.size(); ++h) {
+    const auto& c = mesh.hexes[h];
+    for (const auto& e : hex_edges()) r.hexes[split_edge_key(c[e[0]], c[e[1]])].push_back(int(h));
+    for (const auto& f : hex_faces()) {
+      const std::array<int, 4> cycle{{c[f[0]], c[f[1]], c[f[2]], c[f[3]]}};
+      std::array<int, 4> k = cycle;
+      std::sort(k.begin(), k.end());
+      auto& slot = faces[k];
+      slot.first++;
+      slot.second = cycle;
+    }
+  }
+  for (const auto& kv : faces)
+    if (kv.second.first == 1)  // a face of the mesh boundary: its 4 edges are boundary edges
+      for (int i = 0; i < 4; ++i) r.on_boundary[split_edge_key(kv.second.second[i], kv.second.second[(i + 1) % 4])] = 1;
+  return r;
+}
+
+/// the faces of hex `h` that contain both `a` and `b`, as sorted keys
+inline std::vector<std::array<int, 4>> faces_with_edge(const Hex_mesh& mesh, int h, int a, int b) {
+  std::vector<std::array<int, 4>> out;
+  const auto& c = mesh.hexes[std::size_t(h)];
+  for (const auto& f : hex_faces()) {
+    std::array<int, 4> k{{c[f[0]], c[f[1]], c[f[2]], c[f[3]]}};
+    if (std::count(k.begin(), k.end(), a) && std::count(k.begin(), k.end(), b)) {
+      std::sort(k.begin(), k.end());
+      out.push_back(k);
+    }
+  }
+  return out;
+}
+
+}  // namespace internal
+
+/// \ingroup PkgWhiskerWeavingRef
+/// The hexes around the interior edge `(a, b)` in cyclic order (consecutive
+/// hexes share a face containing the edge). Returns an error when `(a, b)`
+/// is not an edge of a hex, or when its hexes do not form one ring (an edge
+/// of the mesh boundary, or a non-manifold neighbourhood).
+inline Result<std::vector<int>> edge_ring(const Hex_mesh& mesh, int a, int b) {
+  std::vector<int> hs;
+  for (std::size_t h = 0; h < mesh.hexes.size(); ++h) {
+    const auto& c = mesh.hexes[h];
+    for (const auto& e : hex_edges())
+      if ((c[e[0]] == a && c[e[1]] == b) || (c[e[0]] == b && c[e[1]] == a)) {
+        hs.push_back(int(h));
+        break;
+      }
+  }
+  const std::string name = "edge " + std::to_string(a) + "-" + std::to_string(b);
+  if (hs.empty()) return Error(Error_kind::index_out_of_range, name + " is not an edge of the mesh");
+  std::vector<std::vector<std::array<int, 4>>> fw(hs.size());
+  for (std::size_t i = 0; i < hs.size(); ++i) {
+    fw[i] = internal::faces_with_edge(mesh, hs[i], a, b);
+    if (fw[i].size() != 2)
+      return Error(Error_kind::non_manifold_edge, name + ": hex " + std::to_string(hs[i]) +
+                                                      " has it on " + std::to_string(fw[i].size()) +
+                                                      " faces (a degenerate hex)");
+  }
+  std::vector<int> ring{hs[0]};
+  std::vector<char> used(hs.size(), 0);
+  used[0] = 1;
+  std::array<int, 4> last = fw[0][1];
+  for (std::size_t step = 1; step < hs.size(); ++step) {
+    bool found = false;
+    for (std::size_t i = 0; i < hs.size() && !found; ++i) {
+      if (used[i]) continue;
+      for (int s = 0; s < 2 && !found; ++s)
+        if (fw[i][std::size_t(s)] == last) {
+          used[i] = 1;
+          ring.push_back(hs[i]);
+          last = fw[i][std::size_t(1 - s)];
+          found = true;
+        }
+    }
+    if (!found)
+      return Error(Error_kind::non_manifold_edge,
+                   name + ": its " + std::to_string(hs.size()) + " hexes do not form one ring (a boundary edge?)");
+  }
+  if (last != fw[0][0])
+    return Error(Error_kind::non_manifold_edge, name + ": its hexes do not close into a ring (a boundary edge?)");
+  return ring;
+}
+
+namespace internal {
+
+/// One node's side of the cut through the edge (a, b): the hexes at `a` on
+/// the side of `first_half` (the first half of the ring of (a, b)).
+///
+/// The hexes at `a` are the triangles of the link of `a` (a hex's corner at
+/// `a` spans the 3 neighbours of `a` in that hex), a triangulated sphere in a
+/// valid mesh. The ring of (a, b) is the fan of triangles around the link
+/// vertex b; the faces that cut the ring into halves are the link edges
+/// (b, x0) and (b, x1). A shortest link path from x0 to x1 avoiding b closes
+/// a cycle through b, which cuts the sphere into two discs: the disc of the
+/// first half of the ring is this node's share of the shrink set.
+/// Returns false when the link is not such a sphere around the cut.
+inline bool link_half(const Hex_mesh& mesh, int a, int b, const std::vector<int>& ring, std::size_t half,
+                      std::vector<int>& side) {
+  std::vector<int> hs;
+  std::vector<std::array<int, 3>> tri;
+  for (std::size_t h = 0; h < mesh.hexes.size(); ++h) {
+    const auto& c = mesh.hexes[h];
+    int corner = -1;
+    for (int i = 0; i < 8; ++i)
+      if (c[i] == a) {
+        if (corner >= 0) return false;  // a repeated node
+        corner = i;
+      }
+    if (corner < 0) continue;
+    std::array<int, 3> t{};
+    int n = 0;
+    for (const auto& e : hex_edges()) {
+      if (e[0] == corner) t[std::size_t(n++)] = c[e[1]];
+      else if (e[1] == corner) t[std::size_t(n++)] = c[e[0]];
+    }
+    hs.push_back(int(h));
+    tri.push_back(t);
+  }
+  // the link neighbour across the cut face between ring[i-1] and ring[i]:
+  // the node of the shared face adjacent to a, other than b
+  auto cut_vertex = [&](int h0, int h1) {
+    for (int x : tri[std::size_t(std::find(hs.begin(), hs.end(), h0) - hs.begin())])
+      if (x != b) {
+        const auto& t1 = tri[std::size_t(std::find(hs.begin(), hs.end(), h1) - hs.begin())];
+        if (std::find(t1.begin(), t1.end(), x) != t1.end()) return x;
+      }
+    return -1;
+  };
+  for (int h : ring)
+    if (std::find(hs.begin(), hs.end(), h) == hs.end()) return false;
+  const std::size_t k = ring.size();
+  const int x0 = cut_vertex(ring[k - 1], ring[0]), x1 = cut_vertex(ring[half - 1], ring[half]);
+  if (x0 < 0 || x1 < 0 || x0 == x1) return false;
+  // link graph (vertex -> neighbours), breadth-first from x0 avoiding b
+  std::map<int, std::vector<int>> adj;
+  for (const auto& t : tri)
+    for (int i = 0; i < 3; ++i) {
+      adj[t[std::size_t(i)]].push_back(t[std::size_t((i + 1) % 3)]);
+      adj[t[std::size_t((i + 1) % 3)]].push_back(t[std::size_t(i)]);
+    }
+  std::map<int, int> parent{{x0, x0}};
+  std::vector<int> queue{x0};
+  for (std::size_t q = 0; q < queue.size() && !parent.count(x1); ++q)
+    for (int y : adj[queue[q]])
+      if (y != b && !parent.count(y)) {
+        parent[y] = queue[q];
+        queue.push_back(y);
+      }
+  if (!parent.count(x1)) return false;
+  std::set<std::uint64_t> cycle{split_edge_key(b, x0), split_edge_key(b, x1)};
+  for (int y = x1; y != x0; y = parent[y]) cycle.insert(split_edge_key(y, parent[y]));
+  // flood the triangles from ring[0] without crossing the cycle
+  std::map<std::uint64_t, std::vector<std::size_t>> by_edge;
+  for (std::size_t t = 0; t < tri.size(); ++t)
+    for (int i = 0; i < 3; ++i) by_edge[split_edge_key(tri[t][std::size_t(i)], tri[t][std::size_t((i + 1) % 3)])].push_back(t);
+  std::vector<char> seen(tri.size(), 0);
+  std::vector<std::size_t> stack{std::size_t(std::find(hs.begin(), hs.end(), ring[0]) - hs.begin())};
+  seen[stack[0]] = 1;
+  while (!stack.empty()) {
+    const std::size_t t = stack.back();
+    stack.pop_back();
+    for (int i = 0; i < 3; ++i) {
+      const auto key = split_edge_key(tri[t][std::size_t(i)], tri[t][std::size_t((i + 1) % 3)]);
+      if (cycle.count(key)) continue;
+      for (std::size_t u : by_edge[key])
+        if (!seen[u]) {
+          seen[u] = 1;
+          stack.push_back(u);
+        }
+    }
+  }
+  for (std::size_t i = 0; i < k; ++i)
+    if (bool(seen[std::size_t(std::find(hs.begin(), hs.end(), ring[i]) - hs.begin())]) != (i < half)) return false;
+  side.clear();
+  for (std::size_t t = 0; t < tri.size(); ++t)
+    if (seen[t]) side.push_back(hs[t]);
+  return true;
+}
+
+}  // namespace internal
+
+/// \ingroup PkgWhiskerWeavingRef
+/// Splits the interior edge `(a, b)` of valence k into two edges of valence
+/// about k/2 + 2 by pillowing (`pillow_hexes()`) half of the edge's star.
+///
+/// The shrink set is a contiguous half of the ring of hexes around the edge
+/// plus, at each of `a` and `b`, the hexes on the same side of a cut through
+/// the edge (see `internal::link_half()`): the new sheet is a disc through
+/// the edge, nearly flat there. (Pillowing the half ring alone leaves its two
+/// end hexes with five faces on the new sheet: a pillow around a thin wedge,
+/// whose corners untangling may not be able to open.) When the node links do
+/// not allow such a cut, the half ring is the shrink set.
+///
+/// The mesh stays a valid hex mesh when it was one; the mesh boundary is
+/// unchanged. Returns the error of `edge_ring()` (mesh unchanged) when the
+/// edge is not an interior edge.
+inline Status split_edge(Hex_mesh& mesh, int a, int b, const Pillow_options& options = {}) {
+  Result<std::vector<int>> ring = edge_ring(mesh, a, b);
+  if (!ring) return ring.error();
+  const std::vector<int>& r = ring.value();
+  if (r.size() < 4) return Status();  // nothing to gain
+  const std::size_t half = r.size() / 2;
+  std::vector<int> side_a, side_b;
+  std::vector<int> set(r.begin(), r.begin() + std::ptrdiff_t(half));
+  if (internal::link_half(mesh, a, b, r, half, side_a) && internal::link_half(mesh, b, a, r, half, side_b)) {
+    // a hex at both a and b (off the ring) must fall on the same side for both
+    std::set<int> sa(side_a.begin(), side_a.end()), sb(side_b.begin(), side_b.end());
+    bool consistent = true;
+    for (std::size_t h = 0; h < mesh.hexes.size() && consistent; ++h) {
+      const auto& c = mesh.hexes[h];
+      const bool at_a = std::find(c.begin(), c.end(), a) != c.end();
+      const bool at_b = std::find(c.begin(), c.end(), b) != c.end();
+      if (at_a && at_b && sa.count(int(h)) != sb.count(int(h))) consistent = false;
+    }
+    if (consistent) {
+      sa.insert(sb.begin(), sb.end());
+      set.assign(sa.begin(), sa.end());
+    }
+  }
+  return pillow_hexes(mesh, set, options);
+}
+
+/// \ingroup PkgWhiskerWeavingRef
+/// Splits (`split_edge()`) the interior edges shared by more than
+/// `options.max_valence` hexes, the highest valence first, until none is left
+/// or `options.max_splits` splits were made. With `options.near_hexes`, only
+/// edges of those hexes (and of the hexes that replace them) are considered.
+/// Nodes flagged in `mesh.on_surface` keep their flag; new nodes are not
+/// surface nodes.
+inline Edge_split_report split_high_valence_edges(Hex_mesh& mesh, const Edge_split_options& options = {}) {
+  Edge_split_report rep;
+  rep.hexes_before = mesh.hexes.size();
+  // nodes of interest: the nodes of near_hexes (pillowing keeps hex indices,
+  // and the copies made for a split edge are added to the set)
+  std::vector<char> near_node;
+  if (!options.near_hexes.empty()) {
+    near_node.assign(mesh.points.size(), 0);
+    for (int h : options.near_hexes)
+      if (h >= 0 && std::size_t(h) < mesh.hexes.size())
+        for (int v : mesh.hexes[std::size_t(h)]) near_node[std::size_t(v)] = 1;
+  }
+  auto worst_edge = [&](std::size_t& valence) {
+    internal::Edge_rings rings = internal::make_edge_rings(mesh);
+    std::uint64_t best = 0;
+    valence = 0;
+    for (const auto& kv : rings.hexes) {
+      if (rings.on_boundary.count(kv.first)) continue;
+      const int a = int(kv.first >> 32), b = int(kv.first & 0xffffffffu);
+      if (!near_node.empty() && !(near_node[std::size_t(a)] && near_node[std::size_t(b)])) continue;
+      // ties broken by the key, so the result does not depend on hash order
+      if (kv.second.size() > valence || (kv.second.size() == valence && kv.first < best)) {
+        valence = kv.second.size();
+        best = kv.first;
+      }
+    }
+    return best;
+  };
+  std::size_t valence = 0;
+  std::uint64_t e = worst_edge(valence);
+  rep.max_valence_before = valence;
+  while (valence > options.max_valence && rep.splits < options.max_splits) {
+    const int a = int(e >> 32), b = int(e & 0xffffffffu);
+    const std::size_t nodes_before = mesh.points.size();
+    if (!split_edge(mesh, a, b, options.pillow).ok()) break;
+    ++rep.splits;
+    if (mesh.on_surface.size() == nodes_before) mesh.on_surface.resize(mesh.points.size(), 0);
+    if (!near_node.empty()) near_node.resize(mesh.points.size(), 1);  // copies are near
+    e = worst_edge(valence);
+  }
+  rep.max_valence_after = valence;
+  rep.hexes_after = mesh.hexes.size();
+  return rep;
+}
+
+}  // namespace Whisker_weaving
+}  // namespace CGAL
+
+#endif  // CGAL_WHISKER_WEAVING_SPLIT_HIGH_VALENCE_EDGES_H

@@ -1,0 +1,158 @@
+// Splitting interior edges of high valence (split_high_valence_edges.h): the
+// connectivity fix for hexes that untangling cannot open (issue: node
+// placement, smoothing and untangling).
+#include <CGAL/Whisker_weaving/hex_mesh_validity.h>
+#include <CGAL/Whisker_weaving/quality.h>
+#include <CGAL/Whisker_weaving/smooth.h>
+#include <CGAL/Whisker_weaving/split_high_valence_edges.h>
+#include <CGAL/Whisker_weaving/untangle.h>
+
+#include "test_util_blocks.h"
+
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <map>
+#include <set>
+#include <string>
+#include <vector>
+
+using namespace CGAL::Whisker_weaving;
+
+namespace {
+
+// A "pie": k wedge hexes around a vertical axis, `layers` layers high. Per
+// level: the axis node, k ring nodes at radius 1, k outer nodes at radius 1.3
+// between them. The axis edges between two levels have valence k and are
+// interior edges (no boundary face has them); with layers >= 2 the inner axis
+// nodes are interior nodes.
+Hex_mesh pie(int k, int layers) {
+  Hex_mesh m;
+  const double pi = std::acos(-1.0);
+  const int per_level = 1 + 2 * k;
+  for (int z = 0; z <= layers; ++z) {
+    m.points.push_back({{0, 0, double(z)}});
+    for (int i = 0; i < k; ++i) m.points.push_back({{std::cos(2 * pi * i / k), std::sin(2 * pi * i / k), double(z)}});
+    for (int i = 0; i < k; ++i)
+      m.points.push_back({{1.3 * std::cos(2 * pi * (i + 0.5) / k), 1.3 * std::sin(2 * pi * (i + 0.5) / k), double(z)}});
+  }
+  auto c = [&](int z) { return z * per_level; };
+  auto p = [&](int z, int i) { return z * per_level + 1 + (i % k); };
+  auto q = [&](int z, int i) { return z * per_level + 1 + k + (i % k); };
+  for (int z = 0; z < layers; ++z)
+    for (int i = 0; i < k; ++i)
+      m.hexes.push_back({{c(z), p(z, i), q(z, i), p(z, i + 1), c(z + 1), p(z + 1, i), q(z + 1, i), p(z + 1, i + 1)}});
+  const Quad_surface s = ww_test::block_surface(m);
+  m.on_surface.assign(m.points.size(), 0);
+  for (const auto& f : s.quads)
+    for (int v : f) m.on_surface[std::size_t(v)] = 1;
+  return m;
+}
+
+std::size_t ring_size(const Hex_mesh& m, int a, int b) {
+  Result<std::vector<int>> r = edge_ring(m, a, b);
+  return r ? r.value().size() : 0;
+}
+
+// the sorted node sets of the boundary faces
+std::multiset<std::array<int, 4>> boundary(const Hex_mesh& m) {
+  std::map<std::array<int, 4>, int> count;
+  for (const auto& h : m.hexes)
+    for (const auto& f : hex_faces()) {
+      std::array<int, 4> k{{h[f[0]], h[f[1]], h[f[2]], h[f[3]]}};
+      std::sort(k.begin(), k.end());
+      count[k]++;
+    }
+  std::multiset<std::array<int, 4>> b;
+  for (const auto& kv : count)
+    if (kv.second == 1) b.insert(kv.first);
+  return b;
+}
+
+}  // namespace
+
+TEST_CASE("edge_ring orders the hexes around an interior edge") {
+  const Hex_mesh m = pie(12, 2);
+  const int per_level = 25;
+  Result<std::vector<int>> r = edge_ring(m, 0, per_level);  // axis edge of layer 0
+  REQUIRE(r.ok());
+  REQUIRE(r.value().size() == 12);
+  // consecutive hexes of the ring are neighbours around the axis (pie order)
+  for (std::size_t i = 0; i < 12; ++i) {
+    const int d = (r.value()[(i + 1) % 12] - r.value()[i] + 12) % 12;
+    CHECK((d == 1 || d == 11));
+  }
+  // a boundary edge (ring node to outer node, on the bottom face) has no ring
+  CHECK_FALSE(edge_ring(m, 1, 13).ok());
+  // not an edge at all
+  CHECK(edge_ring(m, 0, 13).error().kind == Error_kind::index_out_of_range);
+}
+
+TEST_CASE("split_edge halves the valence of an interior edge and keeps a valid mesh") {
+  for (int k : {8, 12, 16}) {
+    INFO("k = " << k);
+    Hex_mesh m = pie(k, 2);
+    const int per_level = 1 + 2 * k;
+    const int a = 0, b = per_level;  // layer 0 axis edge; b is an interior node
+    REQUIRE(!m.on_surface[std::size_t(b)]);
+    const Hex_mesh original = m;
+    const Quad_surface s = ww_test::block_surface(original);
+    REQUIRE(ring_size(m, a, b) == std::size_t(k));
+    REQUIRE(split_edge(m, a, b).ok());
+    CHECK(m.hexes.size() > original.hexes.size());
+    // the boundary is the same set of quads on the same (unmoved) nodes
+    CHECK(boundary(m) == boundary(original));
+    for (std::size_t v = 0; v < original.points.size(); ++v)
+      if (original.on_surface[v]) CHECK(m.points[v] == original.points[v]);
+    const Validity_report topo = check_hex_mesh(m, &s, true);
+    for (const auto& p : topo.problems) UNSCOPED_INFO(p);
+    CHECK(topo.valid);
+    // the edge a-b now has about k/2 + 2 hexes, and so has its copy a'-b'
+    // (or a-b' when a, a node of the boundary, was not copied)
+    CHECK(ring_size(m, a, b) == std::size_t(k / 2 + 2));
+    std::size_t max_axis = 0;
+    for (std::size_t v = original.points.size(); v < m.points.size(); ++v)
+      for (int u : {a, b})
+        max_axis = std::max(max_axis, ring_size(m, u, int(v)));
+    for (std::size_t v = original.points.size(); v < m.points.size(); ++v)
+      for (std::size_t w = v + 1; w < m.points.size(); ++w) {
+        const std::size_t n = ring_size(m, int(v), int(w));
+        if (n > max_axis) max_axis = n;
+      }
+    CHECK(max_axis <= std::size_t(k - k / 2 + 2));
+    // and the result can be untangled: no inverted hex after smoothing + untangling
+    smooth(m);
+    untangle(m);
+    const Validity_report full = check_hex_mesh(m, &s, false);
+    for (const auto& p : full.problems) UNSCOPED_INFO(p);
+    CHECK(full.valid);
+  }
+}
+
+TEST_CASE("split_high_valence_edges splits what is above the bar, near the given hexes only") {
+  Hex_mesh m = pie(14, 3);
+  Edge_split_options o;
+  o.max_valence = 10;
+  SECTION("everywhere") {
+    const Edge_split_report r = split_high_valence_edges(m, o);
+    CHECK(r.max_valence_before == 14);
+    CHECK(r.splits >= 1);  // one sheet may split several axis edges
+    CHECK(r.max_valence_after <= 10);
+    CHECK(r.hexes_after == m.hexes.size());
+    CHECK(check_hex_mesh(m, nullptr, true).valid);
+  }
+  SECTION("near hexes of layer 2 only: the axis edges of layers 0 and 1 stay") {
+    for (int i = 0; i < 14; ++i) o.near_hexes.push_back(2 * 14 + i);
+    const Edge_split_report r = split_high_valence_edges(m, o);
+    CHECK(r.splits >= 1);
+    CHECK(ring_size(m, 0, 29) == 14);  // layer 0 axis edge untouched
+    CHECK(check_hex_mesh(m, nullptr, true).valid);
+  }
+  SECTION("nothing above the bar: nothing changes") {
+    o.max_valence = 14;
+    const std::size_t h = m.hexes.size();
+    const Edge_split_report r = split_high_valence_edges(m, o);
+    CHECK(r.splits == 0);
+    CHECK(m.hexes.size() == h);
+  }
+}

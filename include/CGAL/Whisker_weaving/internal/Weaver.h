@@ -17,6 +17,14 @@
 // Every write made while a cell is being collapsed is journaled, so that a
 // cell whose operation the policy rejects is rolled back to its initial state
 // (the paper's kick-back).
+//
+// Dead front faces are recycled: a face id is a slot, reused once the face
+// in it has died (the front stays small while the weave creates ~3 faces per
+// hex). Each face also has a serial, its index in the order of creation:
+// the id it would have if slots were never reused. Whatever depends on the
+// order of faces (the first face of a curve, the faces of the last
+// operation, the sheet hints) uses serials or lists in creation order, so the
+// weave is the same as without recycling.
 
 #include <CGAL/Whisker_weaving/Hex_mesh.h>
 #include <CGAL/Whisker_weaving/Quad_surface.h>
@@ -106,18 +114,23 @@ class Weaver {
   std::vector<int> parent;
   std::vector<int> right_stamp;
   std::vector<int> nhex;  // hexes at a node (valid at union-find roots)
-  // faces
+  // faces (indexed by slot)
   std::vector<std::array<int, 4>> fv, ftw;
   std::vector<std::array<int, 2>> fs;
   std::vector<int> fowner;
   std::vector<char> falive;
+  std::vector<int> fserial;       // creation serial of the face in the slot
+  std::vector<int> slot_of;       // slot_of[serial]: where that face was put; size = faces created
+  std::vector<int> free_slots;    // dead faces' slots; the first free_count are free (a stack)
+  std::size_t free_count = 0;
+  std::vector<int> txn_new;       // slots of the faces created by the current (or last) transaction, in order
   std::size_t alive_faces = 0;
   // hexes
   std::vector<std::array<int, 8>> hn;
   std::vector<std::array<int, 6>> hnb;
   // sheets (curves); union-find because a cascade glue can merge two
   std::vector<int> sparent;
-  std::vector<int> sheet_hint;
+  std::vector<int> sheet_hint;  // serial of the last face created with that raw sheet label
   std::size_t number_of_loops = 0;
 
   Weave_counters counters;
@@ -170,7 +183,7 @@ class Weaver {
   std::vector<Entry> journal;
   bool in_txn = false;
   std::size_t txn_nodes = 0, txn_faces = 0, txn_hexes = 0, txn_alive = 0,
-              txn_ss = 0;
+              txn_ss = 0, txn_created = 0, txn_free = 0;
   std::vector<int> killed;  // faces killed in the current transaction
 
   void log(int what, int idx, int old) {
@@ -200,6 +213,9 @@ class Weaver {
     in_txn = true;
     txn_nodes = pos.size();
     txn_faces = fv.size();
+    txn_created = slot_of.size();
+    txn_free = free_count;
+    txn_new.clear();
     txn_hexes = hn.size();
     txn_alive = alive_faces;
     txn_ss = surface_surface_glues;
@@ -218,6 +234,12 @@ class Weaver {
       }
     }
     journal.clear();
+    // the slots taken from the free list are free again (and dead: the journal
+    // restored what new_face wrote there), the others are cut off
+    for (std::size_t i = free_count; i < txn_free; ++i) falive[std::size_t(free_slots[i])] = 0;
+    free_count = txn_free;
+    slot_of.resize(txn_created);
+    txn_new.clear();
     pos.resize(txn_nodes);
     surf.resize(txn_nodes);
     parent.resize(txn_nodes);
@@ -228,6 +250,7 @@ class Weaver {
     fs.resize(txn_faces);
     fowner.resize(txn_faces);
     falive.resize(txn_faces);
+    fserial.resize(txn_faces);
     hn.resize(txn_hexes);
     hnb.resize(txn_hexes);
     alive_faces = txn_alive;
@@ -246,16 +269,41 @@ class Weaver {
     return int(pos.size()) - 1;
   }
   int new_face(const std::array<int, 4>& v, const std::array<int, 2>& s, int owner) {
-    fv.push_back(v);
-    ftw.push_back({{-1, -1, -1, -1}});
-    fs.push_back(s);
-    fowner.push_back(owner);
-    falive.push_back(1);
+    const int serial = int(slot_of.size());
+    int f;
+    if (free_count > 0) {
+      f = free_slots[--free_count];
+      fv[f] = v;
+      ftw[f] = {{-1, -1, -1, -1}};
+      fs[f] = s;
+      fowner[f] = owner;
+      falive[f] = 1;
+      fserial[f] = serial;
+      // a fresh face is on no pass of the current curve (the dead face's passes are dead)
+      if (2 * std::size_t(f) + 1 < reg.size()) reg[2 * f] = reg[2 * f + 1] = -1;
+    } else {
+      f = int(fv.size());
+      fv.push_back(v);
+      ftw.push_back({{-1, -1, -1, -1}});
+      fs.push_back(s);
+      fowner.push_back(owner);
+      falive.push_back(1);
+      fserial.push_back(serial);
+    }
+    slot_of.push_back(f);
+    if (in_txn) txn_new.push_back(f);
     ++alive_faces;
-    int f = int(fv.size()) - 1;
-    sheet_hint[s[0]] = f;
-    sheet_hint[s[1]] = f;
+    sheet_hint[s[0]] = serial;
+    sheet_hint[s[1]] = serial;
     return f;
+  }
+  /// Makes the slots of the faces the last (committed) transaction killed
+  /// reusable. Called once the curve's pass list no longer refers to them.
+  void recycle_killed() {
+    free_slots.resize(free_count);
+    free_slots.insert(free_slots.end(), killed.begin(), killed.end());
+    free_count = free_slots.size();
+    killed.clear();
   }
 
   /// Builds the initial front from a validated, outward-oriented closed quad
@@ -264,15 +312,20 @@ class Weaver {
   bool init(const Quad_surface& S, std::string& why) {
     pos.clear(); surf.clear(); parent.clear(); right_stamp.clear(); nhex.clear();
     fv.clear(); ftw.clear(); fs.clear(); fowner.clear(); falive.clear();
+    fserial.clear(); slot_of.clear(); free_slots.clear(); free_count = 0; txn_new.clear();
     hn.clear(); hnb.clear(); sparent.clear(); sheet_hint.clear();
     alive_faces = 0; surface_surface_glues = 0;
     {
       // a ball bounded by q quads holds about (q/6)^1.5 hexes: reserve for that
       const double q6 = double(S.quads.size()) / 6.0;
       const std::size_t est = std::size_t(1.1 * q6 * std::sqrt(q6)) + 64;
-      const std::size_t nodes = S.points.size() + est + est / 8, faces = S.quads.size() + 3 * est;
+      // about 3 faces are created per hex, but with recycling the slots only
+      // hold the front (at most a few times the surface) and are allowed to grow
+      const std::size_t nodes = S.points.size() + est + est / 8, created = S.quads.size() + 3 * est,
+                        slots = 2 * S.quads.size() + 1024;
       pos.reserve(nodes); surf.reserve(nodes); parent.reserve(nodes); right_stamp.reserve(nodes); nhex.reserve(nodes);
-      fv.reserve(faces); ftw.reserve(faces); fs.reserve(faces); fowner.reserve(faces); falive.reserve(faces);
+      fv.reserve(slots); ftw.reserve(slots); fs.reserve(slots); fowner.reserve(slots); falive.reserve(slots);
+      fserial.reserve(slots); slot_of.reserve(created);
       hn.reserve(est); hnb.reserve(est);
     }
     for (const auto& p : S.points) new_node(p, true);
@@ -306,6 +359,8 @@ class Weaver {
   void release_front() {
     auto release = [](auto& v) { std::decay_t<decltype(v)>().swap(v); };
     release(fv); release(ftw); release(fs); release(fowner); release(falive);
+    release(fserial); release(slot_of); release(free_slots); release(txn_new);
+    free_count = 0;
     release(journal); release(killed); release(reg); release(fmark);
     release(pf); release(pe); release(pn); release(pp); release(plive); release(plinked);
     release(doublet_cand); release(glue_work); release(splice_dead);
@@ -636,11 +691,11 @@ class Weaver {
   std::vector<int> doublet_cand;  // reused buffer
   void join_doublets() {
     std::vector<int>& cand = doublet_cand;
-    std::size_t scanned_journal = 0, scanned_faces = txn_faces;
+    std::size_t scanned_journal = 0, scanned_faces = 0;
     for (int round = 0; round < 64; ++round) {
       cand.clear();
-      for (std::size_t f = scanned_faces; f < fv.size(); ++f) cand.push_back(int(f));
-      scanned_faces = fv.size();
+      for (std::size_t i = scanned_faces; i < txn_new.size(); ++i) cand.push_back(txn_new[i]);
+      scanned_faces = txn_new.size();
       for (; scanned_journal < journal.size(); ++scanned_journal)
         if (journal[scanned_journal].what == 1) cand.push_back(journal[scanned_journal].idx / 4);
       if (cand.empty()) return;
@@ -765,7 +820,7 @@ class Weaver {
     clear_curve();
     int first = new_pass(f, e), last = first;
     clen = 1;
-    for (std::size_t guard = 0; guard < 8 * fv.size() + 8; ++guard) {
+    for (std::size_t guard = 0; guard < 8 * slot_of.size() + 8; ++guard) {
       int t = ftw[f][(e + 2) & 3];
       f = t >> 2;
       e = t & 3;
@@ -782,32 +837,40 @@ class Weaver {
     head = first;
   }
 
-  /// Finds a live face on the curve of sheet root s: (face, parity) or (-1,-1).
-  std::pair<int, int> find_curve_face(int s, std::size_t from = 0) {
-    int h = sheet_hint.empty() ? -1 : sheet_hint[s];
+  /// Finds a live face on the curve of sheet root s: (face, parity) or
+  /// (-1,-1). The hinted face if it is alive and on the curve, else the
+  /// first created such face.
+  std::pair<int, int> find_curve_face(int s) {
     auto test = [&](int f) -> int {
-      if (f < 0 || std::size_t(f) >= fv.size() || !falive[f]) return -1;
+      if (!falive[f]) return -1;
       for (int p = 0; p < 2; ++p)
         if (sfind(fs[f][p]) == s) return p;
       return -1;
     };
-    if (h >= 0) {
-      int p = test(h);
-      if (p >= 0) return {h, p};
+    const int h = sheet_hint.empty() ? -1 : sheet_hint[s];  // a serial
+    if (h >= 0 && std::size_t(h) < slot_of.size()) {
+      const int f = slot_of[h];
+      if (fserial[f] == h) {  // else the slot was reused: the hinted face is dead
+        int p = test(f);
+        if (p >= 0) return {f, p};
+      }
     }
-    for (std::size_t f = from; f < fv.size(); ++f) {
-      int p = test(int(f));
-      if (p >= 0) return {int(f), p};
-    }
-    return {-1, -1};
+    int best = -1, best_p = -1;
+    for (std::size_t f = 0; f < fv.size(); ++f)
+      if (best < 0 || fserial[f] < fserial[best]) {
+        int p = test(int(f));
+        if (p >= 0) { best = int(f); best_p = p; }
+      }
+    return {best, best_p};
   }
 
-  /// A live face created by the last operation on the curve of sheet root s.
+  /// A live face created by the last operation on the curve of sheet root s
+  /// (the first created).
   std::pair<int, int> find_curve_face_in_new(int s) {
-    for (std::size_t f = txn_faces; f < fv.size(); ++f)
+    for (int f : txn_new)
       if (falive[f])
         for (int p = 0; p < 2; ++p)
-          if (sfind(fs[f][p]) == s) return {int(f), p};
+          if (sfind(fs[f][p]) == s) return {f, p};
     return {-1, -1};
   }
 
@@ -943,7 +1006,7 @@ class Weaver {
     int next_size = 1 << 30;
     std::size_t guard = 0;
     while (clen > 0) {
-      if (++guard > 100 * (fv.size() + 100)) return Shrink_result::stuck;
+      if (++guard > 100 * (slot_of.size() + 100)) return Shrink_result::stuck;
 #ifdef CGAL_WHISKER_WEAVING_TRACE
       if (guard % 20000 == 0) std::fprintf(stderr, "shrink %d: guard %zu clen %zu hexes %zu faces %zu S %d\n", s, guard, clen, hn.size(), alive_faces, S);
 #endif
@@ -973,6 +1036,7 @@ class Weaver {
             if (collapse(f, iv, b, ib, forward)) {
               collapsed = true;
               int sp = splice_after_op();
+              recycle_killed();
               if (sp != 0 || clen == 0) {
                 auto nxt = find_curve_face_in_new(s);
                 if (nxt.first < 0 && sp == 2) nxt = find_curve_face(s);

@@ -34,14 +34,14 @@ namespace Whisker_weaving {
 struct Quality_optimize_options {
   /// exponent of the soft minimum over the 9 normalised determinants of a
   /// hex: \f$M_h = (\sum_k n_k^{-q})^{1/q}\f$ (about 1 / scaled Jacobian)
-  double soft_min_exponent = 8.0;
+  double soft_min_exponent = 16.0;
   /// scaled Jacobian the minimum should reach: hexes whose soft minimum is
   /// below it are penalised in the second stage, and candidates reaching it
   /// are preferred (see `optimize_quality()`)
   double target_min = 0.25;
   /// weights of the penalty \f$c\,(M_h - 1/\tau)_+^3\f$ of the stages after
   /// the first (\f$\tau\f$ = `target_min`); one stage per weight
-  std::vector<double> penalty_weights = {10.0, 1.0};
+  std::vector<double> penalty_weights = {10.0, 1.0, 100.0};
   /// maximal number of L-BFGS iterations of one stage
   int max_iterations = 400;
   /// an L-BFGS stage stops when the energy decreases by less than this

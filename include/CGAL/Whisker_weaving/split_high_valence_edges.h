@@ -55,10 +55,15 @@ struct Edge_split_options {
 struct Edge_split_report {
   /// edges split
   std::size_t splits = 0;
-  /// hexes before and after
-  std::size_t hexes_before = 0, hexes_after = 0;
-  /// the largest valence of an interior edge considered, before and after
-  std::size_t max_valence_before = 0, max_valence_after = 0;
+  /// hexes before
+  std::size_t hexes_before = 0;
+  /// hexes after
+  std::size_t hexes_after = 0;
+  /// the largest valence of an interior edge considered, before
+  std::size_t max_valence_before = 0;
+  /// the largest valence of an interior edge considered, after (at most
+  /// `Edge_split_options::max_valence` unless `max_splits` stopped it)
+  std::size_t max_valence_after = 0;
 };
 
 namespace internal {

@@ -363,7 +363,7 @@ class Weaver {
     free_count = 0;
     release(journal); release(killed); release(reg); release(fmark);
     release(pf); release(pe); release(pn); release(pp); release(plive); release(plinked);
-    release(doublet_cand); release(glue_work); release(splice_dead);
+    release(doublet_cand); release(doublet_checked); release(glue_work); release(splice_dead);
   }
 
   // ---------------------------------------------------------------- front queries
@@ -688,9 +688,20 @@ class Weaver {
   /// two faces share two edges, and the only way to complete the mesh there
   /// is to glue them (the paper's local rules "automatically join chords").
   /// Doublets the policy refuses (two surface quads, one hex) are left.
+  ///
+  /// A face is listed once per edge whose twin changed, so most candidates
+  /// repeat. Checking a face only reads the front, and only glue() changes
+  /// it: `doublet_state` counts the glue() calls (and the calls of this
+  /// function), and a face already checked, without a glue, in the current
+  /// state is skipped. That skips exactly the checks that would find nothing
+  /// and propose nothing, so the joins (and the policy's counts) are the same.
   std::vector<int> doublet_cand;  // reused buffer
+  std::vector<std::uint64_t> doublet_checked;  // per slot: state in which it was last checked
+  std::uint64_t doublet_state = 0;
   void join_doublets() {
     std::vector<int>& cand = doublet_cand;
+    ++doublet_state;
+    if (doublet_checked.size() < fv.size()) doublet_checked.resize(std::max(fv.capacity(), fv.size()), 0);
     std::size_t scanned_journal = 0, scanned_faces = 0;
     for (int round = 0; round < 64; ++round) {
       cand.clear();
@@ -700,7 +711,9 @@ class Weaver {
         if (journal[scanned_journal].what == 1) cand.push_back(journal[scanned_journal].idx / 4);
       if (cand.empty()) return;
       bool any = false;
-      for (int f : cand)
+      for (int f : cand) {
+        if (doublet_checked[f] == doublet_state) continue;  // nothing changed since its last check
+        const std::uint64_t before = doublet_state;
         for (int i = 0; i < 4; ++i) {
           if (!falive[f]) break;
           if (valence(f, i, 3) != 2) continue;
@@ -709,8 +722,11 @@ class Weaver {
           if (fowner[f] < 0 && fowner[nx.first] < 0) continue;  // an input doublet
           if (fowner[f] >= 0 && fowner[nx.first] >= 0 && (fowner[f] >> 3) == (fowner[nx.first] >> 3))
             continue;  // two faces of one hex
+          ++doublet_state;
           if (glue(f, i, nx.first, nx.second, Operation_kind::auto_join)) any = true;
         }
+        if (doublet_state == before) doublet_checked[f] = before;
+      }
       if (!any) return;
     }
   }

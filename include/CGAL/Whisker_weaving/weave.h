@@ -139,10 +139,15 @@ void extract_mesh(W& w, const Quad_surface& S, Weave_result& r) {
   r.surface_node_map.assign(map.begin(), map.begin() + long(ns));
   r.neighbours = std::move(w.hnb);
   w.hnb.clear();
+  // the positions are copied and the map is applied: free them before the
+  // degeneracy count allocates (lowers the peak memory)
+  const std::size_t nodes = w.pos.size();
+  std::vector<int>().swap(map);
+  std::vector<Point_3d>().swap(w.pos);
   // degeneracies
   Degeneracy_report& d = r.degeneracies;
   {
-    std::vector<int> cnt(w.pos.size(), 0);
+    std::vector<int> cnt(nodes, 0);
     for (std::size_t i = 0; i < ns; ++i) cnt[w.find(int(i))]++;
     for (std::size_t i = 0; i < cnt.size(); ++i)
       if (cnt[i] > 1) d.through_cells += std::size_t(cnt[i] - 1);

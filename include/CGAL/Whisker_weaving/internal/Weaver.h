@@ -354,10 +354,12 @@ class Weaver {
     return true;
   }
 
-  /// Frees the front faces and the curve buffers (the weave is over; nodes
-  /// and hexes stay for the extraction of the mesh).
+  /// Frees the front faces, the curve buffers and the node state only the
+  /// weave uses (the weave is over; node positions, the union-find and the
+  /// hexes stay for the extraction of the mesh).
   void release_front() {
     auto release = [](auto& v) { std::decay_t<decltype(v)>().swap(v); };
+    release(right_stamp); release(nhex);
     release(fv); release(ftw); release(fs); release(fowner); release(falive);
     release(fserial); release(slot_of); release(free_slots); release(txn_new);
     free_count = 0;

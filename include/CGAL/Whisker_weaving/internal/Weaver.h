@@ -365,7 +365,7 @@ class Weaver {
     free_count = 0;
     release(journal); release(killed); release(reg); release(fmark);
     release(pf); release(pe); release(pn); release(pp); release(plive); release(plinked);
-    release(doublet_cand); release(doublet_checked); release(glue_work); release(splice_dead);
+    release(doublet_cand); release(doublet_checked); release(flood_a); release(flood_b); release(glue_work); release(splice_dead);
   }
 
   // ---------------------------------------------------------------- front queries
@@ -895,13 +895,17 @@ class Weaver {
   /// Balanced flood of the two sides of the current curve. Returns the number
   /// of faces on side A and B (one exact: the smaller; the other a lower
   /// bound), and marks the smaller side's nodes with `stamp` when mark is true.
+  std::vector<int> flood_a, flood_b;  // reused buffers of sides()
   std::pair<std::size_t, std::size_t> sides(bool mark, bool& a_smaller) {
     ++stamp;
     if (fmark.size() < fv.size()) fmark.resize(std::max(fv.capacity(), 2 * fv.size()), 0);  // as reg
     const int MC = stamp * 4 + 1, MA = stamp * 4 + 2, MB = stamp * 4 + 3;
     int p = head;
     for (std::size_t i = 0; i < clen; ++i, p = pn[p]) fmark[pf[p]] = MC;
-    std::vector<int> qa, qb;
+    std::vector<int>& qa = flood_a;
+    std::vector<int>& qb = flood_b;
+    qa.clear();
+    qb.clear();
     p = head;
     for (std::size_t i = 0; i < clen; ++i, p = pn[p]) {
       int f = pf[p], e = pe[p];

@@ -162,6 +162,32 @@ TEST_CASE("untangle a heavily scrambled 10x10x10 spherical-shell sector", "[unta
   check_untangle(block(10, 10, 10, shell_sector), 2.0, 14, 0.3);
 }
 
+TEST_CASE("restarting epsilon untangles what the plain schedule leaves tangled", "[untangle]") {
+  // a thick C-shaped annulus, scrambled: the plain update rule shrinks
+  // epsilon too slowly from its large start and 30 outer iterations end with
+  // ~100 hexes inverted (checked below, so the test shows the difference);
+  // restarting epsilon every 10 outer iterations (the default) finishes
+  WW::Hex_mesh m0 = block(10, 10, 10, thick_c);
+  scramble(m0, 3.0, 1);
+  REQUIRE(inverted_count(m0) > m0.hexes.size() / 2);
+  WW::Untangle_options o;
+  o.optimize_quality = false;  // the L-BFGS stage alone
+  o.worst_passes = 0;
+  o.max_outer_iterations = 30;
+  WW::Hex_mesh plain = m0, restarted = m0;
+  o.eps_restart_period = 0;
+  const WW::Untangle_report rp = WW::untangle(plain, o);
+  o.eps_restart_period = WW::Untangle_options().eps_restart_period;
+  REQUIRE(o.eps_restart_period > 0);
+  const WW::Untangle_report rr = WW::untangle(restarted, o);
+  INFO("plain: " << rp.inverted_after << " inverted after " << rp.outer_iterations << " outer iterations; restarted: "
+                 << rr.inverted_after << " after " << rr.outer_iterations);
+  CHECK(rp.inverted_after > 0);
+  CHECK(rr.inverted_after == 0);
+  CHECK(inverted_count(restarted) == 0);
+  CHECK(rr.outer_iterations < 30);
+}
+
 TEST_CASE("untangle with one thread gives a valid mesh too", "[untangle]") {
   WW::Hex_mesh m = block(8, 8, 8, cylinder_sector);
   scramble(m, 1.0, 15);

@@ -35,12 +35,21 @@ namespace Whisker_weaving {
 /// Parameters of `untangle()`.
 struct Untangle_options {
   /// maximal number of regularisation (epsilon) updates
-  int max_outer_iterations = 30;
+  int max_outer_iterations = 60;
   /// maximal number of L-BFGS iterations for one value of epsilon
   int max_lbfgs_iterations = 100;
   /// an L-BFGS run stops when the energy decreases by less than this
-  /// relative amount in one iteration
-  double lbfgs_delta = 1e-4;
+  /// relative amount in one iteration (1e-4 stopped most runs after 1-3
+  /// iterations on the tangled meshes of real parts)
+  double lbfgs_delta = 1e-6;
+  /// while some corner is still inverted, epsilon is set again from the
+  /// current minimum determinant (as at the start) every this many outer
+  /// iterations (0: never). The update rule only lets epsilon shrink by
+  /// about 7% per outer iteration when the energy does not drop, so from
+  /// the very tangled start of a real part (epsilon about 3 in the
+  /// normalised frame) 30 iterations ended with epsilon still near 0.4 and
+  /// hexes inverted; a restart brings it to the scale of what is left.
+  int eps_restart_period = 10;
   /// L-BFGS history size
   int lbfgs_memory = 8;
   /// weight of the volume term: energy = (1-theta) f + theta g
@@ -404,7 +413,8 @@ inline std::size_t optimize_worst_hexes(Hex_mesh& mesh, const Node_hex_adjacency
 /// with \f$\chi(D,\varepsilon) = (D+\sqrt{\varepsilon^2+D^2})/2\f$, is summed over
 /// the 8 corner tetrahedra of every hex (reference: the unit cube corner) and
 /// minimised by L-BFGS for a decreasing sequence of \f$\varepsilon\f$ (the
-/// paper's update rule). Energy and gradient are evaluated on several threads.
+/// paper's update rule, restarted every `eps_restart_period` outer iterations
+/// while a corner is still inverted). Energy and gradient are evaluated on several threads.
 /// When no hex is inverted any more, `optimize_quality()` then maximises the
 /// scaled Jacobians globally (option `optimize_quality`). A final pass moves
 /// the free nodes of the hexes with the lowest scaled Jacobian (below
@@ -511,6 +521,8 @@ inline Untangle_report untangle(Hex_mesh& mesh, const Untangle_options& opt = {}
         energy.eps = 2.0 * std::sqrt(mu * (mu - dmin));
       else
         energy.eps = 1e-10;
+      if (dmin <= 0 && opt.eps_restart_period > 0 && (outer + 1) % opt.eps_restart_period == 0)
+        energy.eps = std::sqrt(1e-12 + 0.04 * dmin * dmin);  // the initial rule, from where we are now
       if (dmin > 0 && std::abs(E_prev - E) <= opt.energy_tolerance * std::abs(E)) break;
     }
     for (std::size_t k = 0; k < node_of_var.size(); ++k)

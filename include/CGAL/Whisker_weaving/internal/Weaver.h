@@ -821,8 +821,8 @@ class Weaver {
   int new_pass(int f, int e) {
     pf.push_back(f); pe.push_back(e); pn.push_back(-1); pp.push_back(-1);
     plive.push_back(1); plinked.push_back(1);
-    // sized for every face the front can hold without reallocating (init()
-    // reserves for the whole weave), so it is filled once, not regrown
+    // sized with the capacity of the face arrays: filled once per growth of
+    // those, not every time a few faces were added
     if (reg.size() < 2 * fv.size()) reg.resize(2 * std::max(fv.capacity(), 2 * fv.size()), -1);
     int id = int(pf.size()) - 1;
     reg[2 * f + (e & 1)] = id;
@@ -838,7 +838,7 @@ class Weaver {
     clear_curve();
     int first = new_pass(f, e), last = first;
     clen = 1;
-    for (std::size_t guard = 0; guard < 8 * slot_of.size() + 8; ++guard) {
+    for (std::size_t guard = 0; guard < 8 * slot_of.size() + 8; ++guard) {  // faces created, as before recycling
       int t = ftw[f][(e + 2) & 3];
       f = t >> 2;
       e = t & 3;
@@ -857,7 +857,8 @@ class Weaver {
 
   /// Finds a live face on the curve of sheet root s: (face, parity) or
   /// (-1,-1). The hinted face if it is alive and on the curve, else the
-  /// first created such face.
+  /// first created such face (the one a scan in id order found when ids were
+  /// never reused; the curve is built from it, so this choice matters).
   std::pair<int, int> find_curve_face(int s) {
     auto test = [&](int f) -> int {
       if (!falive[f]) return -1;
@@ -1028,7 +1029,7 @@ class Weaver {
     int next_size = 1 << 30;
     std::size_t guard = 0;
     while (clen > 0) {
-      if (++guard > 100 * (slot_of.size() + 100)) return Shrink_result::stuck;
+      if (++guard > 100 * (slot_of.size() + 100)) return Shrink_result::stuck;  // faces created
 #ifdef CGAL_WHISKER_WEAVING_TRACE
       if (guard % 20000 == 0) std::fprintf(stderr, "shrink %d: guard %zu clen %zu hexes %zu faces %zu S %d\n", s, guard, clen, hn.size(), alive_faces, S);
 #endif

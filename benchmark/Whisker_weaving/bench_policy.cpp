@@ -30,7 +30,7 @@ int main(int argc, char** argv) {
                           "small/octagonal_spindle", "small/schneiders_pyramid", "small/tetra_dice"})
       files.push_back(d + f + ".off");
   }
-  std::printf("| surface | policy | quads | proposed | accepted | rejected (by rule) | relaxations | rules off at end | hexes | through | non-simpl. | non-distinct | bnd dihedral | total deg. | max hexes/node | s |\n");
+  std::printf("| surface | policy | quads | proposed | accepted | rejected (by rule) | relaxations (all curves + stuck curves) | rules off at end | hexes | through | non-simpl. | non-distinct | bnd dihedral | total deg. | max hexes/node | s |\n");
   std::printf("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
   for (const std::string& path : files) {
     auto soup = read_polygon_soup(path);
@@ -43,11 +43,21 @@ int main(int argc, char** argv) {
       if (!r) { std::fprintf(stderr, "%s: %s\n", path.c_str(), r.error().message.c_str()); return 1; }
     }
     std::string name = path.substr(path.find_last_of('/') + 1);
-    for (int pol = 0; pol < 3; ++pol) {
+    // 0 default, 1 none, 2 default with max_faces_shared = 2, 3 default with the
+    // per-curve relaxation and a node-valence cap of 20
+    const char* names[] = {"default", "none", "default, max_faces_shared=2",
+                           "default, relax stuck curves only, max 20 hexes/node"};
+    for (int pol = 0; pol < 4; ++pol) {
       Default_weaving_policy lax;
       lax.max_faces_shared = 2;
-      Weave_result r = pol == 1 ? weave(s, Null_weaving_policy())
-                                : weave(s, pol == 2 ? lax : Default_weaving_policy());
+      Default_weaving_policy capped;
+      capped.max_hexes_per_node = 20;
+      Weave_options per_curve;
+      per_curve.relax_stuck_curves_only = true;
+      Weave_result r = pol == 1   ? weave(s, Null_weaving_policy())
+                       : pol == 2 ? weave(s, lax)
+                       : pol == 3 ? weave(s, capped, per_curve)
+                                  : weave(s, Default_weaving_policy());
       const Weave_report& R = r.report;
       std::string reasons;
       for (auto& kv : R.rejected_by_reason)
@@ -61,9 +71,9 @@ int main(int argc, char** argv) {
         for (int c : h) per[c]++;
       int mx = per.empty() ? 0 : *std::max_element(per.begin(), per.end());
       const Degeneracy_report& D = r.degeneracies;
-      std::printf("| %s | %s | %zu | %zu | %zu | %zu%s%s%s | %d | %s | %zu%s | %zu | %zu | %zu | %zu | %zu | %d | %.3f |\n",
-                  name.c_str(), pol == 1 ? "none" : (pol == 2 ? "default, max_faces_shared=2" : "default"), s.quads.size(), R.proposed, R.accepted, R.rejected,
-                  reasons.empty() ? "" : " (", reasons.c_str(), reasons.empty() ? "" : ")", R.restarts,
+      std::printf("| %s | %s | %zu | %zu | %zu | %zu%s%s%s | %d + %d | %s | %zu%s | %zu | %zu | %zu | %zu | %zu | %d | %.3f |\n",
+                  name.c_str(), names[pol], s.quads.size(), R.proposed, R.accepted, R.rejected,
+                  reasons.empty() ? "" : " (", reasons.c_str(), reasons.empty() ? "" : ")", R.restarts, R.curve_relaxations,
                   off.empty() ? "-" : off.c_str(), r.mesh.hexes.size(), R.complete ? "" : " incomplete",
                   D.through_cells, D.non_simplicial_meets, D.non_distinct_sup_cells, D.boundary_dihedral,
                   D.total(), mx, R.seconds);

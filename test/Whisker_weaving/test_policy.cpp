@@ -171,3 +171,56 @@ TEST_CASE("the restart schedule switches geometry, then connectivity rules off",
     REQUIRE_FALSE(r.report.rules_at_end.connectivity);
   }
 }
+
+TEST_CASE("node-valence cap: the engine counts the hexes at the busiest node, the rule refuses above the cap",
+          "[policy]") {
+  // a regular box: every interior node ends in exactly 8 hexes, and no
+  // operation ever makes a node busier than that
+  std::vector<std::pair<Operation_profile, Decision>> log;
+  Recording pol{Default_weaving_policy(), &log};
+  pol.rules.max_hexes_per_node = 8;
+  Weave_result r = weave(make_box_surface(3, 3, 3), pol);
+  REQUIRE(r.report.complete);
+  REQUIRE(r.mesh.hexes.size() == 27);
+  int busiest = 0;
+  for (auto& e : log) {
+    busiest = std::max(busiest, e.first.node_hexes_after);
+    REQUIRE(e.second.accepted);
+  }
+  CHECK(busiest == 8);
+  // hand-built profiles: above the cap is refused, unless the cap's rule is off
+  Default_weaving_policy capped;
+  capped.max_hexes_per_node = 8;
+  Operation_profile p;
+  p.kind = Operation_kind::cross;
+  p.node_hexes_after = 9;
+  CHECK_FALSE(capped.accept(p).accepted);
+  CHECK(capped.accept(p).reason == "a node would be in too many hexes");
+  p.rules.node_valence = false;
+  CHECK(capped.accept(p).accepted);
+  p.rules.node_valence = true;
+  p.node_hexes_after = 8;
+  CHECK(capped.accept(p).accepted);
+  CHECK(Default_weaving_policy().accept(Operation_profile{}).accepted);  // off by default
+}
+
+TEST_CASE("per-curve relaxation: only the stuck curves lose their rules, one step per restart", "[policy]") {
+  // a cap of 7 hexes per node cannot be met by the interior node of a 2x2x2
+  // box: the curves that get stuck are relaxed step by step until the weave
+  // completes, without the global schedule
+  Default_weaving_policy capped;
+  capped.max_hexes_per_node = 7;
+  Weave_options o;
+  o.relax_stuck_curves_only = true;
+  Weave_result r = weave(make_box_surface(2, 2, 2), capped, o);
+  REQUIRE(r.report.complete);
+  CHECK(r.mesh.hexes.size() == 8);
+  CHECK(r.report.curve_relaxations >= 1);
+  CHECK(r.report.restarts == 0);
+  CHECK(r.report.rules_at_end.geometry);
+  // without it, the global schedule turns the rules off for every curve
+  Weave_result g = weave(make_box_surface(2, 2, 2), capped);
+  REQUIRE(g.report.complete);
+  CHECK(g.report.curve_relaxations == 0);
+  CHECK(g.report.restarts >= 1);
+}

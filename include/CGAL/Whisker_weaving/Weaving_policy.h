@@ -44,6 +44,10 @@ inline const char* to_string(Operation_kind k) {
 struct Rule_state {
   bool geometry = true;      ///< boundary dihedral-angle rules
   bool connectivity = true;  ///< no hex glued to itself, no two hexes sharing faces, ...
+  /// the cap on hexes per node (`Default_weaving_policy::max_hexes_per_node`);
+  /// the per-curve relaxation (`Weave_options::relax_stuck_curves_only`)
+  /// keeps it on while it turns the other connectivity rules off
+  bool node_valence = true;
 };
 
 /// \ingroup PkgWhiskerWeavingRef
@@ -75,6 +79,10 @@ struct Operation_profile {
   double min_normal_angle_deg = -1;
   /// number of front faces plus hexes at the vertex of the cell (high-valence rule)
   int vertex_load = 0;
+  /// hexes at the busiest node of the operation once it is done (a cross or
+  /// blind chord adds one hex at each node of its faces; a join sums the
+  /// hexes of the nodes it identifies)
+  int node_hexes_after = 0;
 };
 
 /// \ingroup PkgWhiskerWeavingRef
@@ -127,6 +135,11 @@ struct Default_weaving_policy {
   /// whatever its size (the high-valence rule; 0: off. Off by default: on the
   /// corpus a threshold of 12 raised the maximum node valence, see benchmark/)
   int high_valence = 0;
+  /// most hexes at one node (0: no limit). Off by default: with the per-curve
+  /// relaxation and 20 it leaves fewer degeneracies than `none` on 3 of the 4
+  /// real parts with the same maximum valence, but worse final meshes (see
+  /// benchmark/policy.md)
+  int max_hexes_per_node = 0;
 
   /// applies the connectivity rules (when `p.rules.connectivity`) then the
   /// geometry rules (when `p.rules.geometry`, to crosses and blind chords on
@@ -141,6 +154,8 @@ struct Default_weaving_policy {
         return Decision::reject("join of two surface quads");
       if (p.merges_surface_nodes) return Decision::reject("identifies two surface nodes");
     }
+    if (p.rules.node_valence && max_hexes_per_node > 0 && p.node_hexes_after > max_hexes_per_node)
+      return Decision::reject("a node would be in too many hexes");
     if (p.rules.geometry && p.surface_faces >= 2 &&
         (p.kind == Operation_kind::cross || p.kind == Operation_kind::blind_chord)) {
       if (p.min_normal_angle_deg < min_boundary_angle_deg)

@@ -40,6 +40,13 @@ struct Weave_options {
   /// with the relaxed rules (false: fewer degeneracies on some parts, but
   /// high-valence nodes and faces in three hexes that pillowing cannot fix)
   bool restart_from_scratch = true;
+  /// when the weave gets stuck, first restart (from an empty weave) with the
+  /// rules relaxed for the curves that got stuck only: geometry rules off,
+  /// then connectivity rules off but the node-valence cap on, then all off,
+  /// one step per restart; the global schedule follows when that does not
+  /// help. Off by default: it leaves fewer degeneracies, but the final meshes
+  /// of the corpus came out worse (see benchmark/policy.md)
+  bool relax_stuck_curves_only = false;
 };
 
 /// \ingroup PkgWhiskerWeavingRef
@@ -77,7 +84,8 @@ struct Weave_report {
   std::size_t blind_chords = 0;       ///< blind chords performed
   std::size_t joins = 0;              ///< joins performed
   std::size_t auto_joins = 0;         ///< auto-joins performed
-  int restarts = 0;                   ///< times the rules were relaxed after the weave got stuck (0 to 2)
+  int restarts = 0;                   ///< times the rules were relaxed for all curves after the weave got stuck (0 to 2)
+  int curve_relaxations = 0;          ///< restarts with the rules relaxed for the stuck curves only (`Weave_options::relax_stuck_curves_only`)
   Rule_state rules_at_end;            ///< which rule sets were still on when it finished
   /// number of rejections for each reason given by the policy (`Decision::reason`)
   std::map<std::string, std::size_t> rejected_by_reason;
@@ -262,13 +270,16 @@ Weave_result weave(const Quad_surface& surface, const WeavingPolicy& policy,
   const double q6 = double(surface.quads.size()) / 6.0;
   const std::size_t budget =
       std::min(options.max_hexes, std::size_t(16.0 * q6 * std::sqrt(q6 + 1.0)) + 4096);
-  auto set_level = [&](int level) {
-    w.rules.geometry = level == 0;
-    w.rules.connectivity = level <= 1;
-    if (pure) w.rules = Rule_state{false, false};
+  auto level_rules = [&](int level) {
+    return pure ? Rule_state{false, false, false} : Rule_state{level == 0, level <= 1, level <= 1};
   };
+  auto set_level = [&](int level) { w.rules = level_rules(level); };
   int level = 0;
   bool fresh = true;
+  // per-curve relaxation: 0 all rules, 1 geometry off, 2 connectivity off but
+  // the node-valence cap, 3 all off (bounded by the global level)
+  std::vector<int> relax;
+  const int max_curve_relaxations = 3 * int(surface.quads.size()) + 3;
   for (;;) {
     if (fresh) {
       set_level(level);
@@ -298,6 +309,11 @@ Weave_result weave(const Quad_surface& surface, const WeavingPolicy& policy,
       for (int l : pending) {
         int s = w.sfind(l);
         if (done[s]) { done[l] = 1; ++shrunk; continue; }
+        if (!relax.empty()) {
+          const int r = std::max(relax[std::size_t(l)], relax[std::size_t(s)]);
+          const Rule_state g = level_rules(level);
+          w.rules = Rule_state{g.geometry && r == 0, g.connectivity && r <= 1, g.node_valence && r <= 2};
+        }
         auto res = w.shrink(s);
         if (res == decltype(res)::stuck) {
           again.push_back(l);
@@ -326,13 +342,31 @@ Weave_result weave(const Quad_surface& surface, const WeavingPolicy& policy,
     }
     rep.curves_shrunk = shrunk;
     rep.front_faces_left = w.alive_faces;
-    rep.rules_at_end = w.rules;
+    rep.rules_at_end = level_rules(level);
     if (!stuck && w.alive_faces == 0) {
       rep.complete = true;
       rep.message.clear();
       break;
     }
     if (!stuck) rep.message = std::to_string(w.alive_faces) + " front faces left after all curves";
+    if (options.relax_stuck_curves_only && !pure && stuck && level == 0 && !pending.empty() &&
+        rep.curve_relaxations < max_curve_relaxations) {
+      // relax the rules one step for the curves that got stuck, and weave again
+      relax.resize(w.number_of_loops, 0);
+      bool stepped = false;
+      for (int l : pending)
+        if (relax[std::size_t(l)] < 3) {
+          ++relax[std::size_t(l)];
+          stepped = true;
+        }
+      if (stepped) {
+        ++rep.curve_relaxations;
+        visitor.on_restart(level, level_rules(level));
+        fresh = true;
+        continue;
+      }
+    }
+    relax.clear();  // the global schedule takes over
     if (level + 1 >= levels) break;
     ++level;
     ++rep.restarts;
@@ -340,7 +374,7 @@ Weave_result weave(const Quad_surface& surface, const WeavingPolicy& policy,
     // hexes woven under stricter rules and only finishes the rest
     fresh = options.restart_from_scratch || w.hn.size() >= budget;
     if (!fresh) set_level(level);
-    visitor.on_restart(level, Rule_state{level == 0, level <= 1});
+    visitor.on_restart(level, level_rules(level));
   }
   rep.proposed = w.counters.proposed;
   rep.accepted = w.counters.accepted;

@@ -430,6 +430,10 @@ class Weaver {
       p.min_normal_angle_deg = mn;
     }
     if (vertex_face >= 0) p.vertex_load = valence(vertex_face, vertex_index, 4096);
+    // hexes at the busiest node of the consumed faces once the new hex is
+    // there (a join overwrites this with the sums of the nodes it identifies)
+    for (int i = 0; i < n; ++i)
+      for (int k = 0; k < 4; ++k) p.node_hexes_after = std::max(p.node_hexes_after, nhex[find(fv[faces[i]][k])] + 1);
     return p;
   }
   bool ask(const Operation_profile& p) {
@@ -635,9 +639,11 @@ class Weaver {
     if (f == g) return false;
     int faces[2] = {f, g};
     Operation_profile prof = profile(kind, faces, 2);
+    prof.node_hexes_after = 0;
     for (int k = 0; k < 4; ++k) {
       int a = find(fv[f][(fi + k) & 3]), b = find(fv[g][(gi - k + 4) & 3]);
       if (a != b && surf[a] && surf[b]) prof.merges_surface_nodes = true;
+      prof.node_hexes_after = std::max(prof.node_hexes_after, a != b ? nhex[a] + nhex[b] : nhex[a]);
     }
     {
       // faces the two hexes behind f and g already share (gluing adds one)

@@ -15,8 +15,8 @@ corpus = sys.argv[2] if len(sys.argv) > 2 else os.path.join(os.path.dirname(__fi
                                                             "Whisker_weaving", "data", "corpus")
 exe = os.path.join(build, "bin", "whisker_weave")
 print("| surface | exit | hexes | sj min | sj mean | < 0.2 | < 0.5 | inverted | max hexes/node | "
-      "simplify s | weave s | resolve s | smooth s | untangle s | polish s | total s | peak MB |")
-print("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|")
+      "edge splits | simplify s | weave s | resolve s | smooth s | untangle s | edge split s | polish s | total s | peak MB |")
+print("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|")
 for sub in ("good", "small"):
     for f in sorted(os.listdir(os.path.join(corpus, sub))):
         with tempfile.TemporaryDirectory() as d:
@@ -27,6 +27,6 @@ for sub in ("good", "small"):
             fmt = lambda x: "-" if x is None else (f"{x:.3f}" if isinstance(x, float) else str(x))
             print(f"| {f[:-4]} | {p.returncode} | {m.get('hexes')} | {fmt(q.get('sj_min'))} | {fmt(q.get('sj_mean'))} | "
                   f"{q.get('below_0_2')} | {q.get('below_0_5')} | {q.get('inverted')} | {m.get('max_hexes_per_node')} | "
-                  f"{fmt(s.get('simplify'))} | {fmt(s.get('weave'))} | {fmt(s.get('resolve'))} | {fmt(s.get('smooth'))} | "
-                  f"{fmt(s.get('untangle'))} | {fmt(s.get('polish'))} | {fmt(s.get('total'))} | {r.get('peak_memory_mb')} |")
+                  f"{q.get('edge_splits')} | {fmt(s.get('simplify'))} | {fmt(s.get('weave'))} | {fmt(s.get('resolve'))} | {fmt(s.get('smooth'))} | "
+                  f"{fmt(s.get('untangle'))} | {fmt(s.get('edge_split'))} | {fmt(s.get('polish'))} | {fmt(s.get('total'))} | {r.get('peak_memory_mb')} |")
             sys.stdout.flush()

@@ -327,6 +327,7 @@ int main(int argc, char** argv) {
     js.integer("rejected", long(R.rejected));
     js.integer("kicked_back_cells", long(R.kicked_back_cells));
     js.integer("restarts", R.restarts);
+    js.integer("curve_relaxations", R.curve_relaxations);
     {
       std::vector<std::string> off;
       if (!R.rules_at_end.geometry) off.push_back("\"geometry\"");
@@ -398,9 +399,10 @@ int main(int argc, char** argv) {
       WW::smooth(mesh);
       seconds["smooth"] = now() - t;
       t = now();
-      auto untangle_hard_if_needed = [&mesh]() {
-        WW::Untangle_report ur = WW::untangle(mesh);
-        if (ur.inverted_after > 0 || ur.sj_min_after < 0.2) {
+      auto untangle_hard_if_needed = [&mesh](WW::Untangle_report ur) {
+        // (not when only the minimum is low: on a valid mesh the harder pass
+        // re-runs the untangling energy and moves away from the quality optimum)
+        if (ur.inverted_after > 0) {
           // a harder pass: tighter L-BFGS convergence and more worst-element passes
           WW::Untangle_options hard;
           hard.lbfgs_delta = 1e-6;
@@ -412,11 +414,21 @@ int main(int argc, char** argv) {
         }
         return ur;
       };
-      WW::Untangle_report ur = untangle_hard_if_needed();
+      WW::Untangle_report ur = WW::untangle(mesh);
+      // Hexes still inverted on an interior edge shared by many hexes: no
+      // motion of the nodes may find a position for them (the hexes share the
+      // edge's 360 degrees). Split such edges (a pillow through each) and
+      // untangle again; the harder untangling pass comes after, for what is
+      // left (it takes long on a mesh that cannot be untangled).
+      const bool splittable = ur.inverted_after > 0 && [&] {
+        WW::Edge_split_options eo;
+        for (std::size_t h = 0; h < mesh.hexes.size(); ++h)
+          if (WW::is_inverted(WW::internal::hex_points(mesh, h))) eo.near_hexes.push_back(int(h));
+        eo.max_splits = 0;  // only measure
+        return WW::split_high_valence_edges(mesh, eo).max_valence_before > eo.max_valence;
+      }();
+      if (!splittable) ur = untangle_hard_if_needed(ur);
       seconds["untangle"] = now() - t;
-      // Hexes still inverted: no motion of interior nodes found a position for
-      // them. Where they sit on an interior edge shared by many hexes, split
-      // that edge (a pillow through it) and untangle again.
       t = now();
       for (int round = 0; round < 3 && ur.inverted_after > 0; ++round) {
         WW::Edge_split_options eo;
@@ -430,7 +442,7 @@ int main(int argc, char** argv) {
         say("  %zu inverted hexes: split %zu interior edges of valence up to %zu, untangling again\n",
             eo.near_hexes.size(), es.splits, es.max_valence_before);
         WW::smooth(mesh);
-        ur = untangle_hard_if_needed();
+        ur = untangle_hard_if_needed(WW::untangle(mesh));
       }
       if (edge_splits) seconds["edge_split"] = now() - t;
       // polish: guarded smoothing (never inverts a hex, never lowers the minimum)

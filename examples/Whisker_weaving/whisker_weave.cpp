@@ -394,7 +394,22 @@ int main(int argc, char** argv) {
     t = now();
     WW::Validity_report topo = WW::check_hex_mesh(mesh, &surface, true);
     std::size_t edge_splits = 0;
+    double split_seconds = 0;
     if (topo.valid) {
+      // Interior edges shared by more than 10 hexes (the weave makes some
+      // where many sheets meet) are split first: their hexes would share the
+      // edge's 360 degrees in thin wedges (box_holes: sj min 0.14 -> 0.20).
+      {
+        WW::Edge_split_options eo;
+        eo.max_valence = 10;
+        eo.max_splits = 200;
+        const WW::Edge_split_report es = WW::split_high_valence_edges(mesh, eo);
+        edge_splits += es.splits;
+        if (es.splits)
+          say("split %zu interior edges of valence up to %zu\n", es.splits, es.max_valence_before);
+        split_seconds += now() - t;
+        t = now();
+      }
       say("smoothing and untangling\n");
       WW::smooth(mesh);
       seconds["smooth"] = now() - t;
@@ -444,7 +459,8 @@ int main(int argc, char** argv) {
         WW::smooth(mesh);
         ur = untangle_hard_if_needed(WW::untangle(mesh));
       }
-      if (edge_splits) seconds["edge_split"] = now() - t;
+      split_seconds += now() - t;  // the second round's untangling included
+      if (edge_splits) seconds["edge_split"] = split_seconds;
       // polish: guarded smoothing (never inverts a hex, never lowers the minimum)
       t = now();
       WW::Smooth_options polish;

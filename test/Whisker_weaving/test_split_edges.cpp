@@ -1,7 +1,10 @@
 // Splitting interior edges of high valence (split_high_valence_edges.h): the
 // connectivity fix for hexes that untangling cannot open (issue: node
 // placement, smoothing and untangling).
+#include <CGAL/Whisker_weaving/generators.h>
 #include <CGAL/Whisker_weaving/hex_mesh_validity.h>
+#include <CGAL/Whisker_weaving/resolve_degeneracies.h>
+#include <CGAL/Whisker_weaving/weave.h>
 #include <CGAL/Whisker_weaving/quality.h>
 #include <CGAL/Whisker_weaving/smooth.h>
 #include <CGAL/Whisker_weaving/split_high_valence_edges.h>
@@ -155,4 +158,35 @@ TEST_CASE("split_high_valence_edges splits what is above the bar, near the given
     CHECK(r.splits == 0);
     CHECK(m.hexes.size() == h);
   }
+}
+
+TEST_CASE("split_high_valence_edges never makes a valid mesh invalid (woven random surfaces)", "[random]") {
+  // meshes from the whole pipeline's topology stages, with a bar so low that
+  // even regular edges (valence 4 and up) are split, many times over, so some
+  // cuts are not clean discs: those splits must be undone
+  std::size_t splits = 0, refused = 0, meshes = 0;
+  for (std::uint32_t seed = 0; seed < 40; ++seed) {
+    const Quad_surface s = make_random_simple_surface(seed);
+    Weave_result w = weave(s, Default_weaving_policy());
+    REQUIRE(w.report.complete);
+    Resolve_options ro;
+    ro.surface_node_map = &w.surface_node_map;
+    if (!resolve_degeneracies(w.mesh, s, ro).ok()) continue;
+    if (!check_hex_mesh(w.mesh, &s, true).valid) continue;
+    ++meshes;
+    Edge_split_options o;
+    o.max_valence = 4;
+    o.max_splits = 30;
+    const Edge_split_report r = split_high_valence_edges(w.mesh, o);
+    splits += r.splits;
+    refused += r.refused;
+    INFO("seed " << seed);
+    const Validity_report v = check_hex_mesh(w.mesh, &s, true);
+    for (const auto& p : v.problems) UNSCOPED_INFO(p);
+    REQUIRE(v.valid);
+  }
+  CHECK(meshes >= 30);
+  CHECK(splits > 100);  // the test exercises splitting...
+  CHECK(refused > 0);   // ...and the undoing of splits that would break the mesh
+  WARN("splits " << splits << ", refused " << refused << " over " << meshes << " meshes");
 }

@@ -18,6 +18,7 @@
 
 #include <CGAL/Whisker_weaving/Error.h>
 #include <CGAL/Whisker_weaving/Hex_mesh.h>
+#include <CGAL/Whisker_weaving/hex_mesh_validity.h>
 #include <CGAL/Whisker_weaving/pillow.h>
 
 #include <algorithm>
@@ -55,14 +56,18 @@ struct Edge_split_options {
 struct Edge_split_report {
   /// edges split
   std::size_t splits = 0;
+  /// splits undone because the mesh, valid before, was not valid after (or
+  /// impossible: not an interior edge with a ring of hexes)
+  std::size_t refused = 0;
   /// hexes before
   std::size_t hexes_before = 0;
   /// hexes after
   std::size_t hexes_after = 0;
   /// the largest valence of an interior edge considered, before
   std::size_t max_valence_before = 0;
-  /// the largest valence of an interior edge considered, after (at most
-  /// `Edge_split_options::max_valence` unless `max_splits` stopped it)
+  /// the largest valence of an interior edge considered, after, refused
+  /// edges aside (at most `Edge_split_options::max_valence` unless
+  /// `max_splits` stopped it)
   std::size_t max_valence_after = 0;
 };
 
@@ -326,12 +331,14 @@ inline Edge_split_report split_high_valence_edges(Hex_mesh& mesh, const Edge_spl
       if (h >= 0 && std::size_t(h) < mesh.hexes.size())
         for (int v : mesh.hexes[std::size_t(h)]) near_node[std::size_t(v)] = 1;
   }
+  // edges whose split was undone (or impossible): not tried again
+  std::set<std::uint64_t> refused;
   auto worst_edge = [&](std::size_t& valence) {
     internal::Edge_rings rings = internal::make_edge_rings(mesh);
     std::uint64_t best = 0;
     valence = 0;
     for (const auto& kv : rings.hexes) {
-      if (rings.on_boundary.count(kv.first)) continue;
+      if (rings.on_boundary.count(kv.first) || refused.count(kv.first)) continue;
       const int a = int(kv.first >> 32), b = int(kv.first & 0xffffffffu);
       if (!near_node.empty() && !(near_node[std::size_t(a)] && near_node[std::size_t(b)])) continue;
       // ties broken by the key, so the result does not depend on hash order
@@ -345,10 +352,25 @@ inline Edge_split_report split_high_valence_edges(Hex_mesh& mesh, const Edge_spl
   std::size_t valence = 0;
   std::uint64_t e = worst_edge(valence);
   rep.max_valence_before = valence;
+  // A split keeps a valid mesh valid in the cases we could analyse, but a
+  // half star whose cut is not a clean disc (a node link that is not a
+  // sphere near the cut) can glue faces wrongly: each split is checked, and
+  // undone when it made a valid mesh invalid.
+  const bool valid_before =
+      valence > options.max_valence && options.max_splits > 0 && check_hex_mesh(mesh, nullptr, true).valid;
   while (valence > options.max_valence && rep.splits < options.max_splits) {
     const int a = int(e >> 32), b = int(e & 0xffffffffu);
     const std::size_t nodes_before = mesh.points.size();
-    if (!split_edge(mesh, a, b, options.pillow).ok()) break;
+    Hex_mesh before;
+    if (valid_before) before = mesh;
+    const bool ok = split_edge(mesh, a, b, options.pillow).ok();
+    if (!ok || (valid_before && !check_hex_mesh(mesh, nullptr, true).valid)) {
+      if (valid_before) mesh = std::move(before);
+      refused.insert(e);
+      ++rep.refused;
+      e = worst_edge(valence);
+      continue;
+    }
     ++rep.splits;
     if (mesh.on_surface.size() == nodes_before) mesh.on_surface.resize(mesh.points.size(), 0);
     if (!near_node.empty()) near_node.resize(mesh.points.size(), 1);  // copies are near

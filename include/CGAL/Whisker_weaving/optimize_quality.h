@@ -18,7 +18,6 @@
 
 #include <algorithm>
 #include <array>
-#include <chrono>
 #include <cmath>
 #include <cstddef>
 #include <exception>
@@ -155,114 +154,54 @@ inline bool qo_hex(const double q[8][3], double qexp, double c, double M0, doubl
 
 /// The global energy over the hexes with a free node; +infinity as soon as
 /// a determinant is not positive (a barrier: the line search backs off).
-class Quality_energy {
+class Quality_energy : public Free_node_hexes {
  public:
   Quality_energy(const std::vector<Point_3d>& points, const std::vector<std::array<int, 8>>& hexes,
                  const std::vector<int>& var_of_node, const std::vector<int>& node_of_var, int nthreads)
-      : node_of_var_(node_of_var), nthreads_(nthreads) {
-    P_.resize(3 * points.size());
-    for (std::size_t i = 0; i < points.size(); ++i)
-      for (int a = 0; a < 3; ++a) P_[3 * i + a] = points[i][a];
-    for (const auto& h : hexes) {
-      bool active = false;
-      for (int v : h) active = active || var_of_node[static_cast<std::size_t>(v)] >= 0;
-      if (active) act_.push_back(h);
-    }
-    const std::size_t nv = node_of_var.size();
-    goff_.assign(nv + 1, 0);
-    for (const auto& h : act_)
-      for (int v : h)
-        if (var_of_node[static_cast<std::size_t>(v)] >= 0) ++goff_[static_cast<std::size_t>(var_of_node[static_cast<std::size_t>(v)]) + 1];
-    for (std::size_t i = 0; i < nv; ++i) goff_[i + 1] += goff_[i];
-    gidx_.resize(goff_[nv]);
-    std::vector<std::size_t> fill(goff_.begin(), goff_.end() - 1);
-    for (std::size_t h = 0; h < act_.size(); ++h)
-      for (int i = 0; i < 8; ++i) {
-        const int x = var_of_node[static_cast<std::size_t>(act_[h][i])];
-        if (x >= 0) gidx_[fill[static_cast<std::size_t>(x)]++] = static_cast<int>(h * 8 + static_cast<std::size_t>(i));
-      }
-    hgrad_.assign(act_.size() * 24, 0.0);
-  }
+      : Free_node_hexes(points, hexes, var_of_node, node_of_var, nthreads) {}
 
   double qexp = 8;            ///< soft-min exponent
   double penalty = 0;         ///< penalty weight c
   double penalty_from = 4;    ///< M_0 = 1 / target
   std::size_t evaluations = 0;  ///< energy/gradient evaluations
 
-  /// writes x into the free nodes
-  void set_x(const Eigen::VectorXd& x) {
-    for (std::size_t k = 0; k < node_of_var_.size(); ++k)
-      for (int a = 0; a < 3; ++a)
-        P_[3 * static_cast<std::size_t>(node_of_var_[k]) + a] = x[static_cast<Eigen::Index>(3 * k + a)];
-  }
-
   /// energy (and gradient) at x
   double operator()(const Eigen::VectorXd& x, Eigen::VectorXd& grad) {
     ++evaluations;
     set_x(x);
-    const int T = (std::max)(nthreads_, 1);
-    std::vector<double> part(static_cast<std::size_t>(T), 0.0);
-    std::vector<char> bad(static_cast<std::size_t>(T), 0);
-    parallel_chunks(act_.size(), T, [&](std::size_t b, std::size_t e, int t) {
-      double s = 0;
-      for (std::size_t h = b; h < e; ++h) {
-        double q[8][3], gq[8][3] = {};
-        for (int i = 0; i < 8; ++i)
-          for (int a = 0; a < 3; ++a) q[i][a] = P_[3 * static_cast<std::size_t>(act_[h][i]) + a];
-        double Eh = 0;
-        if (!qo_hex(q, qexp, penalty, penalty_from, Eh, gq)) {
-          bad[static_cast<std::size_t>(t)] = 1;
-          return;
-        }
-        s += Eh;
-        for (int i = 0; i < 8; ++i)
-          for (int a = 0; a < 3; ++a) hgrad_[24 * h + 3 * static_cast<std::size_t>(i) + static_cast<std::size_t>(a)] = gq[i][a];
-      }
-      part[static_cast<std::size_t>(t)] = s;
-    });
     double E = 0;
-    for (int t = 0; t < T; ++t) {
-      if (bad[static_cast<std::size_t>(t)]) {
-        grad.setZero();
-        return std::numeric_limits<double>::infinity();
-      }
-      E += part[static_cast<std::size_t>(t)];
+    const bool valid = sum_over_hexes(
+        [&](const double q[8][3], double gq[8][3], double& sum) {
+          double Eh = 0;
+          if (!qo_hex(q, qexp, penalty, penalty_from, Eh, gq)) return false;
+          sum += Eh;
+          return true;
+        },
+        E);
+    if (!valid) {
+      grad.setZero();
+      return std::numeric_limits<double>::infinity();
     }
-    for (std::size_t v = 0; v < node_of_var_.size(); ++v) {
-      double g[3] = {0, 0, 0};
-      for (std::size_t k = goff_[v]; k < goff_[v + 1]; ++k)
-        for (int a = 0; a < 3; ++a) g[a] += hgrad_[3 * static_cast<std::size_t>(gidx_[k]) + static_cast<std::size_t>(a)];
-      for (int a = 0; a < 3; ++a) grad[static_cast<Eigen::Index>(3 * v + static_cast<std::size_t>(a))] = g[a];
-    }
+    gather_gradient(grad);
     return std::isfinite(E) ? E : std::numeric_limits<double>::infinity();
   }
-
- private:
-  const std::vector<int>& node_of_var_;
-  int nthreads_;
-  std::vector<double> P_;
-  std::vector<std::array<int, 8>> act_;
-  std::vector<std::size_t> goff_;
-  std::vector<int> gidx_;
-  std::vector<double> hgrad_;
 };
 
-/// LBFGS++ functor adaptor keeping the best point seen (a failed line search
-/// throws in LBFGS++; no progress is lost).
-struct Quality_best_tracker {
-  Quality_energy* E;     ///< the energy
-  Eigen::VectorXd best;  ///< best point seen
-  double best_f = std::numeric_limits<double>::infinity();  ///< its energy
-  /// energy and gradient at x, remembering the best point
-  double operator()(const Eigen::VectorXd& x, Eigen::VectorXd& g) {
-    const double f = (*E)(x, g);
-    if (f < best_f) {
-      best_f = f;
-      best = x;
-    }
-    return f;
-  }
-};
+/// L-BFGS settings of `optimize_quality()` and `untangle()`: stop on the
+/// relative energy decrease over one iteration (`delta`) or at
+/// `max_iterations`, not on the gradient norm (`epsilon` is only a floor).
+/// LBFGSSolver keeps a reference to its parameters: keep the result alive.
+inline LBFGSpp::LBFGSParam<double> lbfgs_param(int memory, double delta, int max_iterations) {
+  LBFGSpp::LBFGSParam<double> param;
+  param.m = memory;
+  param.epsilon = 1e-8;
+  param.epsilon_rel = 0;
+  param.past = 1;
+  param.delta = delta;
+  param.max_iterations = max_iterations;
+  param.max_linesearch = 40;
+  return param;
+}
 
 }  // namespace hex_geometry
 }  // namespace internal
@@ -288,53 +227,25 @@ struct Quality_best_tracker {
 /// (`message` says so).
 inline Quality_optimize_report optimize_quality(Hex_mesh& mesh, const Quality_optimize_options& opt = {}) {
   namespace HG = internal::hex_geometry;
-  using Clock = std::chrono::steady_clock;
-  const auto t0 = Clock::now();
-  Quality_optimize_report rep;
-  auto finish = [&]() {
-    rep.seconds = std::chrono::duration<double>(Clock::now() - t0).count();
-    return rep;
-  };
-  if (!HG::indices_valid(mesh)) {
-    rep.message = "hex refers to a node index out of range; nothing done";
-    return finish();
-  }
+  HG::Timed_report<Quality_optimize_report> call;
+  Quality_optimize_report& rep = call.rep;
+  if (!HG::indices_valid(mesh)) return call.finish(HG::message_bad_indices);
   const int T = HG::thread_count(opt.threads);
   const HG::Sj_stats before = HG::sj_stats(mesh, T);
   rep.sj_min_before = rep.sj_min_after = before.min;
   rep.sj_mean_before = rep.sj_mean_after = before.mean;
-  if (mesh.hexes.empty() || before.inverted > 0) {
-    rep.message = mesh.hexes.empty() ? "no hex" : "the mesh has inverted hexes; nothing done (untangle first)";
-    return finish();
-  }
+  if (mesh.hexes.empty() || before.inverted > 0)
+    return call.finish(mesh.hexes.empty() ? "no hex" : "the mesh has inverted hexes; nothing done (untangle first)");
   const std::size_t N = mesh.points.size();
-  std::vector<int> var_of_node(N, -1), node_of_var;
-  {
-    std::vector<char> used(N, 0);
-    for (const auto& h : mesh.hexes)
-      for (int v : h) used[static_cast<std::size_t>(v)] = 1;
-    for (std::size_t i = 0; i < N; ++i)
-      if (used[i] && !mesh.is_surface_node(i)) {
-        var_of_node[i] = static_cast<int>(node_of_var.size());
-        node_of_var.push_back(static_cast<int>(i));
-      }
-  }
-  if (node_of_var.empty()) {
-    rep.message = "no free node (every node of a hex is a surface node): nothing can move";
-    return finish();
-  }
-  // normalised frame: centred, average edge length 1 (the energy is scale
-  // invariant; this only conditions the L-BFGS tolerances)
-  const double L = HG::average_edge_length(mesh);
-  if (!(L > 0) || !std::isfinite(L)) {
-    rep.message = "degenerate mesh (zero average edge length); nothing done";
-    return finish();
-  }
-  HG::Vec3 c{{0, 0, 0}};
-  for (const auto& p : mesh.points) c = HG::add(c, p);
-  c = HG::scale(c, 1.0 / static_cast<double>(N));
+  std::vector<int> var_of_node, node_of_var;
+  HG::number_free_nodes(mesh, var_of_node, node_of_var);
+  if (node_of_var.empty()) return call.finish(HG::message_no_free_node);
+  // normalised frame (the energy is scale invariant; this only conditions
+  // the L-BFGS tolerances)
+  HG::Normalised_frame frame;
+  if (!frame.set(mesh)) return call.finish(HG::message_degenerate);
   std::vector<Point_3d> work(N);
-  for (std::size_t i = 0; i < N; ++i) work[i] = HG::scale(HG::sub(mesh.points[i], c), 1.0 / L);
+  for (std::size_t i = 0; i < N; ++i) work[i] = frame.to_normalised(mesh.points[i]);
   HG::Quality_energy energy(work, mesh.hexes, var_of_node, node_of_var, T);
   energy.qexp = opt.soft_min_exponent;
   energy.penalty_from = opt.target_min > 0 ? 1.0 / opt.target_min : 1e300;
@@ -350,7 +261,7 @@ inline Quality_optimize_report optimize_quality(Hex_mesh& mesh, const Quality_op
     for (std::size_t k = 0; k < node_of_var.size(); ++k) {
       HG::Vec3 p;
       for (int a = 0; a < 3; ++a) p[a] = y[static_cast<Eigen::Index>(3 * k + static_cast<std::size_t>(a))];
-      mesh.points[static_cast<std::size_t>(node_of_var[k])] = HG::add(c, HG::scale(p, L));
+      mesh.points[static_cast<std::size_t>(node_of_var[k])] = frame.to_input(p);
     }
   };
   auto key = [&](const HG::Sj_stats& s) { return std::make_pair((std::min)(s.min, opt.target_min), s.mean); };
@@ -358,19 +269,13 @@ inline Quality_optimize_report optimize_quality(Hex_mesh& mesh, const Quality_op
   Eigen::VectorXd best_x;
   bool have_best = false;
 
-  LBFGSpp::LBFGSParam<double> param;
-  param.m = 8;
-  param.epsilon = 1e-8;
-  param.epsilon_rel = 0;
-  param.past = 1;
-  param.delta = opt.delta;
-  param.max_iterations = opt.max_iterations;
-  param.max_linesearch = 40;
+  // a named object: LBFGSSolver keeps a reference to its parameters
+  const LBFGSpp::LBFGSParam<double> param = HG::lbfgs_param(8, opt.delta, opt.max_iterations);
   LBFGSpp::LBFGSSolver<double> solver(param);
   const int stages = 1 + static_cast<int>(opt.penalty_weights.size());
   for (int s = 0; s < stages; ++s) {
     energy.penalty = s == 0 ? 0.0 : opt.penalty_weights[static_cast<std::size_t>(s - 1)];
-    HG::Quality_best_tracker tr{&energy, x};
+    HG::Best_point_tracker<HG::Quality_energy> tr{&energy, x};
     tr.best_f = energy(x, g);
     if (!std::isfinite(tr.best_f)) break;
     double fx = tr.best_f;
@@ -400,8 +305,7 @@ inline Quality_optimize_report optimize_quality(Hex_mesh& mesh, const Quality_op
   const HG::Sj_stats after = HG::sj_stats(mesh, T);
   rep.sj_min_after = after.min;
   rep.sj_mean_after = after.mean;
-  rep.message = have_best ? "improved" : "no stage improved on the input; input positions kept";
-  return finish();
+  return call.finish(have_best ? "improved" : "no stage improved on the input; input positions kept");
 }
 
 }  // namespace Whisker_weaving

@@ -13,7 +13,6 @@
 #include <CGAL/Whisker_weaving/internal/hex_geometry.h>
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <cstddef>
 #include <limits>
@@ -128,23 +127,15 @@ inline double node_condition_energy(const Hex_mesh& mesh, const Node_hex_adjacen
 /// the condition numbers of the corners around them, with the same
 /// acceptance rule.
 inline Smooth_report smooth(Hex_mesh& mesh, const Smooth_options& opt = {}) {
-  using Clock = std::chrono::steady_clock;
-  const auto t0 = Clock::now();
-  Smooth_report rep;
+  internal::hex_geometry::Timed_report<Smooth_report> call;
+  Smooth_report& rep = call.rep;
   auto stats = [&](double& mn, double& mean, std::size_t& inv) {
     const internal::hex_geometry::Sj_stats st = internal::hex_geometry::sj_stats(mesh, 1);
     mn = st.min;
     mean = st.mean;
     inv = st.inverted;
   };
-  auto finish = [&]() {
-    rep.seconds = std::chrono::duration<double>(Clock::now() - t0).count();
-    return rep;
-  };
-  if (!internal::hex_geometry::indices_valid(mesh)) {
-    rep.message = "hex refers to a node index out of range; nothing done";
-    return finish();
-  }
+  if (!internal::hex_geometry::indices_valid(mesh)) return call.finish(internal::hex_geometry::message_bad_indices);
   stats(rep.sj_min_before, rep.sj_mean_before, rep.inverted_before);
   rep.sj_min_after = rep.sj_min_before;
   rep.sj_mean_after = rep.sj_mean_before;
@@ -156,10 +147,7 @@ inline Smooth_report smooth(Hex_mesh& mesh, const Smooth_options& opt = {}) {
   for (std::size_t i = 0; i < N; ++i)
     if (!mesh.is_surface_node(i) && adj.begin(i) != adj.end(i)) free_nodes.push_back(i);
   rep.free_nodes = free_nodes.size();
-  if (free_nodes.empty()) {
-    rep.message = "no free node (every node of a hex is a surface node): nothing can move";
-    return finish();
-  }
+  if (free_nodes.empty()) return call.finish(internal::hex_geometry::message_no_free_node);
   std::vector<std::size_t> eoff;
   std::vector<int> enb;
   internal::hex_geometry::make_edge_neighbours(mesh, eoff, enb);
@@ -340,8 +328,7 @@ inline Smooth_report smooth(Hex_mesh& mesh, const Smooth_options& opt = {}) {
   }
 
   stats(rep.sj_min_after, rep.sj_mean_after, rep.inverted_after);
-  rep.message = rep.inverted_after == 0 ? "no inverted hex" : "some hexes are still inverted";
-  return finish();
+  return call.finish(rep.inverted_after == 0 ? "no inverted hex" : "some hexes are still inverted");
 }
 
 }  // namespace Whisker_weaving

@@ -180,108 +180,48 @@ inline double untangle_corner(const double* e1, const double* e2, const double* 
 }
 
 /// The global energy over the active hexes (those with a free node).
-class Untangle_energy {
+class Untangle_energy : public Free_node_hexes {
  public:
   Untangle_energy(const Hex_mesh& scaled, const std::vector<int>& var_of_node,
                   const std::vector<int>& node_of_var, double theta, int nthreads)
-      : var_of_node_(var_of_node), node_of_var_(node_of_var), theta_(theta), nthreads_(nthreads) {
-    const std::size_t N = scaled.points.size();
-    P_.resize(3 * N);
-    for (std::size_t i = 0; i < N; ++i)
-      for (int a = 0; a < 3; ++a) P_[3 * i + a] = scaled.points[i][a];
-    for (const auto& h : scaled.hexes) {
-      bool active = false;
-      for (int v : h) active = active || var_of_node_[static_cast<std::size_t>(v)] >= 0;
-      if (active) act_.push_back(h);
-    }
-    const std::size_t nv = node_of_var_.size();
-    goff_.assign(nv + 1, 0);
-    for (const auto& h : act_)
-      for (int v : h) {
-        int x = var_of_node_[static_cast<std::size_t>(v)];
-        if (x >= 0) ++goff_[static_cast<std::size_t>(x) + 1];
-      }
-    for (std::size_t i = 0; i < nv; ++i) goff_[i + 1] += goff_[i];
-    gidx_.resize(goff_[nv]);
-    std::vector<std::size_t> fill(goff_.begin(), goff_.end() - 1);
-    for (std::size_t h = 0; h < act_.size(); ++h)
-      for (int i = 0; i < 8; ++i) {
-        int x = var_of_node_[static_cast<std::size_t>(act_[h][i])];
-        if (x >= 0) gidx_[fill[static_cast<std::size_t>(x)]++] = static_cast<int>(h * 8 + static_cast<std::size_t>(i));
-      }
-    hgrad_.assign(act_.size() * 24, 0.0);
-  }
+      : Free_node_hexes(scaled.points, scaled.hexes, var_of_node, node_of_var, nthreads), theta_(theta) {}
 
   double eps = 1.0;
   std::size_t evaluations = 0;
-
-  std::size_t number_of_active_hexes() const { return act_.size(); }
-
-  void set_x(const Eigen::VectorXd& x) {
-    for (std::size_t k = 0; k < node_of_var_.size(); ++k)
-      for (int a = 0; a < 3; ++a)
-        P_[3 * static_cast<std::size_t>(node_of_var_[k]) + a] = x[static_cast<Eigen::Index>(3 * k + a)];
-  }
 
   /// energy (and gradient) at x
   double operator()(const Eigen::VectorXd& x, Eigen::VectorXd& grad) {
     ++evaluations;
     set_x(x);
-    const std::size_t nh = act_.size();
-    const int T = nthreads_;
-    std::vector<double> part(static_cast<std::size_t>((std::max)(T, 1)), 0.0);
-    const double eps_ = eps, th = theta_;
-    parallel_chunks(nh, T, [&](std::size_t b, std::size_t e, int t) {
-      double sum = 0;
-      static constexpr int F[8][4] = {{0, 1, 3, 4}, {1, 2, 0, 5}, {2, 3, 1, 6}, {3, 0, 2, 7},
-                                      {4, 7, 5, 0}, {5, 4, 6, 1}, {6, 5, 7, 2}, {7, 6, 4, 3}};
-      const double eps2 = eps_ * eps_, two_over_eps2 = 2.0 / eps2;
-      for (std::size_t h = b; h < e; ++h) {
-        double q[8][3];
-        for (int i = 0; i < 8; ++i) {
-          const double* p = &P_[3 * static_cast<std::size_t>(act_[h][i])];
-          q[i][0] = p[0];
-          q[i][1] = p[1];
-          q[i][2] = p[2];
-        }
-        double gq[8][3] = {};
-        for (int c = 0; c < 8; ++c) {
-          const int o = F[c][0], ia = F[c][1], ib = F[c][2], ic = F[c][3];
-          double e1[3], e2[3], e3[3], g1[3] = {0, 0, 0}, g2[3] = {0, 0, 0}, g3[3] = {0, 0, 0};
-          for (int a = 0; a < 3; ++a) {
-            e1[a] = q[ia][a] - q[o][a];
-            e2[a] = q[ib][a] - q[o][a];
-            e3[a] = q[ic][a] - q[o][a];
-          }
-          sum += untangle_corner(e1, e2, e3, eps2, two_over_eps2, th, g1, g2, g3);
-          for (int a = 0; a < 3; ++a) {
-            gq[ia][a] += g1[a];
-            gq[ib][a] += g2[a];
-            gq[ic][a] += g3[a];
-            gq[o][a] -= g1[a] + g2[a] + g3[a];
-          }
-        }
-        double* out = &hgrad_[24 * h];
-        for (int i = 0; i < 8; ++i)
-          for (int a = 0; a < 3; ++a) out[3 * i + a] = gq[i][a];
-      }
-      part[static_cast<std::size_t>(t)] = sum;
-    });
-    const std::size_t nv = node_of_var_.size();
-    parallel_chunks(nv, T, [&](std::size_t b, std::size_t e, int) {
-      for (std::size_t v = b; v < e; ++v) {
-        double g[3] = {0, 0, 0};
-        for (std::size_t k = goff_[v]; k < goff_[v + 1]; ++k) {
-          const double* s = &hgrad_[3 * static_cast<std::size_t>(gidx_[k])];
-          g[0] += s[0];
-          g[1] += s[1];
-          g[2] += s[2];
-        }
-        for (int a = 0; a < 3; ++a) grad[static_cast<Eigen::Index>(3 * v + a)] = g[a];
-      }
-    });
+    static constexpr int F[8][4] = {{0, 1, 3, 4}, {1, 2, 0, 5}, {2, 3, 1, 6}, {3, 0, 2, 7},
+                                    {4, 7, 5, 0}, {5, 4, 6, 1}, {6, 5, 7, 2}, {7, 6, 4, 3}};
+    const double eps2 = eps * eps, two_over_eps2 = 2.0 / eps2, th = theta_;
     double E = 0;
-    for (double p : part) E += p;
+    // never fails (chi > 0 for eps > 0); each corner goes straight into the
+    // running sum, not through a per-hex subtotal, which keeps the result
+    // bit-identical to the former loop
+    sum_over_hexes(
+        [&](const double q[8][3], double gq[8][3], double& sum) {
+          for (int c = 0; c < 8; ++c) {
+            const int o = F[c][0], ia = F[c][1], ib = F[c][2], ic = F[c][3];
+            double e1[3], e2[3], e3[3], g1[3] = {0, 0, 0}, g2[3] = {0, 0, 0}, g3[3] = {0, 0, 0};
+            for (int a = 0; a < 3; ++a) {
+              e1[a] = q[ia][a] - q[o][a];
+              e2[a] = q[ib][a] - q[o][a];
+              e3[a] = q[ic][a] - q[o][a];
+            }
+            sum += untangle_corner(e1, e2, e3, eps2, two_over_eps2, th, g1, g2, g3);
+            for (int a = 0; a < 3; ++a) {
+              gq[ia][a] += g1[a];
+              gq[ib][a] += g2[a];
+              gq[ic][a] += g3[a];
+              gq[o][a] -= g1[a] + g2[a] + g3[a];
+            }
+          }
+          return true;
+        },
+        E);
+    gather_gradient(grad);
     if (!std::isfinite(E)) E = std::numeric_limits<double>::max();
     return E;
   }
@@ -309,31 +249,7 @@ class Untangle_energy {
   }
 
  private:
-  const std::vector<int>& var_of_node_;
-  const std::vector<int>& node_of_var_;
   double theta_;
-  int nthreads_;
-  std::vector<double> P_;
-  std::vector<std::array<int, 8>> act_;
-  std::vector<std::size_t> goff_;
-  std::vector<int> gidx_;
-  std::vector<double> hgrad_;
-};
-
-/// Functor adaptor for LBFGS++ that remembers the best point seen, so a
-/// line-search failure (an exception in LBFGS++) loses no progress.
-struct Untangle_best_tracker {
-  Untangle_energy* E;
-  Eigen::VectorXd best;
-  double best_f = std::numeric_limits<double>::max();
-  double operator()(const Eigen::VectorXd& x, Eigen::VectorXd& g) {
-    double f = (*E)(x, g);
-    if (f < best_f) {
-      best_f = f;
-      best = x;
-    }
-    return f;
-  }
 };
 
 /// Mean length of the hex edges at node v.
@@ -427,54 +343,29 @@ inline std::size_t optimize_worst_hexes(Hex_mesh& mesh, const Node_hex_adjacency
 /// A mesh without free nodes is left untouched (`message` says so).
 inline Untangle_report untangle(Hex_mesh& mesh, const Untangle_options& opt = {}) {
   using Clock = std::chrono::steady_clock;
-  const auto t0 = Clock::now();
-  Untangle_report rep;
+  internal::hex_geometry::Timed_report<Untangle_report> call;
+  Untangle_report& rep = call.rep;
   const int T = internal::hex_geometry::thread_count(opt.threads);
-  auto finish = [&]() {
-    rep.seconds = std::chrono::duration<double>(Clock::now() - t0).count();
-    return rep;
-  };
-  if (!internal::hex_geometry::indices_valid(mesh)) {
-    rep.message = "hex refers to a node index out of range; nothing done";
-    return finish();
-  }
+  if (!internal::hex_geometry::indices_valid(mesh)) return call.finish(internal::hex_geometry::message_bad_indices);
   const internal::hex_geometry::Sj_stats before = internal::hex_geometry::sj_stats(mesh, T);
   rep.sj_min_before = rep.sj_min_after = before.min;
   rep.sj_mean_before = rep.sj_mean_after = before.mean;
   rep.inverted_before = rep.inverted_after = before.inverted;
 
   const std::size_t N = mesh.points.size();
-  std::vector<int> var_of_node(N, -1), node_of_var;
-  {
-    std::vector<char> used(N, 0);
-    for (const auto& h : mesh.hexes)
-      for (int v : h) used[static_cast<std::size_t>(v)] = 1;
-    for (std::size_t i = 0; i < N; ++i)
-      if (used[i] && !mesh.is_surface_node(i)) {
-        var_of_node[i] = static_cast<int>(node_of_var.size());
-        node_of_var.push_back(static_cast<int>(i));
-      }
-  }
+  std::vector<int> var_of_node, node_of_var;
+  internal::hex_geometry::number_free_nodes(mesh, var_of_node, node_of_var);
   rep.free_nodes = node_of_var.size();
-  if (node_of_var.empty()) {
-    rep.message = "no free node (every node of a hex is a surface node): nothing can move";
-    return finish();
-  }
+  if (node_of_var.empty()) return call.finish(internal::hex_geometry::message_no_free_node);
 
   // ---- normalise: centre and average edge length 1
-  const double L = internal::hex_geometry::average_edge_length(mesh);
-  if (!(L > 0) || !std::isfinite(L)) {
-    rep.message = "degenerate mesh (zero average edge length); nothing done";
-    return finish();
-  }
-  internal::hex_geometry::Vec3 c{{0, 0, 0}};
-  for (const auto& p : mesh.points) c = internal::hex_geometry::add(c, p);
-  c = internal::hex_geometry::scale(c, 1.0 / static_cast<double>(N));
+  internal::hex_geometry::Normalised_frame frame;
+  if (!frame.set(mesh)) return call.finish(internal::hex_geometry::message_degenerate);
   Hex_mesh work;
   work.hexes = mesh.hexes;
   work.on_surface = mesh.on_surface;
   work.points.resize(N);
-  for (std::size_t i = 0; i < N; ++i) work.points[i] = internal::hex_geometry::scale(internal::hex_geometry::sub(mesh.points[i], c), 1.0 / L);
+  for (std::size_t i = 0; i < N; ++i) work.points[i] = frame.to_normalised(mesh.points[i]);
 
   // ---- foldover-free energy, decreasing epsilon
   const auto t1 = Clock::now();
@@ -487,18 +378,12 @@ inline Untangle_report untangle(Hex_mesh& mesh, const Untangle_options& opt = {}
   double dmin = energy.min_det();
   energy.eps = dmin > 0 ? 1e-10 : std::sqrt(1e-12 + 0.04 * dmin * dmin);
   {
-    LBFGSpp::LBFGSParam<double> param;
-    param.m = opt.lbfgs_memory;
-    param.epsilon = 1e-8;
-    param.epsilon_rel = 0;
-    param.past = 1;
-    param.delta = opt.lbfgs_delta;
-    param.max_iterations = opt.max_lbfgs_iterations;
-    param.max_linesearch = 40;
+    const LBFGSpp::LBFGSParam<double> param =
+        internal::hex_geometry::lbfgs_param(opt.lbfgs_memory, opt.lbfgs_delta, opt.max_lbfgs_iterations);
     LBFGSpp::LBFGSSolver<double> solver(param);
     for (int outer = 0; outer < opt.max_outer_iterations; ++outer) {
       const double E_prev = energy(x, g);
-      internal::hex_geometry::Untangle_best_tracker tr{&energy, x, E_prev};
+      internal::hex_geometry::Best_point_tracker<internal::hex_geometry::Untangle_energy> tr{&energy, x, E_prev};
       double fx = E_prev;
       int its = 0;
       try {
@@ -561,7 +446,7 @@ inline Untangle_report untangle(Hex_mesh& mesh, const Untangle_options& opt = {}
   }
   for (int v : node_of_var) {
     const std::size_t u = static_cast<std::size_t>(v);
-    mesh.points[u] = internal::hex_geometry::add(c, internal::hex_geometry::scale(work.points[u], L));
+    mesh.points[u] = frame.to_input(work.points[u]);
   }
   internal::hex_geometry::Sj_stats after = internal::hex_geometry::sj_stats(mesh, T);
   if (opt.never_worse && (after.inverted > before.inverted ||
@@ -576,7 +461,7 @@ inline Untangle_report untangle(Hex_mesh& mesh, const Untangle_options& opt = {}
   rep.inverted_after = after.inverted;
   if (rep.message.empty())
     rep.message = after.inverted == 0 ? "no inverted hex" : "some hexes are still inverted";
-  return finish();
+  return call.finish();
 }
 
 }  // namespace Whisker_weaving

@@ -4,15 +4,20 @@
 #define CGAL_WHISKER_WEAVING_INTERNAL_HEX_GEOMETRY_H
 
 /// \file internal/hex_geometry.h
-/// Internal helpers shared by `smooth()` and `untangle()`: corner Jacobians,
-/// a Verdict-style scaled Jacobian, node/hex adjacency, a small thread pool
-/// substitute (`parallel_for` on `std::thread`) and a local max-min node
-/// optimiser. Not part of the documented API.
+/// Internal helpers shared by `smooth()`, `untangle()` and
+/// `optimize_quality()`: corner Jacobians, a Verdict-style scaled Jacobian,
+/// node/hex adjacency, a small thread pool substitute (`parallel_for` on
+/// `std::thread`), a local max-min node optimiser, and the pieces common to
+/// the two L-BFGS energies (free nodes, normalised frame, gradient gather,
+/// best-point tracker). Not part of the documented API.
 
 #include <CGAL/Whisker_weaving/Hex_mesh.h>
 
+#include <Eigen/Core>
+
 #include <algorithm>
 #include <array>
+#include <chrono>
 #include <cmath>
 #include <cstddef>
 #include <limits>
@@ -338,6 +343,208 @@ inline Sj_stats sj_stats(const Hex_mesh& mesh, int nthreads, std::vector<double>
   if (per_hex) per_hex->swap(local);
   return st;
 }
+
+// ---- common to smooth(), untangle() and optimize_quality()
+
+/// Message of the early exit when a hex refers to a node that does not exist.
+constexpr const char* message_bad_indices = "hex refers to a node index out of range; nothing done";
+/// Message of the early exit when no node of a hex may move.
+constexpr const char* message_no_free_node = "no free node (every node of a hex is a surface node): nothing can move";
+/// Message of the early exit when the average edge length is zero (or not finite).
+constexpr const char* message_degenerate = "degenerate mesh (zero average edge length); nothing done";
+
+/// The report of one call of `smooth()`, `untangle()` or `optimize_quality()`
+/// and the wall-clock time since the call started: every exit goes through
+/// `finish()` so that `seconds` is always filled in.
+template <class Report>
+struct Timed_report {
+  std::chrono::steady_clock::time_point start = std::chrono::steady_clock::now();  ///< start of the call
+  Report rep;  ///< the report being filled in
+  /// the report, with `seconds` set to the time since `start`
+  Report finish() {
+    rep.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    return rep;
+  }
+  /// early exit: the report with `message`, and `seconds`
+  Report finish(const char* message) {
+    rep.message = message;
+    return finish();
+  }
+};
+
+// ---- common to the L-BFGS energies of untangle() and optimize_quality()
+
+/// Numbers the free nodes (nodes of a hex that are not surface nodes) in
+/// index order: `node_of_var[k]` is the k-th free node and `var_of_node[i]`
+/// its number (-1 for the other nodes). The L-BFGS variables are the
+/// coordinates of free node k at 3k, 3k+1, 3k+2.
+inline void number_free_nodes(const Hex_mesh& mesh, std::vector<int>& var_of_node, std::vector<int>& node_of_var) {
+  const std::size_t N = mesh.points.size();
+  var_of_node.assign(N, -1);
+  node_of_var.clear();
+  std::vector<char> used(N, 0);
+  for (const auto& h : mesh.hexes)
+    for (int v : h) used[static_cast<std::size_t>(v)] = 1;
+  for (std::size_t i = 0; i < N; ++i)
+    if (used[i] && !mesh.is_surface_node(i)) {
+      var_of_node[i] = static_cast<int>(node_of_var.size());
+      node_of_var.push_back(static_cast<int>(i));
+    }
+}
+
+/// The frame the energies are minimised in: centred on the mean node, with
+/// average edge length 1. The energies are scale invariant or nearly so;
+/// this makes the L-BFGS tolerances and the epsilon schedule independent of
+/// the size of the part.
+struct Normalised_frame {
+  Vec3 centre{{0, 0, 0}};  ///< mean of the nodes (input frame)
+  double length = 0;       ///< average hex edge length (input frame)
+  /// sets the frame of `mesh`; false when the average edge length is zero or not finite
+  bool set(const Hex_mesh& mesh) {
+    length = average_edge_length(mesh);
+    if (!(length > 0) || !std::isfinite(length)) return false;
+    for (const auto& p : mesh.points) centre = add(centre, p);
+    centre = scale(centre, 1.0 / static_cast<double>(mesh.points.size()));
+    return true;
+  }
+  /// input frame -> normalised frame
+  Vec3 to_normalised(const Vec3& p) const { return scale(sub(p, centre), 1.0 / length); }
+  /// normalised frame -> input frame
+  Vec3 to_input(const Vec3& p) const { return add(centre, scale(p, length)); }
+};
+
+/// What the L-BFGS energies of `untangle()` and `optimize_quality()` share:
+/// the node positions (the free ones overwritten by `set_x()`), the hexes
+/// with a free node ("active"), and the layout that turns per-hex corner
+/// gradients into the gradient over the free nodes. Each hex writes its 24
+/// gradient entries to its own slot and every free node then sums its slots
+/// in a fixed order, so the result does not depend on the number of threads.
+class Free_node_hexes {
+ public:
+  /// `var_of_node` and `node_of_var` as made by `number_free_nodes()`
+  Free_node_hexes(const std::vector<Point_3d>& points, const std::vector<std::array<int, 8>>& hexes,
+                  const std::vector<int>& var_of_node, const std::vector<int>& node_of_var, int nthreads)
+      : node_of_var_(node_of_var), nthreads_(nthreads) {
+    P_.resize(3 * points.size());
+    for (std::size_t i = 0; i < points.size(); ++i)
+      for (int a = 0; a < 3; ++a) P_[3 * i + a] = points[i][a];
+    for (const auto& h : hexes) {
+      bool active = false;
+      for (int v : h) active = active || var_of_node[static_cast<std::size_t>(v)] >= 0;
+      if (active) act_.push_back(h);
+    }
+    // goff_[k]..goff_[k+1]: the slots (8 * hex + corner) of free node k in hgrad_
+    const std::size_t nv = node_of_var.size();
+    goff_.assign(nv + 1, 0);
+    for (const auto& h : act_)
+      for (int v : h) {
+        const int x = var_of_node[static_cast<std::size_t>(v)];
+        if (x >= 0) ++goff_[static_cast<std::size_t>(x) + 1];
+      }
+    for (std::size_t i = 0; i < nv; ++i) goff_[i + 1] += goff_[i];
+    gidx_.resize(goff_[nv]);
+    std::vector<std::size_t> fill(goff_.begin(), goff_.end() - 1);
+    for (std::size_t h = 0; h < act_.size(); ++h)
+      for (int i = 0; i < 8; ++i) {
+        const int x = var_of_node[static_cast<std::size_t>(act_[h][i])];
+        if (x >= 0) gidx_[fill[static_cast<std::size_t>(x)]++] = static_cast<int>(h * 8 + static_cast<std::size_t>(i));
+      }
+    hgrad_.assign(act_.size() * 24, 0.0);
+  }
+
+  /// number of hexes with a free node
+  std::size_t number_of_active_hexes() const { return act_.size(); }
+
+  /// writes x into the free nodes
+  void set_x(const Eigen::VectorXd& x) {
+    for (std::size_t k = 0; k < node_of_var_.size(); ++k)
+      for (int a = 0; a < 3; ++a)
+        P_[3 * static_cast<std::size_t>(node_of_var_[k]) + a] = x[static_cast<Eigen::Index>(3 * k + a)];
+  }
+
+ protected:
+  /// Runs `kernel(q, gq, sum)` on every active hex, on the threads: `q` are
+  /// its 8 corners, `gq` (zeroed) receives its gradient, and the kernel adds
+  /// its energy to the running `sum` of the thread itself (it is not handed
+  /// a per-hex subtotal, so each energy keeps its own order of additions).
+  /// A kernel returning false stops its thread; then false is returned and
+  /// the slots are partly stale. Otherwise `E` is the sum of the per-thread
+  /// sums, in thread order.
+  template <class Kernel>
+  bool sum_over_hexes(const Kernel& kernel, double& E) {
+    const int T = (std::max)(nthreads_, 1);
+    std::vector<double> part(static_cast<std::size_t>(T), 0.0);
+    std::vector<char> bad(static_cast<std::size_t>(T), 0);
+    parallel_chunks(act_.size(), T, [&](std::size_t b, std::size_t e, int t) {
+      double sum = 0;
+      for (std::size_t h = b; h < e; ++h) {
+        double q[8][3], gq[8][3] = {};
+        for (int i = 0; i < 8; ++i) {
+          const double* p = &P_[3 * static_cast<std::size_t>(act_[h][i])];
+          q[i][0] = p[0];
+          q[i][1] = p[1];
+          q[i][2] = p[2];
+        }
+        if (!kernel(q, gq, sum)) {
+          bad[static_cast<std::size_t>(t)] = 1;
+          return;
+        }
+        double* out = &hgrad_[24 * h];
+        for (int i = 0; i < 8; ++i)
+          for (int a = 0; a < 3; ++a) out[3 * i + a] = gq[i][a];
+      }
+      part[static_cast<std::size_t>(t)] = sum;
+    });
+    E = 0;
+    for (int t = 0; t < T; ++t) {
+      if (bad[static_cast<std::size_t>(t)]) return false;
+      E += part[static_cast<std::size_t>(t)];
+    }
+    return true;
+  }
+
+  /// gradient over the free nodes from the per-hex slots of the last `sum_over_hexes()`
+  void gather_gradient(Eigen::VectorXd& grad) const {
+    parallel_chunks(node_of_var_.size(), nthreads_, [&](std::size_t b, std::size_t e, int) {
+      for (std::size_t v = b; v < e; ++v) {
+        double g[3] = {0, 0, 0};
+        for (std::size_t k = goff_[v]; k < goff_[v + 1]; ++k) {
+          const double* s = &hgrad_[3 * static_cast<std::size_t>(gidx_[k])];
+          g[0] += s[0];
+          g[1] += s[1];
+          g[2] += s[2];
+        }
+        for (int a = 0; a < 3; ++a) grad[static_cast<Eigen::Index>(3 * v + static_cast<std::size_t>(a))] = g[a];
+      }
+    });
+  }
+
+  const std::vector<int>& node_of_var_;  ///< free node k is node node_of_var_[k]
+  int nthreads_;                          ///< worker threads
+  std::vector<double> P_;                 ///< node positions, x y z per node
+  std::vector<std::array<int, 8>> act_;   ///< hexes with a free node
+  std::vector<std::size_t> goff_;         ///< slots of free node k: gidx_[goff_[k]..goff_[k+1])
+  std::vector<int> gidx_;                 ///< slot = 8 * active hex + corner
+  std::vector<double> hgrad_;             ///< per-hex corner gradients, 24 per active hex
+};
+
+/// LBFGS++ functor adaptor that keeps the best point seen: a failed line
+/// search throws in LBFGS++, and this way no progress is lost.
+template <class Energy>
+struct Best_point_tracker {
+  Energy* E;             ///< the energy
+  Eigen::VectorXd best;  ///< best point seen
+  double best_f = std::numeric_limits<double>::infinity();  ///< its energy
+  /// energy and gradient at x, remembering the best point
+  double operator()(const Eigen::VectorXd& x, Eigen::VectorXd& g) {
+    const double f = (*E)(x, g);
+    if (f < best_f) {
+      best_f = f;
+      best = x;
+    }
+    return f;
+  }
+};
 
 }  // namespace hex_geometry
 }  // namespace internal

@@ -125,8 +125,9 @@ int main(int argc, char** argv) {
               threads, amp, seed, hq ? ", --hq (lbfgs_delta 1e-6, max_lbfgs_iterations 300)" : "");
   std::printf(
       "| shape | hexes | pipeline | SJ min before | SJ mean before | inverted before | SJ min after | SJ mean "
-      "after | inverted after | < 0.2 | < 0.5 | smooth s | untangle s | L-BFGS its / evals | hexes/s (untangle) |\n");
-  std::printf("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
+      "after | inverted after | < 0.2 | < 0.5 | smooth s | untangle s | of which quality stage s | L-BFGS its / evals | "
+      "hexes/s (untangle) | hexes/s (untangling alone) |\n");
+  std::printf("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
   for (const auto& s : shapes())
     for (const auto& sz : sizes) {
       std::size_t nh = std::size_t(sz[0]) * sz[1] * sz[2];
@@ -155,11 +156,13 @@ int main(int argc, char** argv) {
           o.worst_passes = 0;
           return o;
         }());
-        std::printf("| %s | %zu | %s | %.3f | %.3f | %zu | %.3f | %.3f | %zu | %zu | %zu | %.2f | %.2f | %d / %zu | %.0f |\n",
+        // "untangling alone": the call without its optimize_quality() stage
+        const double untangling = r.seconds - r.seconds_quality;
+        std::printf("| %s | %zu | %s | %.3f | %.3f | %zu | %.3f | %.3f | %zu | %zu | %zu | %.2f | %.2f | %.2f | %d / %zu | %.0f | %.0f |\n",
                     s.name.c_str(), nh, pipeline ? "smooth+untangle" : "untangle", r0.sj_min_before,
                     r0.sj_mean_before, r0.inverted_before, r.sj_min_after, r.sj_mean_after, r.inverted_after,
-                    count_below(m, 0.2), count_below(m, 0.5), ts, r.seconds, r.iterations, r.evaluations,
-                    double(nh) / r.seconds);
+                    count_below(m, 0.2), count_below(m, 0.5), ts, r.seconds, r.seconds_quality, r.iterations,
+                    r.evaluations, double(nh) / r.seconds, double(nh) / untangling);
         std::fflush(stdout);
       }
     }

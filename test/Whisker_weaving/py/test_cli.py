@@ -180,5 +180,34 @@ for sub in ("good", "small"):
             else:
                 print(f"{rel}: exit {rc}")
 
+# untangle_mesh on a mesh no node motion can untangle: the l_bracket topology of
+# an earlier version (6 hexes inverted around an interior edge of valence 15).
+# Untangling alone leaves hexes inverted; with --split-edges the edge is split
+# and nothing stays inverted (exit 0), which VTK's scaled Jacobian of the
+# written file confirms.
+TANGLED = os.path.join(os.environ["WW_TEST_DATA"], "l_bracket_tangled.vtk")
+UNTANGLE = os.path.join(os.environ["WW_BIN_DIR"], "untangle_mesh")
+with tempfile.TemporaryDirectory() as d:
+    p = subprocess.run([UNTANGLE, TANGLED, os.path.join(d, "a.vtk")], capture_output=True, text=True, timeout=600)
+    # (informational: today untangling alone leaves 3 hexes inverted, exit 1)
+    print(f"untangle_mesh without --split-edges: exit {p.returncode}")
+    p = subprocess.run([UNTANGLE, "--split-edges", TANGLED, os.path.join(d, "b.vtk")], capture_output=True, text=True,
+                       timeout=600)
+    check(p.returncode == 0, f"untangle_mesh --split-edges untangles it (exit 0, got {p.returncode}: {p.stdout[-300:]})")
+    if p.returncode == 0:
+        r = vtk.vtkUnstructuredGridReader()
+        r.SetFileName(os.path.join(d, "b.vtk"))
+        r.Update()
+        g = r.GetOutput()
+        q = vtk.vtkMeshQuality()
+        q.SetInputData(g)
+        q.SetHexQualityMeasureToScaledJacobian()
+        q.Update()
+        arr = q.GetOutput().GetCellData().GetArray("Quality")
+        sj = [arr.GetValue(i) for i in range(arr.GetNumberOfTuples())]
+        check(g.GetNumberOfCells() > 3239 and min(sj) > 0,
+              f"split mesh: {g.GetNumberOfCells()} hexes (more than 3239), VTK scaled Jacobian min {min(sj):.3f} > 0")
+        print(f"untangle_mesh --split-edges: {g.GetNumberOfCells()} hexes, sj min {min(sj):.3f}")
+
 print(f"{len(failures)} failures")
 sys.exit(1 if failures else 0)

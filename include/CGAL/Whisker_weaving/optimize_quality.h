@@ -12,6 +12,7 @@
 
 #include <CGAL/Whisker_weaving/Hex_mesh.h>
 #include <CGAL/Whisker_weaving/internal/hex_geometry.h>
+#include <CGAL/Whisker_weaving/quality.h>
 
 #include <Eigen/Core>
 #include <LBFGS.h>
@@ -52,11 +53,7 @@ struct Quality_optimize_options {
 
 /// \ingroup PkgWhiskerWeavingRef
 /// What `optimize_quality()` did.
-struct Quality_optimize_report {
-  double sj_min_before = 0;   ///< minimum scaled Jacobian over the hexes, before
-  double sj_min_after = 0;    ///< minimum scaled Jacobian over the hexes, after
-  double sj_mean_before = 0;  ///< mean scaled Jacobian over the hexes, before
-  double sj_mean_after = 0;   ///< mean scaled Jacobian over the hexes, after
+struct Quality_optimize_report : Quality_change {
   int iterations = 0;         ///< L-BFGS iterations over all stages
   std::size_t evaluations = 0;  ///< energy/gradient evaluations
   /// index of the stage whose result was kept (0: mean stage, 1..: penalty
@@ -234,6 +231,7 @@ inline Quality_optimize_report optimize_quality(Hex_mesh& mesh, const Quality_op
   const HG::Sj_stats before = HG::sj_stats(mesh, T);
   rep.sj_min_before = rep.sj_min_after = before.min;
   rep.sj_mean_before = rep.sj_mean_after = before.mean;
+  rep.inverted_before = rep.inverted_after = before.inverted;
   if (mesh.hexes.empty() || before.inverted > 0)
     return call.finish(mesh.hexes.empty() ? "no hex" : "the mesh has inverted hexes; nothing done (untangle first)");
   const std::size_t N = mesh.points.size();
@@ -305,6 +303,7 @@ inline Quality_optimize_report optimize_quality(Hex_mesh& mesh, const Quality_op
   const HG::Sj_stats after = HG::sj_stats(mesh, T);
   rep.sj_min_after = after.min;
   rep.sj_mean_after = after.mean;
+  rep.inverted_after = after.inverted;
   return call.finish(have_best ? "improved" : "no stage improved on the input; input positions kept");
 }
 

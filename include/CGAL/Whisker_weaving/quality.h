@@ -157,6 +157,19 @@ inline bool is_inverted(const std::array<Point_3d, 8>& p) {
 }
 
 /// \ingroup PkgWhiskerWeavingRef
+/// Scaled Jacobian statistics before and after a call that moves nodes
+/// (`smooth()`, `untangle()`, `optimize_quality()`; inverted: scaled
+/// Jacobian not positive).
+struct Quality_change {
+  double sj_min_before = 0;         ///< minimum scaled Jacobian over the hexes, before
+  double sj_min_after = 0;          ///< minimum scaled Jacobian over the hexes, after
+  double sj_mean_before = 0;        ///< mean scaled Jacobian over the hexes, before
+  double sj_mean_after = 0;         ///< mean scaled Jacobian over the hexes, after
+  std::size_t inverted_before = 0;  ///< inverted hexes before
+  std::size_t inverted_after = 0;   ///< inverted hexes after
+};
+
+/// \ingroup PkgWhiskerWeavingRef
 /// Scaled Jacobian statistics of a hex mesh.
 struct Quality_report {
   /// number of hexes

@@ -11,6 +11,7 @@
 
 #include <CGAL/Whisker_weaving/Hex_mesh.h>
 #include <CGAL/Whisker_weaving/internal/hex_geometry.h>
+#include <CGAL/Whisker_weaving/quality.h>
 
 #include <algorithm>
 #include <cmath>
@@ -56,13 +57,7 @@ struct Smooth_options {
 /// \ingroup PkgWhiskerWeavingRef
 /// What `smooth()` did (scaled Jacobian: Verdict's definition; inverted:
 /// scaled Jacobian not positive).
-struct Smooth_report {
-  double sj_min_before = 0;         ///< minimum scaled Jacobian over the hexes, before
-  double sj_min_after = 0;          ///< minimum scaled Jacobian over the hexes, after
-  double sj_mean_before = 0;        ///< mean scaled Jacobian over the hexes, before
-  double sj_mean_after = 0;         ///< mean scaled Jacobian over the hexes, after
-  std::size_t inverted_before = 0;  ///< inverted hexes before
-  std::size_t inverted_after = 0;   ///< inverted hexes after
+struct Smooth_report : Quality_change {
   /// Laplacian sweeps done
   int iterations = 0;
   /// accepted Laplacian moves

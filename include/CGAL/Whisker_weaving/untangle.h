@@ -12,6 +12,7 @@
 
 #include <CGAL/Whisker_weaving/Hex_mesh.h>
 #include <CGAL/Whisker_weaving/internal/hex_geometry.h>
+#include <CGAL/Whisker_weaving/quality.h>
 #include <CGAL/Whisker_weaving/optimize_quality.h>
 
 #include <Eigen/Core>
@@ -82,13 +83,7 @@ struct Untangle_options {
 /// What `untangle()` did. Scaled Jacobians are Verdict's (min over the 8
 /// corners and the centre of the normalised Jacobian determinant); a hex is
 /// inverted when its scaled Jacobian is not positive.
-struct Untangle_report {
-  double sj_min_before = 0;         ///< minimum scaled Jacobian over the hexes, before
-  double sj_min_after = 0;          ///< minimum scaled Jacobian over the hexes, after
-  double sj_mean_before = 0;        ///< mean scaled Jacobian over the hexes, before
-  double sj_mean_after = 0;         ///< mean scaled Jacobian over the hexes, after
-  std::size_t inverted_before = 0;  ///< inverted hexes before
-  std::size_t inverted_after = 0;   ///< inverted hexes after
+struct Untangle_report : Quality_change {
   /// total number of L-BFGS iterations
   int iterations = 0;
   /// number of epsilon updates (outer iterations)

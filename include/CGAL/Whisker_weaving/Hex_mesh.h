@@ -66,6 +66,14 @@ inline const std::array<std::array<int, 4>, 6>& hex_faces() {
   return f;
 }
 
+namespace internal {
+/// the 4 node indices of local face lf of hex h (outward, `hex_faces()` order)
+inline std::array<int, 4> hex_face_nodes(const std::array<int, 8>& h, int lf) {
+  const auto& F = hex_faces()[static_cast<std::size_t>(lf)];
+  return {{h[F[0]], h[F[1]], h[F[2]], h[F[3]]}};
+}
+}  // namespace internal
+
 /// \ingroup PkgWhiskerWeavingRef
 /// The 12 edges of a VTK hexahedron.
 inline const std::array<std::array<int, 2>, 12>& hex_edges() {

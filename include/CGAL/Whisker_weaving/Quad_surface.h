@@ -7,8 +7,11 @@
 /// Index-based surfaces: `Polygon_soup` (what a reader gives, unchecked) and
 /// `Quad_surface` (a validated closed quad surface, the engine's input).
 
+#include <algorithm>
 #include <array>
 #include <cstddef>
+#include <cstdint>
+#include <utility>
 #include <vector>
 
 namespace CGAL {
@@ -37,6 +40,22 @@ struct Quad_surface {
   /// number of vertices (size of `points`)
   std::size_t number_of_vertices() const { return points.size(); }
 };
+
+namespace internal {
+
+/// key of the undirected edge (a, b): the smaller index in the high 32 bits
+inline std::uint64_t edge_key(int a, int b) {
+  if (a > b) std::swap(a, b);
+  return (std::uint64_t(std::uint32_t(a)) << 32) | std::uint32_t(b);
+}
+
+/// the 4 indices of a quad in increasing order: the key of its node set
+inline std::array<int, 4> sorted_quad(std::array<int, 4> f) {
+  std::sort(f.begin(), f.end());
+  return f;
+}
+
+}  // namespace internal
 
 }  // namespace Whisker_weaving
 }  // namespace CGAL

@@ -77,22 +77,8 @@ struct Validity_problem_log {
   }
 };
 
-inline std::uint64_t validity_edge_key(int a, int b) {
-  if (a > b) std::swap(a, b);
-  return (static_cast<std::uint64_t>(static_cast<std::uint32_t>(a)) << 32) |
-         static_cast<std::uint32_t>(b);
-}
 
-inline std::array<int, 4> validity_sorted4(std::array<int, 4> f) {
-  std::sort(f.begin(), f.end());
-  return f;
-}
 
-// the 4 node indices of local face lf of hex h (outward, hex_faces() order)
-inline std::array<int, 4> hex_face_nodes(const std::array<int, 8>& h, int lf) {
-  const auto& F = hex_faces()[lf];
-  return {{h[F[0]], h[F[1]], h[F[2]], h[F[3]]}};
-}
 
 // true when quads a and b (same node set) have the same cyclic orientation
 inline bool validity_same_orientation(const std::array<int, 4>& a, const std::array<int, 4>& b) {
@@ -190,7 +176,7 @@ inline Validity_report check_hex_mesh(const Hex_mesh& mesh, const Quad_surface* 
   std::vector<std::array<std::size_t, 6>> hex_face(H);
   for (std::size_t h = 0; h < H; ++h)
     for (int lf = 0; lf < 6; ++lf) {
-      auto key = internal::validity_sorted4(internal::hex_face_nodes(mesh.hexes[h], lf));
+      auto key = internal::sorted_quad(internal::hex_face_nodes(mesh.hexes[h], lf));
       auto ins = face_id.emplace(key, face_hexes.size());
       if (ins.second) face_hexes.emplace_back();
       face_hexes[ins.first->second].push_back({h, lf});
@@ -230,7 +216,7 @@ inline Validity_report check_hex_mesh(const Hex_mesh& mesh, const Quad_surface* 
   for (std::size_t h = 0; h < H; ++h)
     for (int le = 0; le < 12; ++le) {
       const auto& E = hex_edges()[le];
-      auto ins = edge_id.emplace(internal::validity_edge_key(mesh.hexes[h][E[0]], mesh.hexes[h][E[1]]),
+      auto ins = edge_id.emplace(internal::edge_key(mesh.hexes[h][E[0]], mesh.hexes[h][E[1]]),
                                  edge_hex_incidences.size());
       if (ins.second) edge_hex_incidences.push_back(0);
       ++edge_hex_incidences[ins.first->second];
@@ -262,14 +248,14 @@ inline Validity_report check_hex_mesh(const Hex_mesh& mesh, const Quad_surface* 
     }
     auto shares_edge = [&](std::size_t h, int a, int b) {
       for (const auto& E : hex_edges())
-        if (internal::validity_edge_key(mesh.hexes[h][E[0]], mesh.hexes[h][E[1]]) ==
-            internal::validity_edge_key(a, b))
+        if (internal::edge_key(mesh.hexes[h][E[0]], mesh.hexes[h][E[1]]) ==
+            internal::edge_key(a, b))
           return true;
       return false;
     };
     auto shares_face = [&](std::size_t h, const std::array<int, 4>& key) {
       for (int lf = 0; lf < 6; ++lf)
-        if (internal::validity_sorted4(internal::hex_face_nodes(mesh.hexes[h], lf)) == key) return true;
+        if (internal::sorted_quad(internal::hex_face_nodes(mesh.hexes[h], lf)) == key) return true;
       return false;
     };
     std::map<std::size_t, std::vector<int>> shared;  // other hex -> common nodes
@@ -290,7 +276,7 @@ inline Validity_report check_hex_mesh(const Hex_mesh& mesh, const Quad_surface* 
           bad = !(shares_edge(h, c[0], c[1]) && shares_edge(g, c[0], c[1]));
         else if (c.size() == 4) {
           std::array<int, 4> key = {{c[0], c[1], c[2], c[3]}};
-          key = internal::validity_sorted4(key);
+          key = internal::sorted_quad(key);
           bad = !(shares_face(h, key) && shares_face(g, key));
         }
         if (bad) {
@@ -311,7 +297,7 @@ inline Validity_report check_hex_mesh(const Hex_mesh& mesh, const Quad_surface* 
     std::vector<char> bused(N, 0);
     for (const auto& q : boundary)
       for (int i = 0; i < 4; ++i) {
-        ++bedge_count[internal::validity_edge_key(q[i], q[(i + 1) % 4])];
+        ++bedge_count[internal::edge_key(q[i], q[(i + 1) % 4])];
         bused[static_cast<std::size_t>(q[i])] = 1;
       }
     for (const auto& ec : bedge_count)
@@ -333,7 +319,7 @@ inline Validity_report check_hex_mesh(const Hex_mesh& mesh, const Quad_surface* 
       for (int lf = 0; lf < 6; ++lf) {
         const auto q = internal::hex_face_nodes(mesh.hexes[h], lf);
         for (int i = 0; i < 4; ++i) {
-          auto it = edge_id.find(internal::validity_edge_key(q[i], q[(i + 1) % 4]));
+          auto it = edge_id.find(internal::edge_key(q[i], q[(i + 1) % 4]));
           edge_faces[it->second].push_back(hex_face[h][lf]);
         }
       }

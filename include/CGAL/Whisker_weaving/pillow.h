@@ -45,15 +45,7 @@ struct Pillow_options {
 
 namespace internal {
 
-inline std::array<int, 4> pillow_sorted4(std::array<int, 4> f) {
-  std::sort(f.begin(), f.end());
-  return f;
-}
 
-inline std::array<int, 4> pillow_face(const std::array<int, 8>& h, int lf) {
-  const auto& F = hex_faces()[lf];
-  return {{h[F[0]], h[F[1]], h[F[2]], h[F[3]]}};
-}
 
 inline Point_3d pillow_newell_normal(const std::vector<Point_3d>& P, const std::array<int, 4>& q) {
   // Newell's normal, |n| = 2 * area for a planar quad; oriented like q
@@ -218,13 +210,13 @@ inline Status pillow_hexes(Hex_mesh& mesh, const std::vector<int>& shrink_set, c
   std::map<std::array<int, 4>, std::array<int, 2>> count;
   for (std::size_t h = 0; h < H; ++h)
     for (int lf = 0; lf < 6; ++lf)
-      count[internal::pillow_sorted4(internal::pillow_face(mesh.hexes[h], lf))][in_set[h] ? 0 : 1]++;
+      count[internal::sorted_quad(internal::hex_face_nodes(mesh.hexes[h], lf))][in_set[h] ? 0 : 1]++;
   // boundary faces of the set: (outward, original nodes)
   std::vector<std::array<int, 4>> bfaces, outer, inner;
   for (int h : shrink_set)
     for (int lf = 0; lf < 6; ++lf) {
-      const auto f = internal::pillow_face(mesh.hexes[static_cast<std::size_t>(h)], lf);
-      const auto& c = count[internal::pillow_sorted4(f)];
+      const auto f = internal::hex_face_nodes(mesh.hexes[static_cast<std::size_t>(h)], lf);
+      const auto& c = count[internal::sorted_quad(f)];
       const bool interior = c[1] == 0 && c[0] % 2 == 0;
       if (interior) continue;
       bfaces.push_back(f);

@@ -87,18 +87,6 @@ inline std::size_t count(const std::vector<Degeneracy_detail>& details) {
 
 namespace internal {
 
-inline std::array<int, 4> rd_face(const std::array<int, 8>& h, int lf) {
-  const auto& F = hex_faces()[lf];
-  return {{h[F[0]], h[F[1]], h[F[2]], h[F[3]]}};
-}
-inline std::array<int, 4> rd_sorted(std::array<int, 4> f) {
-  std::sort(f.begin(), f.end());
-  return f;
-}
-inline std::uint64_t rd_edge_key(int a, int b) {
-  if (a > b) std::swap(a, b);
-  return (static_cast<std::uint64_t>(static_cast<std::uint32_t>(a)) << 32) | static_cast<std::uint32_t>(b);
-}
 inline std::uint64_t rd_directed_key(int a, int b) {
   return (static_cast<std::uint64_t>(static_cast<std::uint32_t>(a)) << 32) | static_cast<std::uint32_t>(b);
 }
@@ -110,12 +98,12 @@ inline std::vector<int> rd_distinct(const std::array<int, 8>& h) {
 }
 inline bool rd_has_edge(const std::array<int, 8>& h, int a, int b) {
   for (const auto& E : hex_edges())
-    if (rd_edge_key(h[E[0]], h[E[1]]) == rd_edge_key(a, b)) return true;
+    if (edge_key(h[E[0]], h[E[1]]) == edge_key(a, b)) return true;
   return false;
 }
 inline bool rd_has_face(const std::array<int, 8>& h, const std::array<int, 4>& key) {
   for (int lf = 0; lf < 6; ++lf)
-    if (rd_sorted(rd_face(h, lf)) == key) return true;
+    if (sorted_quad(hex_face_nodes(h, lf)) == key) return true;
   return false;
 }
 // true when hexes a and b with common nodes c (sorted, distinct) meet properly
@@ -141,7 +129,7 @@ inline std::vector<std::vector<int>> rd_node_hexes(const Hex_mesh& m) {
 inline std::map<std::array<int, 4>, int> rd_face_counts(const Hex_mesh& m) {
   std::map<std::array<int, 4>, int> c;
   for (const auto& h : m.hexes)
-    for (int lf = 0; lf < 6; ++lf) c[rd_sorted(rd_face(h, lf))]++;
+    for (int lf = 0; lf < 6; ++lf) c[sorted_quad(hex_face_nodes(h, lf))]++;
   return c;
 }
 
@@ -193,7 +181,7 @@ inline Result<std::vector<int>> surface_node_map(const Hex_mesh& mesh, const Qua
         if (nb >= 0 || nb == INT_MIN) continue;
         const std::size_t q = static_cast<std::size_t>(-1 - nb);
         if (q >= surface.quads.size()) continue;
-        const auto f = internal::rd_face(mesh.hexes[h], lf);
+        const auto f = internal::hex_face_nodes(mesh.hexes[h], lf);
         const auto& Q = surface.quads[q];
         for (int s = 0; s < 4; ++s) {
           bool ok = true, any = false;
@@ -216,7 +204,7 @@ inline Result<std::vector<int>> surface_node_map(const Hex_mesh& mesh, const Qua
   std::unordered_map<std::uint64_t, std::vector<std::pair<int, int>>> by_edge;  // (face, position)
   for (const auto& h : mesh.hexes)
     for (int lf = 0; lf < 6; ++lf) {
-      const auto f = internal::rd_face(h, lf);
+      const auto f = internal::hex_face_nodes(h, lf);
       const int id = static_cast<int>(faces.size());
       faces.push_back(f);
       for (int i = 0; i < 4; ++i) by_edge[internal::rd_directed_key(f[i], f[(i + 1) % 4])].push_back({id, i});
@@ -228,7 +216,7 @@ inline Result<std::vector<int>> surface_node_map(const Hex_mesh& mesh, const Qua
   for (std::size_t i = 0; i < ns; ++i)
     if (!referenced[i] && map[i] < 0) map[i] = static_cast<int>(i);  // isolated: itself
   std::set<std::array<int, 4>> hex_face_keys;
-  for (const auto& f : faces) hex_face_keys.insert(internal::rd_sorted(f));
+  for (const auto& f : faces) hex_face_keys.insert(internal::sorted_quad(f));
   // the mesh images of Q consistent with the known nodes: hex faces, or the
   // reversed image of a known quad glued to no hex face (quads glued to each other)
   auto images = [&](const std::array<int, 4>& Q, const std::vector<std::array<int, 4>>& glued) {
@@ -269,7 +257,7 @@ inline Result<std::vector<int>> surface_node_map(const Hex_mesh& mesh, const Qua
         img[t] = map[static_cast<std::size_t>(Q[t])];
         if (img[t] < 0) known = false;
       }
-      if (known && !hex_face_keys.count(internal::rd_sorted(img))) glued.push_back({{img[0], img[3], img[2], img[1]}});
+      if (known && !hex_face_keys.count(internal::sorted_quad(img))) glued.push_back({{img[0], img[3], img[2], img[1]}});
     }
     bool progress = false;
     for (int pass = 0; pass < 2 && !progress; ++pass)  // unambiguous matches first
@@ -349,9 +337,9 @@ inline std::vector<Degeneracy_detail> find_through_cells(const Hex_mesh& mesh, c
         if (img[t] == g.first) touches = true;
       }
       if (!touches) continue;
-      auto key = internal::rd_sorted(img);
+      auto key = internal::sorted_quad(img);
       const bool distinct = std::unique(key.begin(), key.end()) == key.end();
-      key = internal::rd_sorted(img);
+      key = internal::sorted_quad(img);
       auto it = fc.find(key);
       if (!distinct || it == fc.end() || it->second != 1) d.quads.push_back(static_cast<int>(q));
     }
@@ -433,12 +421,12 @@ inline std::vector<Degeneracy_detail> find_boundary_dihedral(const Hex_mesh& mes
   const double lim = std::cos((180.0 - max_dihedral_deg) * pi / 180.0);
   for (std::size_t h = 0; h < mesh.hexes.size(); ++h) {
     std::array<bool, 6> bnd;
-    for (int lf = 0; lf < 6; ++lf) bnd[lf] = fc.at(internal::rd_sorted(internal::rd_face(mesh.hexes[h], lf))) == 1;
+    for (int lf = 0; lf < 6; ++lf) bnd[lf] = fc.at(internal::sorted_quad(internal::hex_face_nodes(mesh.hexes[h], lf))) == 1;
     for (int a = 0; a < 6; ++a)
       for (int b = a + 1; b < 6; ++b) {
         if (!bnd[a] || !bnd[b] || a / 2 == b / 2) continue;
-        const auto na = internal::rd_face_normal(mesh.points, internal::rd_face(mesh.hexes[h], a));
-        const auto nb = internal::rd_face_normal(mesh.points, internal::rd_face(mesh.hexes[h], b));
+        const auto na = internal::rd_face_normal(mesh.points, internal::hex_face_nodes(mesh.hexes[h], a));
+        const auto nb = internal::rd_face_normal(mesh.points, internal::hex_face_nodes(mesh.hexes[h], b));
         const double dot = na[0] * nb[0] + na[1] * nb[1] + na[2] * nb[2];
         if (dot <= lim) continue;
         Degeneracy_detail d;
@@ -488,7 +476,7 @@ inline Topology_defects topology_defects(const Hex_mesh& mesh) {
   std::vector<std::array<int, 6>> hf(H);
   for (std::size_t h = 0; h < H; ++h)
     for (int lf = 0; lf < 6; ++lf) {
-      auto ins = fid.emplace(rd_sorted(rd_face(mesh.hexes[h], lf)), static_cast<int>(fcount.size()));
+      auto ins = fid.emplace(sorted_quad(hex_face_nodes(mesh.hexes[h], lf)), static_cast<int>(fcount.size()));
       if (ins.second) fcount.push_back(0);
       fcount[static_cast<std::size_t>(ins.first->second)]++;
       hf[h][lf] = ins.first->second;
@@ -499,7 +487,7 @@ inline Topology_defects topology_defects(const Hex_mesh& mesh) {
   std::vector<int> ehex;
   for (std::size_t h = 0; h < H; ++h)
     for (const auto& E : hex_edges()) {
-      auto ins = eid.emplace(rd_edge_key(mesh.hexes[h][E[0]], mesh.hexes[h][E[1]]), static_cast<int>(ehex.size()));
+      auto ins = eid.emplace(edge_key(mesh.hexes[h][E[0]], mesh.hexes[h][E[1]]), static_cast<int>(ehex.size()));
       if (ins.second) ehex.push_back(0);
       ehex[static_cast<std::size_t>(ins.first->second)]++;
     }
@@ -507,9 +495,9 @@ inline Topology_defects topology_defects(const Hex_mesh& mesh) {
   std::unordered_map<std::uint64_t, int> bedge;
   for (std::size_t h = 0; h < H; ++h)
     for (int lf = 0; lf < 6; ++lf) {
-      const auto q = rd_face(mesh.hexes[h], lf);
+      const auto q = hex_face_nodes(mesh.hexes[h], lf);
       for (int i = 0; i < 4; ++i) {
-        const auto k = rd_edge_key(q[i], q[(i + 1) % 4]);
+        const auto k = edge_key(q[i], q[(i + 1) % 4]);
         ef[static_cast<std::size_t>(eid[k])].push_back(hf[h][lf]);
         if (fcount[static_cast<std::size_t>(hf[h][lf])] == 1) bedge[k]++;
       }
@@ -548,7 +536,7 @@ inline std::vector<int> separating_set(const Hex_mesh& mesh, const std::map<std:
   for (std::size_t i = 0; i < set.size(); ++i) {
     const int k = set[i];
     for (int lf = 0; lf < 6; ++lf) {
-      const auto f = rd_face(mesh.hexes[static_cast<std::size_t>(k)], lf);
+      const auto f = hex_face_nodes(mesh.hexes[static_cast<std::size_t>(k)], lf);
       std::vector<int> I;
       for (int v : f)
         if (std::binary_search(gn.begin(), gn.end(), v)) I.push_back(v);
@@ -558,13 +546,13 @@ inline std::vector<int> separating_set(const Hex_mesh& mesh, const std::map<std:
       if (I.size() == 2) {
         bool edge_of_f = false;
         for (int t = 0; t < 4; ++t)
-          if (rd_edge_key(f[t], f[(t + 1) % 4]) == rd_edge_key(I[0], I[1])) edge_of_f = true;
+          if (edge_key(f[t], f[(t + 1) % 4]) == edge_key(I[0], I[1])) edge_of_f = true;
         ok = edge_of_f && rd_has_edge(G, I[0], I[1]);
       } else if (I.size() == 4) {
-        ok = rd_has_face(G, rd_sorted(f));
+        ok = rd_has_face(G, sorted_quad(f));
       }
       if (ok) continue;
-      auto it = fh.find(rd_sorted(f));
+      auto it = fh.find(sorted_quad(f));
       bool added = false;
       for (int o : it->second) {
         if (o == g) return {};
@@ -587,7 +575,7 @@ inline std::map<std::array<int, 4>, std::vector<int>> rd_face_hexes(const Hex_me
   std::map<std::array<int, 4>, std::vector<int>> fh;
   for (std::size_t h = 0; h < m.hexes.size(); ++h)
     for (int lf = 0; lf < 6; ++lf) {
-      auto& v = fh[rd_sorted(rd_face(m.hexes[h], lf))];
+      auto& v = fh[sorted_quad(hex_face_nodes(m.hexes[h], lf))];
       if (v.empty() || v.back() != static_cast<int>(h)) v.push_back(static_cast<int>(h));
     }
   return fh;
@@ -696,7 +684,7 @@ inline std::size_t rd_one_by_one(Hex_mesh& mesh, bool meets, const Resolve_optio
         around.erase(std::unique(around.begin(), around.end()), around.end());
         add(around);
         for (int lf = 0; lf < 6; ++lf)
-          for (int o : fh.at(rd_sorted(rd_face(mesh.hexes[static_cast<std::size_t>(h)], lf)))) nbrs.push_back(o);
+          for (int o : fh.at(sorted_quad(hex_face_nodes(mesh.hexes[static_cast<std::size_t>(h)], lf)))) nbrs.push_back(o);
         std::sort(nbrs.begin(), nbrs.end());
         nbrs.erase(std::unique(nbrs.begin(), nbrs.end()), nbrs.end());
         add(nbrs);

@@ -73,10 +73,6 @@ struct Edge_split_report {
 
 namespace internal {
 
-inline std::uint64_t split_edge_key(int a, int b) {
-  if (a > b) std::swap(a, b);
-  return (std::uint64_t(std::uint32_t(a)) << 32) | std::uint32_t(b);
-}
 
 /// edge key -> the hexes having that edge; boundary edges (edges of a face
 /// that only one hex has) are marked in `on_boundary`
@@ -91,7 +87,7 @@ inline Edge_rings make_edge_rings(const Hex_mesh& mesh) {
   std::map<std::array<int, 4>, std::pair<int, std::array<int, 4>>> faces;
   for (std::size_t h = 0; h < mesh.hexes.size(); ++h) {
     const auto& c = mesh.hexes[h];
-    for (const auto& e : hex_edges()) r.hexes[split_edge_key(c[e[0]], c[e[1]])].push_back(int(h));
+    for (const auto& e : hex_edges()) r.hexes[edge_key(c[e[0]], c[e[1]])].push_back(int(h));
     for (const auto& f : hex_faces()) {
       const std::array<int, 4> cycle{{c[f[0]], c[f[1]], c[f[2]], c[f[3]]}};
       std::array<int, 4> k = cycle;
@@ -103,7 +99,7 @@ inline Edge_rings make_edge_rings(const Hex_mesh& mesh) {
   }
   for (const auto& kv : faces)
     if (kv.second.first == 1)  // a face of the mesh boundary: its 4 edges are boundary edges
-      for (int i = 0; i < 4; ++i) r.on_boundary[split_edge_key(kv.second.second[i], kv.second.second[(i + 1) % 4])] = 1;
+      for (int i = 0; i < 4; ++i) r.on_boundary[edge_key(kv.second.second[i], kv.second.second[(i + 1) % 4])] = 1;
   return r;
 }
 
@@ -239,12 +235,12 @@ inline bool link_half(const Hex_mesh& mesh, int a, int b, const std::vector<int>
         queue.push_back(y);
       }
   if (!parent.count(x1)) return false;
-  std::set<std::uint64_t> cycle{split_edge_key(b, x0), split_edge_key(b, x1)};
-  for (int y = x1; y != x0; y = parent[y]) cycle.insert(split_edge_key(y, parent[y]));
+  std::set<std::uint64_t> cycle{edge_key(b, x0), edge_key(b, x1)};
+  for (int y = x1; y != x0; y = parent[y]) cycle.insert(edge_key(y, parent[y]));
   // flood the triangles from ring[0] without crossing the cycle
   std::map<std::uint64_t, std::vector<std::size_t>> by_edge;
   for (std::size_t t = 0; t < tri.size(); ++t)
-    for (int i = 0; i < 3; ++i) by_edge[split_edge_key(tri[t][std::size_t(i)], tri[t][std::size_t((i + 1) % 3)])].push_back(t);
+    for (int i = 0; i < 3; ++i) by_edge[edge_key(tri[t][std::size_t(i)], tri[t][std::size_t((i + 1) % 3)])].push_back(t);
   std::vector<char> seen(tri.size(), 0);
   std::vector<std::size_t> stack{std::size_t(std::find(hs.begin(), hs.end(), ring[0]) - hs.begin())};
   seen[stack[0]] = 1;
@@ -252,7 +248,7 @@ inline bool link_half(const Hex_mesh& mesh, int a, int b, const std::vector<int>
     const std::size_t t = stack.back();
     stack.pop_back();
     for (int i = 0; i < 3; ++i) {
-      const auto key = split_edge_key(tri[t][std::size_t(i)], tri[t][std::size_t((i + 1) % 3)]);
+      const auto key = edge_key(tri[t][std::size_t(i)], tri[t][std::size_t((i + 1) % 3)]);
       if (cycle.count(key)) continue;
       for (std::size_t u : by_edge[key])
         if (!seen[u]) {

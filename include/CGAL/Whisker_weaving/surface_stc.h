@@ -48,10 +48,6 @@ struct Quad_adjacency {
   bool is_consistently_oriented() const { return number_of_misoriented_edges == 0; }
 };
 
-inline std::uint64_t edge_key(int a, int b) {
-  if (a > b) std::swap(a, b);
-  return (std::uint64_t(std::uint32_t(a)) << 32) | std::uint32_t(b);
-}
 
 /// Builds the quad adjacency of `s` (linear time, hash map on edges).
 inline Quad_adjacency build_quad_adjacency(const Quad_surface& s) {

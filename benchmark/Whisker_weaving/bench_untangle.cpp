@@ -8,6 +8,7 @@
 // scrambled mesh directly, and smooth then untangle. Prints a Markdown table.
 
 #include <CGAL/Whisker_weaving/Hex_mesh.h>
+#include <CGAL/Whisker_weaving/generators.h>
 #include <CGAL/Whisker_weaving/smooth.h>
 #include <CGAL/Whisker_weaving/untangle.h>
 
@@ -26,41 +27,6 @@ namespace {
 
 using Map = std::function<WW::Point_3d(double, double, double)>;
 
-WW::Hex_mesh block(int nx, int ny, int nz, const Map& f) {
-  WW::Hex_mesh m;
-  auto id = [&](int i, int j, int k) { return (k * (ny + 1) + j) * (nx + 1) + i; };
-  for (int k = 0; k <= nz; ++k)
-    for (int j = 0; j <= ny; ++j)
-      for (int i = 0; i <= nx; ++i) {
-        m.points.push_back(f(double(i) / nx, double(j) / ny, double(k) / nz));
-        m.on_surface.push_back(i == 0 || j == 0 || k == 0 || i == nx || j == ny || k == nz);
-      }
-  for (int k = 0; k < nz; ++k)
-    for (int j = 0; j < ny; ++j)
-      for (int i = 0; i < nx; ++i)
-        m.hexes.push_back({{id(i, j, k), id(i + 1, j, k), id(i + 1, j + 1, k), id(i, j + 1, k),
-                            id(i, j, k + 1), id(i + 1, j, k + 1), id(i + 1, j + 1, k + 1), id(i, j + 1, k + 1)}});
-  if (WW::internal::hex_geometry::hex_scaled_jacobian(m, 0) < 0)
-    for (auto& h : m.hexes) h = {{h[4], h[5], h[6], h[7], h[0], h[1], h[2], h[3]}};
-  return m;
-}
-
-// displace every interior node by a uniform random vector of size up to
-// `amp` times the smallest incident edge length
-void scramble(WW::Hex_mesh& m, double amp, unsigned seed) {
-  std::vector<double> h(m.points.size(), 1e300);
-  for (const auto& hx : m.hexes)
-    for (const auto& e : WW::hex_edges()) {
-      double l = std::sqrt(WW::internal::hex_geometry::norm2(WW::internal::hex_geometry::sub(m.points[hx[e[0]]], m.points[hx[e[1]]])));
-      h[hx[e[0]]] = std::min(h[hx[e[0]]], l);
-      h[hx[e[1]]] = std::min(h[hx[e[1]]], l);
-    }
-  std::mt19937 rng(seed);
-  std::uniform_real_distribution<double> U(-1, 1);
-  for (std::size_t i = 0; i < m.points.size(); ++i)
-    if (!m.on_surface[i])
-      for (int a = 0; a < 3; ++a) m.points[i][a] += amp * h[i] * U(rng);
-}
 
 struct Shape {
   std::string name;
@@ -132,8 +98,8 @@ int main(int argc, char** argv) {
     for (const auto& sz : sizes) {
       std::size_t nh = std::size_t(sz[0]) * sz[1] * sz[2];
       if (nh > max_hexes) continue;
-      WW::Hex_mesh base = block(sz[0], sz[1], sz[2], s.f);
-      scramble(base, amp, seed);
+      WW::Hex_mesh base = WW::make_block_mesh(sz[0], sz[1], sz[2], s.f);
+      WW::scramble_interior_nodes(base, amp, seed);
       for (int pipeline = 0; pipeline < (smooth_pipeline ? 2 : 1); ++pipeline) {
         WW::Hex_mesh m = base;
         double ts = 0;

@@ -3,6 +3,7 @@
 // Node placement: smooth() and untangle() on structured block meshes.
 
 #include <CGAL/Whisker_weaving/Hex_mesh.h>
+#include <CGAL/Whisker_weaving/generators.h>
 #include <CGAL/Whisker_weaving/optimize_quality.h>
 #include <CGAL/Whisker_weaving/quality.h>
 #include <CGAL/Whisker_weaving/smooth.h>
@@ -24,39 +25,6 @@ namespace {
 const double pi = 3.14159265358979323846;
 using Map = std::function<WW::Point_3d(double, double, double)>;
 
-WW::Hex_mesh block(int nx, int ny, int nz, const Map& f) {
-  WW::Hex_mesh m;
-  auto id = [&](int i, int j, int k) { return (k * (ny + 1) + j) * (nx + 1) + i; };
-  for (int k = 0; k <= nz; ++k)
-    for (int j = 0; j <= ny; ++j)
-      for (int i = 0; i <= nx; ++i) {
-        m.points.push_back(f(double(i) / nx, double(j) / ny, double(k) / nz));
-        m.on_surface.push_back(i == 0 || j == 0 || k == 0 || i == nx || j == ny || k == nz);
-      }
-  for (int k = 0; k < nz; ++k)
-    for (int j = 0; j < ny; ++j)
-      for (int i = 0; i < nx; ++i)
-        m.hexes.push_back({{id(i, j, k), id(i + 1, j, k), id(i + 1, j + 1, k), id(i, j + 1, k), id(i, j, k + 1),
-                            id(i + 1, j, k + 1), id(i + 1, j + 1, k + 1), id(i, j + 1, k + 1)}});
-  if (WW::scaled_jacobian(m, 0) < 0)
-    for (auto& h : m.hexes) h = {{h[4], h[5], h[6], h[7], h[0], h[1], h[2], h[3]}};
-  return m;
-}
-
-void scramble(WW::Hex_mesh& m, double amp, unsigned seed) {
-  std::vector<double> h(m.points.size(), 1e300);
-  for (const auto& hx : m.hexes)
-    for (const auto& e : WW::hex_edges()) {
-      double l = std::sqrt(HG::norm2(HG::sub(m.points[hx[e[0]]], m.points[hx[e[1]]])));
-      h[hx[e[0]]] = std::min(h[hx[e[0]]], l);
-      h[hx[e[1]]] = std::min(h[hx[e[1]]], l);
-    }
-  std::mt19937 rng(seed);
-  std::uniform_real_distribution<double> U(-1, 1);
-  for (std::size_t i = 0; i < m.points.size(); ++i)
-    if (!m.on_surface[i])
-      for (int a = 0; a < 3; ++a) m.points[i][a] += amp * h[i] * U(rng);
-}
 
 WW::Point_3d box(double u, double v, double w) { return {{2 * u, v, 1.5 * w}}; }
 WW::Point_3d cylinder_sector(double u, double v, double w) {
@@ -88,7 +56,7 @@ bool surface_bit_identical(const WW::Hex_mesh& a, const WW::Hex_mesh& b) {
 }
 
 void check_untangle(WW::Hex_mesh m, double amp, unsigned seed, double sj_threshold) {
-  scramble(m, amp, seed);
+  WW::scramble_interior_nodes(m, amp, seed);
   const WW::Hex_mesh in = m;
   const std::size_t inv0 = inverted_count(m);
   REQUIRE(inv0 > m.hexes.size() / 10);  // the scramble really tangles the mesh
@@ -111,8 +79,8 @@ void check_untangle(WW::Hex_mesh m, double amp, unsigned seed, double sj_thresho
 }  // namespace
 
 TEST_CASE("internal scaled Jacobian agrees with quality.h", "[untangle]") {
-  WW::Hex_mesh m = block(6, 6, 6, shell_sector);
-  scramble(m, 0.8, 7);
+  WW::Hex_mesh m = WW::make_block_mesh(6, 6, 6, shell_sector);
+  WW::scramble_interior_nodes(m, 0.8, 7);
   for (std::size_t h = 0; h < m.hexes.size(); ++h) {
     REQUIRE(HG::hex_scaled_jacobian(m, h) == Approx(WW::scaled_jacobian(m, h)).margin(1e-12));
     HG::Vec3 q[8];
@@ -122,8 +90,8 @@ TEST_CASE("internal scaled Jacobian agrees with quality.h", "[untangle]") {
 }
 
 TEST_CASE("foldover-free energy gradient matches finite differences", "[untangle]") {
-  WW::Hex_mesh m = block(3, 3, 3, cylinder_sector);
-  scramble(m, 0.9, 3);
+  WW::Hex_mesh m = WW::make_block_mesh(3, 3, 3, cylinder_sector);
+  WW::scramble_interior_nodes(m, 0.9, 3);
   std::vector<int> var(m.points.size(), -1), nodes;
   for (std::size_t i = 0; i < m.points.size(); ++i)
     if (!m.on_surface[i]) {
@@ -147,19 +115,19 @@ TEST_CASE("foldover-free energy gradient matches finite differences", "[untangle
 }
 
 TEST_CASE("untangle a scrambled 6x6x6 box", "[untangle]") {
-  check_untangle(block(6, 6, 6, box), 0.6, 11, 0.9);
+  check_untangle(WW::make_block_mesh(6, 6, 6, box), 0.6, 11, 0.9);
 }
 
 TEST_CASE("untangle a scrambled 6x6x6 cylinder sector", "[untangle]") {
-  check_untangle(block(6, 6, 6, cylinder_sector), 1.0, 12, 0.7);
+  check_untangle(WW::make_block_mesh(6, 6, 6, cylinder_sector), 1.0, 12, 0.7);
 }
 
 TEST_CASE("untangle a scrambled 6x6x6 spherical-shell sector", "[untangle]") {
-  check_untangle(block(6, 6, 6, shell_sector), 1.0, 13, 0.5);
+  check_untangle(WW::make_block_mesh(6, 6, 6, shell_sector), 1.0, 13, 0.5);
 }
 
 TEST_CASE("untangle a heavily scrambled 10x10x10 spherical-shell sector", "[untangle]") {
-  check_untangle(block(10, 10, 10, shell_sector), 2.0, 14, 0.3);
+  check_untangle(WW::make_block_mesh(10, 10, 10, shell_sector), 2.0, 14, 0.3);
 }
 
 TEST_CASE("restarting epsilon untangles what the plain schedule leaves tangled", "[untangle]") {
@@ -167,8 +135,8 @@ TEST_CASE("restarting epsilon untangles what the plain schedule leaves tangled",
   // epsilon too slowly from its large start and 30 outer iterations end with
   // ~100 hexes inverted (checked below, so the test shows the difference);
   // restarting epsilon every 10 outer iterations (the default) finishes
-  WW::Hex_mesh m0 = block(10, 10, 10, thick_c);
-  scramble(m0, 3.0, 1);
+  WW::Hex_mesh m0 = WW::make_block_mesh(10, 10, 10, thick_c);
+  WW::scramble_interior_nodes(m0, 3.0, 1);
   REQUIRE(inverted_count(m0) > m0.hexes.size() / 2);
   WW::Untangle_options o;
   o.optimize_quality = false;  // the L-BFGS stage alone
@@ -189,8 +157,8 @@ TEST_CASE("restarting epsilon untangles what the plain schedule leaves tangled",
 }
 
 TEST_CASE("untangle with one thread gives a valid mesh too", "[untangle]") {
-  WW::Hex_mesh m = block(8, 8, 8, cylinder_sector);
-  scramble(m, 1.0, 15);
+  WW::Hex_mesh m = WW::make_block_mesh(8, 8, 8, cylinder_sector);
+  WW::scramble_interior_nodes(m, 1.0, 15);
   WW::Untangle_options o;
   o.threads = 1;
   WW::Untangle_report r = WW::untangle(m, o);
@@ -199,8 +167,8 @@ TEST_CASE("untangle with one thread gives a valid mesh too", "[untangle]") {
 }
 
 TEST_CASE("untangle on a valid mesh does not lower the minimum", "[untangle]") {
-  WW::Hex_mesh m = block(6, 6, 6, shell_sector);
-  scramble(m, 0.1, 16);
+  WW::Hex_mesh m = WW::make_block_mesh(6, 6, 6, shell_sector);
+  WW::scramble_interior_nodes(m, 0.1, 16);
   const WW::Hex_mesh in = m;
   REQUIRE(inverted_count(m) == 0);
   WW::Untangle_report r = WW::untangle(m);
@@ -211,8 +179,8 @@ TEST_CASE("untangle on a valid mesh does not lower the minimum", "[untangle]") {
 
 TEST_CASE("smooth never inverts a valid mesh", "[smooth]") {
   for (auto f : {Map(box), Map(cylinder_sector), Map(shell_sector), Map(thick_c)}) {
-    WW::Hex_mesh m = block(6, 12, 4, f);
-    scramble(m, 0.15, 21);
+    WW::Hex_mesh m = WW::make_block_mesh(6, 12, 4, f);
+    WW::scramble_interior_nodes(m, 0.15, 21);
     const WW::Hex_mesh in = m;
     REQUIRE(inverted_count(m) == 0);
     WW::Smooth_report r = WW::smooth(m);
@@ -230,7 +198,7 @@ TEST_CASE("smooth keeps a valid mesh valid where plain Laplacian would invert it
   // a thin V-shaped strip with a sharp kink: full Laplacian steps of the
   // nodes near the kink would invert hexes (those moves must be rejected)
   WW::Hex_mesh m =
-      block(16, 8, 2, [](double u, double v, double w) { return WW::Point_3d{{u, 0.2 * v + 3 * std::abs(u - 0.5), 0.3 * w}}; });
+      WW::make_block_mesh(16, 8, 2, [](double u, double v, double w) { return WW::Point_3d{{u, 0.2 * v + 3 * std::abs(u - 0.5), 0.3 * w}}; });
   REQUIRE(inverted_count(m) == 0);
   for (bool smart : {true, false}) {
     WW::Hex_mesh mm = m;
@@ -249,8 +217,8 @@ TEST_CASE("smooth keeps a valid mesh valid where plain Laplacian would invert it
 }
 
 TEST_CASE("smooth does not increase the number of inverted hexes of a tangled mesh", "[smooth]") {
-  WW::Hex_mesh m = block(6, 6, 6, shell_sector);
-  scramble(m, 1.0, 22);
+  WW::Hex_mesh m = WW::make_block_mesh(6, 6, 6, shell_sector);
+  WW::scramble_interior_nodes(m, 1.0, 22);
   const WW::Hex_mesh in = m;
   WW::Smooth_report r = WW::smooth(m);
   CHECK(r.inverted_before == inverted_count(in));
@@ -260,7 +228,7 @@ TEST_CASE("smooth does not increase the number of inverted hexes of a tangled me
 }
 
 TEST_CASE("a mesh whose nodes are all surface nodes is left untouched", "[smooth][untangle]") {
-  WW::Hex_mesh m = block(2, 2, 1, box);  // every node is on the boundary
+  WW::Hex_mesh m = WW::make_block_mesh(2, 2, 1, box);  // every node is on the boundary
   // make one hex inverted: nothing can fix it by moving nodes
   std::swap(m.points[0], m.points[1]);
   for (char c : m.on_surface) REQUIRE(c);
@@ -286,15 +254,15 @@ TEST_CASE("empty mesh and bad indices are reported", "[smooth][untangle]") {
   WW::Hex_mesh e;
   CHECK(WW::untangle(e).free_nodes == 0);
   CHECK(WW::smooth(e).free_nodes == 0);
-  WW::Hex_mesh b = block(1, 1, 1, box);
+  WW::Hex_mesh b = WW::make_block_mesh(1, 1, 1, box);
   b.hexes[0][3] = 99;
   CHECK_FALSE(WW::untangle(b).message.empty());
   CHECK_FALSE(WW::smooth(b).message.empty());
 }
 
 TEST_CASE("smooth gives the same result on 1 and 2 threads", "[smooth]") {
-  WW::Hex_mesh m = block(28, 28, 28, cylinder_sector);
-  scramble(m, 0.3, 23);
+  WW::Hex_mesh m = WW::make_block_mesh(28, 28, 28, cylinder_sector);
+  WW::scramble_interior_nodes(m, 0.3, 23);
   WW::Hex_mesh a = m, b = m;
   WW::Smooth_options o;
   o.iterations = 5;
@@ -308,8 +276,8 @@ TEST_CASE("smooth gives the same result on 1 and 2 threads", "[smooth]") {
 }
 
 TEST_CASE("quality energy gradient matches finite differences", "[smooth][optimize_quality]") {
-  WW::Hex_mesh m = block(3, 3, 3, shell_sector);
-  scramble(m, 0.3, 31);
+  WW::Hex_mesh m = WW::make_block_mesh(3, 3, 3, shell_sector);
+  WW::scramble_interior_nodes(m, 0.3, 31);
   REQUIRE(inverted_count(m) == 0);
   std::vector<int> var(m.points.size(), -1), nodes;
   for (std::size_t i = 0; i < m.points.size(); ++i)
@@ -339,8 +307,8 @@ TEST_CASE("quality energy gradient matches finite differences", "[smooth][optimi
 
 TEST_CASE("optimize_quality raises the mean, never lowers the minimum, keeps the surface", "[smooth][optimize_quality]") {
   for (auto f : {Map(box), Map(cylinder_sector), Map(shell_sector), Map(thick_c)}) {
-    WW::Hex_mesh m = block(6, 8, 5, f);
-    scramble(m, 0.3, 32);
+    WW::Hex_mesh m = WW::make_block_mesh(6, 8, 5, f);
+    WW::scramble_interior_nodes(m, 0.3, 32);
     const WW::Hex_mesh in = m;
     REQUIRE(inverted_count(m) == 0);
     WW::Quality_optimize_report r = WW::optimize_quality(m);
@@ -358,8 +326,8 @@ TEST_CASE("optimize_quality raises the mean, never lowers the minimum, keeps the
 }
 
 TEST_CASE("optimize_quality leaves a tangled mesh alone", "[smooth][optimize_quality]") {
-  WW::Hex_mesh m = block(5, 5, 5, box);
-  scramble(m, 1.0, 33);
+  WW::Hex_mesh m = WW::make_block_mesh(5, 5, 5, box);
+  WW::scramble_interior_nodes(m, 1.0, 33);
   REQUIRE(inverted_count(m) > 0);
   const WW::Hex_mesh in = m;
   WW::Quality_optimize_report r = WW::optimize_quality(m);
@@ -369,8 +337,8 @@ TEST_CASE("optimize_quality leaves a tangled mesh alone", "[smooth][optimize_qua
 }
 
 TEST_CASE("untangle + quality optimisation beats untangle alone on the mean", "[smooth][untangle][optimize_quality]") {
-  WW::Hex_mesh m = block(6, 6, 6, thick_c);
-  scramble(m, 1.0, 34);
+  WW::Hex_mesh m = WW::make_block_mesh(6, 6, 6, thick_c);
+  WW::scramble_interior_nodes(m, 1.0, 34);
   REQUIRE(inverted_count(m) > 0);
   WW::Hex_mesh a = m, b = m;
   WW::Untangle_options plain;

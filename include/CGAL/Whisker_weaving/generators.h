@@ -6,11 +6,14 @@
 /// \file generators.h
 /// Closed quad surfaces for tests and benchmarks.
 
+#include <CGAL/Whisker_weaving/Hex_mesh.h>
 #include <CGAL/Whisker_weaving/Quad_surface.h>
+#include <CGAL/Whisker_weaving/quality.h>
 #include <CGAL/Whisker_weaving/surface_stc.h>
 
 #include <algorithm>
 #include <array>
+#include <cmath>
 #include <cstdint>
 #include <map>
 #include <random>
@@ -172,6 +175,54 @@ inline Quad_surface make_random_simple_surface(std::uint32_t seed, int max_n = 5
   for (auto& p : s.points)
     for (double& x : p) x += j(rng);
   return s;
+}
+
+/// \ingroup PkgWhiskerWeavingRef
+/// A structured block of `nx` × `ny` × `nz` hexes: grid node (i, j, k) is
+/// placed at `map(i / nx, j / ny, k / nz)` (a callable from three doubles in
+/// [0, 1] to a `Point_3d`), nodes of the block's boundary are flagged in
+/// `on_surface`, and the hexes are in VTK order, reversed as a whole when
+/// `map` turns them inside out. Test meshes for `smooth()` and `untangle()`.
+template <class Map>
+Hex_mesh make_block_mesh(int nx, int ny, int nz, const Map& map) {
+  Hex_mesh m;
+  auto id = [&](int i, int j, int k) { return (k * (ny + 1) + j) * (nx + 1) + i; };
+  for (int k = 0; k <= nz; ++k)
+    for (int j = 0; j <= ny; ++j)
+      for (int i = 0; i <= nx; ++i) {
+        m.points.push_back(map(double(i) / nx, double(j) / ny, double(k) / nz));
+        m.on_surface.push_back(i == 0 || j == 0 || k == 0 || i == nx || j == ny || k == nz);
+      }
+  for (int k = 0; k < nz; ++k)
+    for (int j = 0; j < ny; ++j)
+      for (int i = 0; i < nx; ++i)
+        m.hexes.push_back({{id(i, j, k), id(i + 1, j, k), id(i + 1, j + 1, k), id(i, j + 1, k), id(i, j, k + 1),
+                            id(i + 1, j, k + 1), id(i + 1, j + 1, k + 1), id(i, j + 1, k + 1)}});
+  if (!m.hexes.empty() && scaled_jacobian(m, 0) < 0)
+    for (auto& h : m.hexes) h = {{h[4], h[5], h[6], h[7], h[0], h[1], h[2], h[3]}};
+  return m;
+}
+
+/// \ingroup PkgWhiskerWeavingRef
+/// Moves every node not flagged in `mesh.on_surface` by a uniform random
+/// vector in [-a, a]^3, a = `amplitude` times the node's shortest incident
+/// edge (std::mt19937 seeded with `seed`, so runs are reproducible): many
+/// hexes invert for amplitudes of 0.5 and more. Test input for `untangle()`.
+inline void scramble_interior_nodes(Hex_mesh& mesh, double amplitude, unsigned seed) {
+  std::vector<double> h(mesh.points.size(), 1e300);
+  for (const auto& hx : mesh.hexes)
+    for (const auto& e : hex_edges()) {
+      const Point_3d& p = mesh.points[std::size_t(hx[e[0]])];
+      const Point_3d& q = mesh.points[std::size_t(hx[e[1]])];
+      const double l = std::sqrt((p[0] - q[0]) * (p[0] - q[0]) + (p[1] - q[1]) * (p[1] - q[1]) + (p[2] - q[2]) * (p[2] - q[2]));
+      h[std::size_t(hx[e[0]])] = std::min(h[std::size_t(hx[e[0]])], l);
+      h[std::size_t(hx[e[1]])] = std::min(h[std::size_t(hx[e[1]])], l);
+    }
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> U(-1, 1);
+  for (std::size_t i = 0; i < mesh.points.size(); ++i)
+    if (!mesh.is_surface_node(i))
+      for (int a = 0; a < 3; ++a) mesh.points[i][a] += amplitude * h[i] * U(rng);
 }
 
 }  // namespace Whisker_weaving

@@ -90,6 +90,20 @@ Hex_mesh unit_hex(const std::array<Point_3d, 8>& p) {
   return m;
 }
 
+// hex 1 is the unit cube next to hex 0 (x in [1,2]) but with its own copy of
+// node 6: they share nodes 1, 2, 5 only (a non-simplicial meet)
+Hex_mesh two_hexes_sharing_three_nodes() {
+  Hex_mesh m = unit_hex({{{{0, 0, 0}}, {{1, 0, 0}}, {{1, 1, 0}}, {{0, 1, 0}}, {{0, 0, 1}}, {{1, 0, 1}}, {{1, 1, 1}},
+                          {{0, 1, 1}}}});
+  for (Point_3d p : {Point_3d{{2, 0, 0}}, Point_3d{{2, 1, 0}}, Point_3d{{2, 0, 1}}, Point_3d{{2, 1, 1}},
+                     Point_3d{{1, 1, 1.1}}}) {
+    m.points.push_back(p);
+    m.on_surface.push_back(1);
+  }
+  m.hexes.push_back({{1, 8, 9, 2, 5, 10, 11, 12}});
+  return m;
+}
+
 Quad_surface read_corpus(const std::string& name) {
   auto soup = read_polygon_soup(corpus + "/" + name);
   REQUIRE(soup.ok());
@@ -204,16 +218,7 @@ TEST_CASE("pillow_hexes rejects bad shrink sets and leaves the mesh unchanged") 
 }
 
 TEST_CASE("pillow_hexes works on a degenerate complex (two hexes sharing 3 nodes)") {
-  // hex 1 is the unit cube next to hex 0 (x in [1,2]) but with its own copy of
-  // node 6: they share nodes 1, 2, 5 only
-  Hex_mesh m = unit_hex({{{{0, 0, 0}}, {{1, 0, 0}}, {{1, 1, 0}}, {{0, 1, 0}}, {{0, 0, 1}}, {{1, 0, 1}}, {{1, 1, 1}},
-                          {{0, 1, 1}}}});
-  for (Point_3d p : {Point_3d{{2, 0, 0}}, Point_3d{{2, 1, 0}}, Point_3d{{2, 0, 1}}, Point_3d{{2, 1, 1}},
-                     Point_3d{{1, 1, 1.1}}}) {
-    m.points.push_back(p);
-    m.on_surface.push_back(1);
-  }
-  m.hexes.push_back({{1, 8, 9, 2, 5, 10, 11, 12}});
+  Hex_mesh m = two_hexes_sharing_three_nodes();
   REQUIRE(find_non_simplicial_meets(m).size() == 1);
   REQUIRE(pillow_hexes(m, {0}).ok());
   CHECK(m.hexes.size() == 2 + 6);
@@ -241,14 +246,7 @@ TEST_CASE("detectors find nothing on structured blocks") {
 }
 
 TEST_CASE("non-simplicial meet detector: two hexes sharing 3 nodes") {
-  Hex_mesh m = unit_hex({{{{0, 0, 0}}, {{1, 0, 0}}, {{1, 1, 0}}, {{0, 1, 0}}, {{0, 0, 1}}, {{1, 0, 1}}, {{1, 1, 1}},
-                          {{0, 1, 1}}}});
-  for (Point_3d p : {Point_3d{{2, 0, 0}}, Point_3d{{2, 1, 0}}, Point_3d{{2, 0, 1}}, Point_3d{{2, 1, 1}},
-                     Point_3d{{1, 1, 1.1}}}) {
-    m.points.push_back(p);
-    m.on_surface.push_back(1);
-  }
-  m.hexes.push_back({{1, 8, 9, 2, 5, 10, 11, 12}});
+  Hex_mesh m = two_hexes_sharing_three_nodes();
   const auto d = find_non_simplicial_meets(m);
   REQUIRE(d.size() == 1);
   CHECK(d[0].kind == Degeneracy_kind::non_simplicial_meet);

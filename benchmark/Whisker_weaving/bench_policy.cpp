@@ -6,11 +6,11 @@
 //        bench_policy --scan               (the four large parts: which settings of the optional
 //                                           rules leave fewer degeneracies than none with no
 //                                           higher maximum valence)
-#include <CGAL/Whisker_weaving/IO/read_surface.h>
 #include <CGAL/Whisker_weaving/simplify_loops.h>
 #include <CGAL/Whisker_weaving/surface_stc.h>
-#include <CGAL/Whisker_weaving/validate_surface.h>
 #include <CGAL/Whisker_weaving/weave.h>
+
+#include "bench_corpus.h"
 
 #include <algorithm>
 #include <cstdio>
@@ -20,17 +20,13 @@
 
 using namespace CGAL::Whisker_weaving;
 
-#ifndef WW_SOURCE_DIR
-#define WW_SOURCE_DIR "."
-#endif
 
 namespace {
+// read + validate, then loop simplification when the loops self-intersect
 Quad_surface load(const std::string& path) {
-  auto soup = read_polygon_soup(path);
-  if (!soup) { std::fprintf(stderr, "%s\n", soup.error().message.c_str()); std::exit(1); }
-  auto val = validate_surface(soup.value());
-  if (!val) { std::fprintf(stderr, "%s\n", val.error().message.c_str()); std::exit(1); }
-  Quad_surface s = val.value().surface;
+  auto v = ww_bench::read_surface(path);
+  if (!v) { std::fprintf(stderr, "%s\n", v.error().message.c_str()); std::exit(1); }
+  Quad_surface s = v.value();
   if (compute_surface_stc(s).number_of_self_intersections() > 0) {
     auto r = simplify_loops(s);
     if (!r) { std::fprintf(stderr, "%s: %s\n", path.c_str(), r.error().message.c_str()); std::exit(1); }
@@ -50,7 +46,7 @@ int max_hexes_per_node(const Hex_mesh& m) {
 // per part, degeneracies / none's and max valence / none's, '*' when both
 // criteria of the issue hold (fewer degeneracies, no higher valence).
 int scan() {
-  const std::string d = std::string(WW_SOURCE_DIR) + "/test/Whisker_weaving/data/corpus/good/";
+  const std::string d = ww_bench::corpus_dir() + "good/";
   const std::vector<std::string> names = {"bent_pipe", "box_holes", "cylinder", "l_bracket"};
   std::vector<Quad_surface> parts;
   std::vector<std::size_t> none_deg;
@@ -99,7 +95,7 @@ int main(int argc, char** argv) {
   std::vector<std::string> files;
   for (int i = 1; i < argc; ++i) files.push_back(argv[i]);
   if (files.empty()) {
-    const std::string d = std::string(WW_SOURCE_DIR) + "/test/Whisker_weaving/data/corpus/";
+    const std::string d = ww_bench::corpus_dir();
     for (const char* f : {"good/box_3x4x5", "good/box_10x10x10", "good/bent_pipe", "good/box_holes", "good/cylinder",
                           "good/l_bracket", "small/eppstein", "small/fig10", "small/geode_template",
                           "small/octagonal_spindle", "small/schneiders_pyramid", "small/tetra_dice"})

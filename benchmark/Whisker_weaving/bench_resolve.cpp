@@ -19,6 +19,8 @@
 #include <CGAL/Whisker_weaving/validate_surface.h>
 #include <CGAL/Whisker_weaving/weave.h>
 
+#include "bench_corpus.h"
+
 #include <cstdio>
 #include <string>
 #include <vector>
@@ -26,16 +28,6 @@
 using namespace CGAL::Whisker_weaving;
 
 namespace {
-
-std::string source_dir() {
-  std::string f = __FILE__;
-  return f.substr(0, f.find_last_of('/'));
-}
-
-std::string base_name(const std::string& p) {
-  std::string b = p.substr(p.find_last_of('/') + 1);
-  return b.substr(0, b.find_last_of('.'));
-}
 
 std::string ba(std::size_t a, std::size_t b) { return std::to_string(a) + " -> " + std::to_string(b); }
 
@@ -49,33 +41,19 @@ int main(int argc, char** argv) {
     if (a == "--out" && i + 1 < argc) out_dir = argv[++i];
     else files.push_back(a);
   }
-  if (files.empty()) {
-    const std::string c = source_dir() + "/../../test/Whisker_weaving/data/corpus/";
-    for (const char* f : {"small/eppstein.off", "small/fig10.off", "small/geode_template.off",
-                          "small/octagonal_spindle.off", "small/schneiders_pyramid.off", "small/tetra_dice.off",
-                          "good/bent_pipe.off", "good/box_10x10x10.off", "good/box_1x1x1.off", "good/box_2x2x2.off",
-                          "good/box_2x2x2_one_flipped.off", "good/box_3x4x5.off", "good/box_6x2x3.off",
-                          "good/box_holes.off", "good/cylinder.off", "good/l_bracket.off"})
-      files.push_back(c + f);
-  }
+  if (files.empty()) files = ww_bench::corpus_surfaces();
   std::printf("| surface | through-cells | boundary dihedral | non-simplicial meets | non-distinct sup-cells | pillows (layers) | hexes | valid (topology) | seconds |\n");
   std::printf("|---|---|---|---|---|---|---|---|---|\n");
   int failures = 0;
   for (const std::string& path : files) {
-    const std::string name = base_name(path);
-    auto soup = read_polygon_soup(path);
-    if (!soup) {
-      std::printf("| %s | unreadable: %s |\n", name.c_str(), soup.error().message.c_str());
-      ++failures;
-      continue;
-    }
-    auto v = validate_surface(soup.value());
+    const std::string name = ww_bench::base_name(path);
+    auto v = ww_bench::read_surface(path);
     if (!v) {
-      std::printf("| %s | invalid: %s |\n", name.c_str(), v.error().message.c_str());
+      std::printf("| %s | %s |\n", name.c_str(), v.error().message.c_str());
       ++failures;
       continue;
     }
-    Quad_surface s = v.value().surface;
+    Quad_surface s = v.value();
     if (compute_surface_stc(s).number_of_self_intersections() > 0) {
       auto r = simplify_loops(s);
       if (!r) {

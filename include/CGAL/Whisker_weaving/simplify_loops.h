@@ -9,6 +9,7 @@
 
 #include <CGAL/Whisker_weaving/Error.h>
 #include <CGAL/Whisker_weaving/Quad_surface.h>
+#include <CGAL/Whisker_weaving/internal/vec3.h>
 #include <CGAL/Whisker_weaving/surface_stc.h>
 
 #include <algorithm>
@@ -78,30 +79,22 @@ struct Simplify_report {
 
 namespace internal {
 
-inline Point_3d sub3(const Point_3d& a, const Point_3d& b) { return {{a[0] - b[0], a[1] - b[1], a[2] - b[2]}}; }
-inline Point_3d add3(const Point_3d& a, const Point_3d& b) { return {{a[0] + b[0], a[1] + b[1], a[2] + b[2]}}; }
-inline Point_3d mul3(const Point_3d& a, double t) { return {{a[0] * t, a[1] * t, a[2] * t}}; }
-inline double dot3(const Point_3d& a, const Point_3d& b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
-inline Point_3d cross3(const Point_3d& a, const Point_3d& b) {
-  return {{a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]}};
-}
-inline double norm3(const Point_3d& a) { return std::sqrt(dot3(a, a)); }
 
 /// normal of a quad (cross product of its diagonals, not normalized)
 inline Point_3d quad_normal(const Quad_surface& s, const std::array<int, 4>& q) {
-  return cross3(sub3(s.points[q[2]], s.points[q[0]]), sub3(s.points[q[3]], s.points[q[1]]));
+  return cross(sub(s.points[q[2]], s.points[q[0]]), sub(s.points[q[3]], s.points[q[1]]));
 }
 
 /// corner angle (degrees, 0..360: above 180 at a reflex corner) of corner c of quad q
 inline double corner_angle(const Quad_surface& s, const std::array<int, 4>& q, int c) {
   const Point_3d& p = s.points[q[c]];
-  const Point_3d a = sub3(s.points[q[(c + 1) % 4]], p), b = sub3(s.points[q[(c + 3) % 4]], p);
-  const double na = norm3(a), nb = norm3(b);
+  const Point_3d a = sub(s.points[q[(c + 1) % 4]], p), b = sub(s.points[q[(c + 3) % 4]], p);
+  const double na = norm(a), nb = norm(b);
   if (na == 0 || nb == 0) return 0;
-  double cs = dot3(a, b) / (na * nb);
+  double cs = dot(a, b) / (na * nb);
   cs = std::max(-1.0, std::min(1.0, cs));
   double ang = std::acos(cs) * 180.0 / 3.14159265358979323846;
-  if (dot3(cross3(a, b), quad_normal(s, q)) < 0) ang = 360.0 - ang;
+  if (dot(cross(a, b), quad_normal(s, q)) < 0) ang = 360.0 - ang;
   return ang;
 }
 
@@ -158,32 +151,32 @@ inline bool orient_consistently(Quad_surface& s) {
 /// Closest point on triangle abc to p (Ericson, Real-Time Collision Detection).
 inline Point_3d closest_on_triangle(const Point_3d& p, const Point_3d& a, const Point_3d& b,
                                     const Point_3d& c) {
-  const Point_3d ab = sub3(b, a), ac = sub3(c, a), ap = sub3(p, a);
-  const double d1 = dot3(ab, ap), d2 = dot3(ac, ap);
+  const Point_3d ab = sub(b, a), ac = sub(c, a), ap = sub(p, a);
+  const double d1 = dot(ab, ap), d2 = dot(ac, ap);
   if (d1 <= 0 && d2 <= 0) return a;
-  const Point_3d bp = sub3(p, b);
-  const double d3 = dot3(ab, bp), d4 = dot3(ac, bp);
+  const Point_3d bp = sub(p, b);
+  const double d3 = dot(ab, bp), d4 = dot(ac, bp);
   if (d3 >= 0 && d4 <= d3) return b;
   const double vc = d1 * d4 - d3 * d2;
-  if (vc <= 0 && d1 >= 0 && d3 <= 0) return add3(a, mul3(ab, d1 / (d1 - d3)));
-  const Point_3d cp = sub3(p, c);
-  const double d5 = dot3(ab, cp), d6 = dot3(ac, cp);
+  if (vc <= 0 && d1 >= 0 && d3 <= 0) return add(a, scale(ab, d1 / (d1 - d3)));
+  const Point_3d cp = sub(p, c);
+  const double d5 = dot(ab, cp), d6 = dot(ac, cp);
   if (d6 >= 0 && d5 <= d6) return c;
   const double vb = d5 * d2 - d1 * d6;
-  if (vb <= 0 && d2 >= 0 && d6 <= 0) return add3(a, mul3(ac, d2 / (d2 - d6)));
+  if (vb <= 0 && d2 >= 0 && d6 <= 0) return add(a, scale(ac, d2 / (d2 - d6)));
   const double va = d3 * d6 - d5 * d4;
   if (va <= 0 && (d4 - d3) >= 0 && (d5 - d6) >= 0)
-    return add3(b, mul3(sub3(c, b), (d4 - d3) / ((d4 - d3) + (d5 - d6))));
+    return add(b, scale(sub(c, b), (d4 - d3) / ((d4 - d3) + (d5 - d6))));
   const double den = 1.0 / (va + vb + vc);
-  return add3(a, add3(mul3(ab, vb * den), mul3(ac, vc * den)));
+  return add(a, add(scale(ab, vb * den), scale(ac, vc * den)));
 }
 
 inline Point_3d closest_on_segment(const Point_3d& p, const Point_3d& a, const Point_3d& b) {
-  const Point_3d ab = sub3(b, a);
-  const double l2 = dot3(ab, ab);
+  const Point_3d ab = sub(b, a);
+  const double l2 = dot(ab, ab);
   if (l2 == 0) return a;
-  const double t = std::max(0.0, std::min(1.0, dot3(sub3(p, a), ab) / l2));
-  return add3(a, mul3(ab, t));
+  const double t = std::max(0.0, std::min(1.0, dot(sub(p, a), ab) / l2));
+  return add(a, scale(ab, t));
 }
 
 /// Closest-point queries on the input surface (its quads split into two
@@ -275,8 +268,8 @@ class Surface_projector {
               if (seen[i]) continue;
               seen[i] = 1;
               const Point_3d q = closest(elems[i], p);
-              const Point_3d dq = sub3(q, p);
-              const double d2 = dot3(dq, dq);
+              const Point_3d dq = sub(q, p);
+              const double d2 = dot(dq, dq);
               if (d2 < best) { best = d2; res = q; }
             }
           }
@@ -409,8 +402,8 @@ inline Pillow_result pillow_topology(Quad_surface& s, const std::vector<int>& se
       for (int guard = 0; guard <= n; ++guard) {
         cp[q][c] = nv;
         Point_3d qc{{0, 0, 0}};
-        for (int k = 0; k < 4; ++k) qc = add3(qc, s.points[s.quads[q][k]]);
-        centroid = add3(centroid, mul3(qc, 0.25));
+        for (int k = 0; k < 4; ++k) qc = add(qc, s.points[s.quads[q][k]]);
+        centroid = add(centroid, scale(qc, 0.25));
         ++count;
         const int nq = adj.neighbor[q][c];
         if (nq < 0 || !in[nq]) break;
@@ -419,9 +412,9 @@ inline Pillow_result pillow_topology(Quad_surface& s, const std::vector<int>& se
         const int f = adj.neighbor_edge[q][c];
         q = nq; c = (f + 1) % 4;
       }
-      centroid = mul3(centroid, 1.0 / count);
+      centroid = scale(centroid, 1.0 / count);
       const Point_3d& p = s.points[v];
-      new_pos.push_back(add3(p, mul3(sub3(centroid, p), inset)));
+      new_pos.push_back(add(p, scale(sub(centroid, p), inset)));
       res.copied_from.push_back(v);
       res.interior_neighbor.push_back(inner_count == 1 ? inner : -1);
     }
@@ -577,9 +570,9 @@ class Loop_simplifier {
         const int nq = adj.neighbor[q][e];
         if (nq < q) continue;
         Point_3d n1 = quad_normal(s_, s_.quads[q]), n2 = quad_normal(s_, s_.quads[nq]);
-        const double l = norm3(n1) * norm3(n2);
+        const double l = norm(n1) * norm(n2);
         if (l == 0) continue;
-        if (dot3(n1, n2) / l < lim) features_.insert(edge_key(s_.quads[q][e], s_.quads[q][(e + 1) % 4]));
+        if (dot(n1, n2) / l < lim) features_.insert(edge_key(s_.quads[q][e], s_.quads[q][(e + 1) % 4]));
       }
     kind_.assign(s_.points.size(), surface_node);
     inc_ = vertex_incidences(s_);
@@ -661,7 +654,7 @@ class Loop_simplifier {
         features_.insert(edge_key(nv, w));
         features_.insert(edge_key(v, nv));
         kind_[nv] = curve_node;
-        s_.points[nv] = add3(s_.points[v], mul3(sub3(s_.points[w], s_.points[v]), 0.4));
+        s_.points[nv] = add(s_.points[v], scale(sub(s_.points[w], s_.points[v]), 0.4));
       } else {
         kind_[nv] = surface_node;
         s_.points[nv] = projector_.on_surface(s_.points[nv]);
@@ -690,7 +683,7 @@ class Loop_simplifier {
     if (kind_[C] > kind_[A]) std::swap(A, C);
     Point_3d pos;
     if (kind_[A] != surface_node) pos = s_.points[A];  // a feature node never leaves its place
-    else pos = projector_.on_surface(mul3(add3(s_.points[A], s_.points[C]), 0.5));
+    else pos = projector_.on_surface(scale(add(s_.points[A], s_.points[C]), 0.5));
     collapse_quad_topology(s_, q, A, C);
     s_.points[A] = pos;
     ++collapsed_;
@@ -733,12 +726,12 @@ class Loop_simplifier {
   void smooth_around(const std::vector<int>& seeds, int iterations) {
     std::vector<char> in(s_.points.size(), 0);
     std::vector<int> nodes;
-    auto add = [&](int w) { if (!in[w]) { in[w] = 1; if (kind_[w] != corner_node) nodes.push_back(w); } };
+    auto take = [&](int w) { if (!in[w]) { in[w] = 1; if (kind_[w] != corner_node) nodes.push_back(w); } };
     for (int v : seeds)
       if (v < int(in.size()) && !inc_[v].empty()) {
-        add(v);
+        take(v);
         for (const auto& qc : inc_[v])
-          for (int w : s_.quads[qc.first]) add(w);
+          for (int w : s_.quads[qc.first]) take(w);
       }
     auto star_quality = [&](int v) {
       double qmin = 180;
@@ -758,11 +751,11 @@ class Loop_simplifier {
         for (const auto& qc : inc_[v]) {
           const int w = s_.quads[qc.first][(qc.second + 1) % 4];
           if (kind_[v] == curve_node && !is_feature(v, w)) continue;
-          target = add3(target, s_.points[w]);
+          target = add(target, s_.points[w]);
           ++n;
         }
         if (n == 0 || (kind_[v] == curve_node && n != 2)) continue;
-        target = mul3(target, 1.0 / n);
+        target = scale(target, 1.0 / n);
         target = kind_[v] == curve_node ? projector_.on_curves(target) : projector_.on_surface(target);
         const Point_3d old = s_.points[v];
         const double before = star_quality(v);
@@ -802,7 +795,7 @@ inline Status collapse_quad(Quad_surface& s, int quad, int diagonal, const Point
     return Error(Error_kind::cannot_mesh, "collapse_quad: collapsing quad " + std::to_string(quad) +
                                               " would make the surface non-manifold or degenerate");
   const int A = s.quads[quad][diagonal], C = s.quads[quad][diagonal + 2];
-  const Point_3d p = position ? *position : internal::mul3(internal::add3(s.points[A], s.points[C]), 0.5);
+  const Point_3d p = position ? *position : internal::scale(internal::add(s.points[A], s.points[C]), 0.5);
   internal::collapse_quad_topology(s, quad, A, C);
   s.points[A] = p;
   s.points.erase(s.points.begin() + C);

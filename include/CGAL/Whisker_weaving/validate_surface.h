@@ -9,6 +9,7 @@
 
 #include <CGAL/Whisker_weaving/Error.h>
 #include <CGAL/Whisker_weaving/Quad_surface.h>
+#include <CGAL/Whisker_weaving/internal/vec3.h>
 
 #include <algorithm>
 #include <array>
@@ -107,13 +108,6 @@ class Union_find {
  private:
   std::vector<std::size_t> parent_;
 };
-
-inline Point_3d sub(const Point_3d& a, const Point_3d& b) { return {{a[0] - b[0], a[1] - b[1], a[2] - b[2]}}; }
-inline Point_3d cross(const Point_3d& a, const Point_3d& b) {
-  return {{a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]}};
-}
-inline double dot(const Point_3d& a, const Point_3d& b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
-inline double norm(const Point_3d& a) { return std::sqrt(dot(a, a)); }
 
 /// twice the area of the quad (a,b,c,d) split along diagonal a-c, as the sum of its triangles' areas
 inline double split_area(const Point_3d& a, const Point_3d& b, const Point_3d& c, const Point_3d& d) {

@@ -12,6 +12,7 @@
 /// best-point tracker). Not part of the documented API.
 
 #include <CGAL/Whisker_weaving/Hex_mesh.h>
+#include <CGAL/Whisker_weaving/internal/vec3.h>
 
 #include <Eigen/Core>
 
@@ -32,15 +33,14 @@ namespace hex_geometry {
 
 using Vec3 = std::array<double, 3>;
 
-inline Vec3 sub(const Vec3& a, const Vec3& b) { return {{a[0] - b[0], a[1] - b[1], a[2] - b[2]}}; }
-inline Vec3 add(const Vec3& a, const Vec3& b) { return {{a[0] + b[0], a[1] + b[1], a[2] + b[2]}}; }
-inline Vec3 scale(const Vec3& a, double s) { return {{a[0] * s, a[1] * s, a[2] * s}}; }
-inline double dot(const Vec3& a, const Vec3& b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
-inline Vec3 cross(const Vec3& a, const Vec3& b) {
-  return {{a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]}};
-}
-inline double det3(const Vec3& a, const Vec3& b, const Vec3& c) { return dot(a, cross(b, c)); }
-inline double norm2(const Vec3& a) { return dot(a, a); }
+// the vector operations of internal/vec3.h, also reachable as hex_geometry::
+using internal::add;
+using internal::cross;
+using internal::det3;
+using internal::dot;
+using internal::norm2;
+using internal::scale;
+using internal::sub;
 
 // the corner frames: hex_corner_frames() of Hex_mesh.h
 

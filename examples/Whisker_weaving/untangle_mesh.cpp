@@ -91,8 +91,7 @@ int main(int argc, char** argv) {
               r.iterations, r.seconds, r.message.c_str());
   if (split_edges && r.inverted_after > 0) {
     WW::Edge_split_options eo;
-    for (std::size_t h = 0; h < mesh.hexes.size(); ++h)
-      if (WW::is_inverted(WW::internal::hex_points(mesh, h))) eo.near_hexes.push_back(static_cast<int>(h));
+    eo.near_hexes = WW::inverted_hexes(mesh);
     const WW::Edge_split_report es = WW::split_high_valence_edges(mesh, eo);
     std::printf("split:    %zu interior edges of valence > %zu near the inverted hexes (largest %zu), %zu -> %zu hexes\n",
                 es.splits, eo.max_valence, es.max_valence_before, es.hexes_before, es.hexes_after);

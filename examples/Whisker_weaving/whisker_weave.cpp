@@ -435,13 +435,8 @@ int main(int argc, char** argv) {
       // edge's 360 degrees). Split such edges (a pillow through each) and
       // untangle again; the harder untangling pass comes after, for what is
       // left (it takes long on a mesh that cannot be untangled).
-      const bool splittable = ur.inverted_after > 0 && [&] {
-        WW::Edge_split_options eo;
-        for (std::size_t h = 0; h < mesh.hexes.size(); ++h)
-          if (WW::is_inverted(WW::internal::hex_points(mesh, h))) eo.near_hexes.push_back(int(h));
-        eo.max_splits = 0;  // only measure
-        return WW::split_high_valence_edges(mesh, eo).max_valence_before > eo.max_valence;
-      }();
+      const bool splittable = ur.inverted_after > 0 && WW::max_interior_edge_valence(mesh, WW::inverted_hexes(mesh)) >
+                                                           WW::Edge_split_options().max_valence;
       if (!splittable) ur = untangle_hard_if_needed(ur);
       seconds["untangle"] = now() - t;
       t = now();
@@ -449,8 +444,7 @@ int main(int argc, char** argv) {
         WW::Edge_split_options eo;
         // edges above valence 10 first; lower the bar when that was not enough
         eo.max_valence = std::max<std::size_t>(eo.max_valence - std::size_t(2 * round), 6);
-        for (std::size_t h = 0; h < mesh.hexes.size(); ++h)
-          if (WW::is_inverted(WW::internal::hex_points(mesh, h))) eo.near_hexes.push_back(int(h));
+        eo.near_hexes = WW::inverted_hexes(mesh);
         WW::Edge_split_report es = WW::split_high_valence_edges(mesh, eo);
         if (es.splits == 0) break;
         edge_splits += es.splits;

@@ -157,6 +157,16 @@ inline bool is_inverted(const std::array<Point_3d, 8>& p) {
 }
 
 /// \ingroup PkgWhiskerWeavingRef
+/// The indices of the hexes of `mesh` that `is_inverted()`, in increasing order.
+/// \pre all node indices of `mesh` are valid.
+inline std::vector<int> inverted_hexes(const Hex_mesh& mesh) {
+  std::vector<int> out;
+  for (std::size_t h = 0; h < mesh.hexes.size(); ++h)
+    if (is_inverted(internal::hex_points(mesh, h))) out.push_back(static_cast<int>(h));
+  return out;
+}
+
+/// \ingroup PkgWhiskerWeavingRef
 /// Scaled Jacobian statistics before and after a call that moves nodes
 /// (`smooth()`, `untangle()`, `optimize_quality()`; inverted: scaled
 /// Jacobian not positive).

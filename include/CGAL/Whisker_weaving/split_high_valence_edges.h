@@ -308,6 +308,52 @@ inline Status split_edge(Hex_mesh& mesh, int a, int b, const Pillow_options& opt
   return pillow_hexes(mesh, set, options);
 }
 
+namespace internal {
+
+/// per node, 1 when it is a node of one of `hexes` (empty when `hexes` is empty)
+inline std::vector<char> nodes_of(const Hex_mesh& mesh, const std::vector<int>& hexes) {
+  std::vector<char> in;
+  if (hexes.empty()) return in;
+  in.assign(mesh.points.size(), 0);
+  for (int h : hexes)
+    if (h >= 0 && std::size_t(h) < mesh.hexes.size())
+      for (int v : mesh.hexes[std::size_t(h)]) in[std::size_t(v)] = 1;
+  return in;
+}
+
+/// the interior edge (both ends in `near_node` unless it is empty, not in
+/// `refused`) shared by the most hexes: its key, its valence in `valence`
+/// (0 when there is none); ties go to the smaller key, so the result does
+/// not depend on hash order
+inline std::uint64_t worst_interior_edge(const Hex_mesh& mesh, const std::vector<char>& near_node,
+                                         const std::set<std::uint64_t>& refused, std::size_t& valence) {
+  Edge_rings rings = make_edge_rings(mesh);
+  std::uint64_t best = 0;
+  valence = 0;
+  for (const auto& kv : rings.hexes) {
+    if (rings.on_boundary.count(kv.first) || refused.count(kv.first)) continue;
+    const int a = int(kv.first >> 32), b = int(kv.first & 0xffffffffu);
+    if (!near_node.empty() && !(near_node[std::size_t(a)] && near_node[std::size_t(b)])) continue;
+    if (kv.second.size() > valence || (kv.second.size() == valence && kv.first < best)) {
+      valence = kv.second.size();
+      best = kv.first;
+    }
+  }
+  return best;
+}
+
+}  // namespace internal
+
+/// \ingroup PkgWhiskerWeavingRef
+/// The largest number of hexes sharing one interior edge of `mesh` (edges of
+/// the mesh boundary aside); with `near_hexes`, only edges whose two nodes
+/// are nodes of those hexes count. 0 when there is no such edge.
+inline std::size_t max_interior_edge_valence(const Hex_mesh& mesh, const std::vector<int>& near_hexes = {}) {
+  std::size_t valence = 0;
+  internal::worst_interior_edge(mesh, internal::nodes_of(mesh, near_hexes), {}, valence);
+  return valence;
+}
+
 /// \ingroup PkgWhiskerWeavingRef
 /// Splits (`split_edge()`) the interior edges shared by more than
 /// `options.max_valence` hexes, the highest valence first, until none is left
@@ -320,31 +366,10 @@ inline Edge_split_report split_high_valence_edges(Hex_mesh& mesh, const Edge_spl
   rep.hexes_before = mesh.hexes.size();
   // nodes of interest: the nodes of near_hexes (pillowing keeps hex indices,
   // and the copies made for a split edge are added to the set)
-  std::vector<char> near_node;
-  if (!options.near_hexes.empty()) {
-    near_node.assign(mesh.points.size(), 0);
-    for (int h : options.near_hexes)
-      if (h >= 0 && std::size_t(h) < mesh.hexes.size())
-        for (int v : mesh.hexes[std::size_t(h)]) near_node[std::size_t(v)] = 1;
-  }
+  std::vector<char> near_node = internal::nodes_of(mesh, options.near_hexes);
   // edges whose split was undone (or impossible): not tried again
   std::set<std::uint64_t> refused;
-  auto worst_edge = [&](std::size_t& valence) {
-    internal::Edge_rings rings = internal::make_edge_rings(mesh);
-    std::uint64_t best = 0;
-    valence = 0;
-    for (const auto& kv : rings.hexes) {
-      if (rings.on_boundary.count(kv.first) || refused.count(kv.first)) continue;
-      const int a = int(kv.first >> 32), b = int(kv.first & 0xffffffffu);
-      if (!near_node.empty() && !(near_node[std::size_t(a)] && near_node[std::size_t(b)])) continue;
-      // ties broken by the key, so the result does not depend on hash order
-      if (kv.second.size() > valence || (kv.second.size() == valence && kv.first < best)) {
-        valence = kv.second.size();
-        best = kv.first;
-      }
-    }
-    return best;
-  };
+  auto worst_edge = [&](std::size_t& valence) { return internal::worst_interior_edge(mesh, near_node, refused, valence); };
   std::size_t valence = 0;
   std::uint64_t e = worst_edge(valence);
   rep.max_valence_before = valence;

@@ -446,7 +446,12 @@ int main(int argc, char** argv) {
         eo.max_valence = std::max<std::size_t>(eo.max_valence - std::size_t(2 * round), 6);
         eo.near_hexes = WW::inverted_hexes(mesh);
         WW::Edge_split_report es = WW::split_high_valence_edges(mesh, eo);
-        if (es.splits == 0) break;
+        if (es.splits == 0) {
+          // every split was refused (it would have broken the mesh): the
+          // harder pass, skipped above in the hope of a split, runs now
+          if (round == 0 && splittable) ur = untangle_hard_if_needed(ur);
+          break;
+        }
         edge_splits += es.splits;
         say("  %zu inverted hexes: split %zu interior edges of valence up to %zu, untangling again\n",
             eo.near_hexes.size(), es.splits, es.max_valence_before);

@@ -2,7 +2,8 @@
 """End-to-end table over the corpus: runs build/bin/whisker_weave on every
 good/ and small/ surface and prints hexes, quality and per-stage seconds.
 
-usage: corpus_quality.py BUILD_DIR [CORPUS_DIR]
+usage: corpus_quality.py BUILD_DIR [CORPUS_DIR] [-- WHISKER_WEAVE_OPTIONS...]
+(e.g. `-- --padding 0` for the table without padding layers)
 """
 import json
 import os
@@ -10,23 +11,27 @@ import subprocess
 import sys
 import tempfile
 
-build = sys.argv[1]
-corpus = sys.argv[2] if len(sys.argv) > 2 else os.path.join(os.path.dirname(__file__), "..", "..", "test",
+args = sys.argv[1:]
+extra = args[args.index("--") + 1:] if "--" in args else []
+args = args[:args.index("--")] if "--" in args else args
+build = args[0]
+corpus = args[1] if len(args) > 1 else os.path.join(os.path.dirname(__file__), "..", "..", "test",
                                                             "Whisker_weaving", "data", "corpus")
 exe = os.path.join(build, "bin", "whisker_weave")
 print("| surface | exit | hexes | sj min | sj mean | < 0.2 | < 0.5 | inverted | max hexes/node | "
-      "edge splits | simplify s | weave s | resolve s | smooth s | untangle s | edge split s | polish s | total s | peak MB |")
-print("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|")
+      "edge splits | padding layers | simplify s | weave s | resolve s | padding s | smooth s | untangle s | edge split s | polish s | total s | peak MB |")
+print("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|")
 for sub in ("good", "small"):
     for f in sorted(os.listdir(os.path.join(corpus, sub))):
         with tempfile.TemporaryDirectory() as d:
             p = subprocess.run([exe, os.path.join(corpus, sub, f), "-o", os.path.join(d, "o.vtk"), "--report",
-                                os.path.join(d, "r.json"), "--quiet"], capture_output=True, text=True)
+                                os.path.join(d, "r.json"), "--quiet"] + extra, capture_output=True, text=True)
             r = json.load(open(os.path.join(d, "r.json")))
             q, m, s = r.get("quality", {}), r.get("mesh", {}), r.get("seconds", {})
             fmt = lambda x: "-" if x is None else (f"{x:.3f}" if isinstance(x, float) else str(x))
             print(f"| {f[:-4]} | {p.returncode} | {m.get('hexes')} | {fmt(q.get('sj_min'))} | {fmt(q.get('sj_mean'))} | "
                   f"{q.get('below_0_2')} | {q.get('below_0_5')} | {q.get('inverted')} | {m.get('max_hexes_per_node')} | "
-                  f"{q.get('edge_splits')} | {fmt(s.get('simplify'))} | {fmt(s.get('weave'))} | {fmt(s.get('resolve'))} | {fmt(s.get('smooth'))} | "
+                  f"{q.get('edge_splits')} | {r.get('padding', {}).get('layers')} | {fmt(s.get('simplify'))} | {fmt(s.get('weave'))} | "
+                  f"{fmt(s.get('resolve'))} | {fmt(s.get('padding'))} | {fmt(s.get('smooth'))} | "
                   f"{fmt(s.get('untangle'))} | {fmt(s.get('edge_split'))} | {fmt(s.get('polish'))} | {fmt(s.get('total'))} | {r.get('peak_memory_mb')} |")
             sys.stdout.flush()

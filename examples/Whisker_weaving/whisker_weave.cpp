@@ -7,6 +7,7 @@
 #include <CGAL/Whisker_weaving/IO/write_hex_mesh.h>
 #include <CGAL/Whisker_weaving/IO/write_surface.h>
 #include <CGAL/Whisker_weaving/hex_mesh_validity.h>
+#include <CGAL/Whisker_weaving/pillow.h>
 #include <CGAL/Whisker_weaving/quality.h>
 #include <CGAL/Whisker_weaving/resolve_degeneracies.h>
 #include <CGAL/Whisker_weaving/simplify_loops.h>
@@ -53,6 +54,11 @@ const char* usage_text =
     "  --fixed-surface        never modify the input surface; exit 3 with the\n"
     "                         reason when that makes meshing impossible\n"
     "  --policy default|none  local rules of the weave (none: the pure algorithm)\n"
+    "  --padding N|auto       sheets of hexes added parallel to the surface after\n"
+    "                         the weave, before smoothing: more hexes, better ones\n"
+    "                         near the boundary. auto (default): 1 when the weave\n"
+    "                         left degeneracies to resolve, else 0 (a box stays\n"
+    "                         the structured grid)\n"
     "  --write-invalid        debugging: write the mesh even when it is not a valid\n"
     "                         hex mesh yet (the exit status is still 3)\n"
     "  --quiet                no progress output\n"
@@ -104,6 +110,7 @@ struct Options {
   std::string input, output, report, surface_out;
   bool fixed_surface = false, quiet = false, write_invalid = false;
   std::string policy = "default";
+  int padding = -1;  // auto
 };
 
 double now() {
@@ -164,6 +171,14 @@ int main(int argc, char** argv) {
       if (!value(opt.policy)) return usage_error("option --policy needs default or none");
       if (opt.policy != "default" && opt.policy != "none")
         return usage_error("unknown policy '" + opt.policy + "' (default or none)");
+    } else if (a == "--padding") {
+      std::string v;
+      if (!value(v)) return usage_error("option --padding needs a number of layers or auto");
+      char* end = nullptr;
+      const long n = v == "auto" ? -1 : std::strtol(v.c_str(), &end, 10);
+      if (v != "auto" && (v.empty() || *end != '\0' || n < 0 || n > 10))
+        return usage_error("option --padding needs auto or a number of layers from 0 to 10, not '" + v + "'");
+      opt.padding = int(n);
     } else if (a == "--fixed-surface") {
       opt.fixed_surface = true;
     } else if (a == "--quiet") {
@@ -389,6 +404,35 @@ int main(int argc, char** argv) {
       return fail(3, "the weave did not complete: " + R.message);
     }
     say("  %zu hexes\n", mesh.hexes.size());
+
+    // ---------------------------------------------------------------- padding
+    // Sheets parallel to the surface (the boundary layer of pillow.h, once per
+    // layer): the hexes on the surface then no longer touch the high-valence
+    // nodes of the weave, and the smoother has room between the two
+    // (benchmark/quality.md). "auto" pads only a complex that needed §5
+    // resolution: a weave without degeneracies (a box) is already regular,
+    // and a layer would only add hexes of sj <= 0.58 at its 90-degree corners.
+    {
+      t = now();
+      const std::size_t before = mesh.hexes.size();
+      const int wanted = opt.padding >= 0 ? opt.padding : (D.total() > 0 ? 1 : 0);
+      int layers = 0;
+      for (; layers < wanted; ++layers) {
+        const WW::Status st = WW::boundary_layer(mesh);
+        if (!st.ok()) {
+          std::fprintf(stderr, "whisker_weave: note: padding layer %d failed: %s\n", layers + 1, st.message.c_str());
+          break;
+        }
+      }
+      js.open("padding");
+      js.integer("layers", layers);
+      js.integer("hexes_added", long(mesh.hexes.size() - before));
+      js.close();
+      if (layers) {
+        say("padding: %d layer%s, %zu hexes\n", layers, layers > 1 ? "s" : "", mesh.hexes.size());
+        seconds["padding"] = now() - t;
+      }
+    }
 
     // ---------------------------------------------------------------- place & improve
     t = now();

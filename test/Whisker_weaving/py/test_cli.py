@@ -70,6 +70,9 @@ with tempfile.TemporaryDirectory() as d:
 # usage errors
 with tempfile.TemporaryDirectory() as d:
     for args in ([], ["--bogus"], [os.path.join(DATA, "good", "box_1x1x1.off"), "--policy", "x"],
+                 [os.path.join(DATA, "good", "box_1x1x1.off"), "--padding", "x"],
+                 [os.path.join(DATA, "good", "box_1x1x1.off"), "--padding", "11"],
+                 [os.path.join(DATA, "good", "box_1x1x1.off"), "--padding", "-1"],
                  [os.path.join(DATA, "good", "box_1x1x1.off"), "-o", "out.xyz"],
                  [os.path.join(DATA, "good", "box_1x1x1.off"), "-o"]):
         rc, out, err = run(args, d)
@@ -164,6 +167,32 @@ for rel in MUST_MODIFIED:
         check(conform, f"{rel}: the boundary is the --surface-out surface")
         check(n == rep["mesh"]["hexes"], f"{rel}: hex count as reported")
         print(f"{rel}: {n} hexes, sj min {rep['quality']['sj_min']:.3f} mean {rep['quality']['sj_mean']:.3f}")
+
+# padding: --padding N adds N sheets parallel to the surface (one hex per
+# surface quad each) and keeps the boundary; auto pads a box (no degeneracy
+# left by the weave) with nothing, and a part that needed resolution with one
+for rel, args, extra_layers in (("good/box_2x2x2.off", ["--padding", "2"], 2),
+                                ("good/box_2x2x2.off", ["--padding", "0"], 0),
+                                ("small/fig10.off", ["--padding", "0"], 0),
+                                ("small/fig10.off", [], 1)):
+    name = os.path.basename(rel)[:-4]
+    with tempfile.TemporaryDirectory() as d:
+        rc, out, err = run([os.path.join(DATA, rel), "--report", "r.json", "--surface-out", "s.off"] + args, d)
+        check(rc == 0, f"{rel} {args}: exit 0 (got {rc}: {err.strip()[:300]})")
+        if rc != 0:
+            continue
+        rep = json.load(open(os.path.join(d, "r.json")))
+        pad = rep.get("padding", {})
+        squads = len(read_off(os.path.join(d, "s.off"))[1])
+        check(pad.get("layers") == extra_layers and pad.get("hexes_added") == extra_layers * squads,
+              f"{rel} {args}: {extra_layers} padding layers of {squads} hexes each (report: {pad})")
+        check(rep["degeneracies"]["hexes_before_resolve"] <= rep["mesh"]["hexes"] - pad.get("hexes_added", 0),
+              f"{rel} {args}: padding hexes come on top of the resolved mesh")
+        hexes_ok, n, conform = mesh_boundary_matches(os.path.join(d, name + ".vtk"), os.path.join(d, "s.off"))
+        check(hexes_ok and conform and rep["quality"]["inverted"] == 0,
+              f"{rel} {args}: hexahedra only, boundary = the surface, nothing inverted")
+        if rel == "good/box_2x2x2.off" and extra_layers == 2:
+            check(n == 8 + 2 * 24, f"box_2x2x2 --padding 2: 8 + 2 x 24 hexes (got {n})")
 
 # every other good/ and small/ surface is accepted (exit 0, or 3 while §5 is missing) and never crashes
 for sub in ("good", "small"):

@@ -10,11 +10,15 @@
 
 #include "test_util_surface.h"
 
+#include <algorithm>
+#include <array>
+#include <cmath>
 #include <fstream>
 #include <map>
 #include <set>
 #include <sstream>
 #include <string>
+#include <vector>
 
 using namespace CGAL::Whisker_weaving;
 
@@ -268,4 +272,63 @@ TEST_CASE("simplify_loops on a surface listed with one flipped quad", "[simplify
   CHECK(r2.value().reoriented);
   CHECK(self_intersections(t) == 0);
   require_closed_oriented_sphere(t);
+}
+
+namespace {
+// Corners of more than `deg` degrees between two edges of the cylinder's
+// circular rims (radius 0.5 at z = 0 and z = 2), in quads that are not
+// quads of `input` (the ones loop simplification made).
+int new_large_rim_corners(const Quad_surface& input, const Quad_surface& s, double deg) {
+  auto key = [](const Point_3d& p) { return std::array<long long, 3>{{std::llround(p[0] * 1e7), std::llround(p[1] * 1e7), std::llround(p[2] * 1e7)}}; };
+  auto quad_key = [&](const Quad_surface& x, const std::array<int, 4>& q) {
+    std::vector<std::array<long long, 3>> k;
+    for (int v : q) k.push_back(key(x.points[v]));
+    std::sort(k.begin(), k.end());
+    return k;
+  };
+  std::set<std::vector<std::array<long long, 3>>> old;
+  for (const auto& q : input.quads) old.insert(quad_key(input, q));
+  auto on_rim = [&](int v) {
+    const Point_3d& p = s.points[v];
+    const bool cap = std::abs(p[2]) < 1e-6 || std::abs(p[2] - 2) < 1e-6;
+    return cap && std::abs(std::hypot(p[0], p[1]) - 0.5) < 0.005;  // on a chord of the rim polygon
+  };
+  int n = 0;
+  for (const auto& q : s.quads) {
+    if (old.count(quad_key(s, q))) continue;
+    for (int k = 0; k < 4; ++k) {
+      const int a = q[(k + 3) % 4], b = q[k], c = q[(k + 1) % 4];
+      if (!(on_rim(a) && on_rim(b) && on_rim(c))) continue;
+      double u[3], w[3], uu = 0, ww = 0, uw = 0;
+      for (int d = 0; d < 3; ++d) {
+        u[d] = s.points[a][d] - s.points[b][d];
+        w[d] = s.points[c][d] - s.points[b][d];
+        uu += u[d] * u[d];
+        ww += w[d] * w[d];
+        uw += u[d] * w[d];
+      }
+      if (std::acos(uw / std::sqrt(uu * ww)) * 180 / 3.14159265358979323846 > deg) ++n;
+    }
+  }
+  return n;
+}
+}  // namespace
+
+TEST_CASE("simplify_loops leaves no new quad with two rim edges at a nearly straight corner", "[simplify_loops][geometry]") {
+  // A quad with two consecutive edges on the cylinder's rim has the rim's
+  // angle there (167 degrees), and the hex on it a scaled Jacobian of at most
+  // sin(167) = 0.22 at that corner. The collapses near the rims made three
+  // such quads; the node opposite such a corner is now pillowed.
+  const Quad_surface input = read_off_quads(corpus("good/cylinder.off"));
+  Quad_surface s = input;
+  REQUIRE(simplify_loops(s).ok());
+  CHECK(self_intersections(s) == 0);
+  CHECK(new_large_rim_corners(input, s, 160.0) == 0);
+  // the rule is what does it: with the feature threshold at the general one
+  // (170 degrees) the rim corners come back
+  Quad_surface t = input;
+  Simplify_options o;
+  o.large_feature_angle_deg = o.large_angle_deg;
+  REQUIRE(simplify_loops(t, o).ok());
+  CHECK(new_large_rim_corners(input, t, 160.0) > 0);
 }

@@ -37,6 +37,12 @@ struct Simplify_options {
   /// Figure 3), after a local smoothing could not open it: the quads around
   /// the opposite node are pillowed
   double large_angle_deg = 170.0;
+  /// the same for a corner between two feature-curve edges of one quad (a
+  /// quad with two consecutive edges on a rim): its angle is the curve's and
+  /// no smoothing can open it, and the scaled Jacobian of the hex on the quad
+  /// is at most sin(angle) there (160 degrees: 0.34; cylinder's rims: 167
+  /// degrees, 0.22)
+  double large_feature_angle_deg = 160.0;
   /// cost of each pillow a candidate collapse requires (pillow before because
   /// both nodes are on features or the collapse is not valid, pillow after
   /// for a doublet); the seed favours collapses needing no pillow
@@ -555,6 +561,11 @@ class Loop_simplifier {
     return n;
   }
   bool is_feature(int a, int b) const { return features_.count(edge_key(a, b)) != 0; }
+  /// both edges of quad R at its corner k are feature-curve edges (a quad
+  /// with two consecutive edges along one curve, e.g. a circular rim)
+  bool on_feature_curve_corner(const std::array<int, 4>& R, int k) const {
+    return is_feature(R[(k + 3) % 4], R[k]) && is_feature(R[k], R[(k + 1) % 4]);
+  }
   void set_kind_from_features(int v) {
     int k = 0;
     for (const auto& qc : inc_[v]) if (is_feature(v, s_.quads[qc.first][(qc.second + 1) % 4])) ++k;
@@ -706,7 +717,9 @@ class Loop_simplifier {
       for (const auto& qc : inc_[X]) {
         const auto& R = s_.quads[qc.first];
         for (int k = 0; k < 4; ++k)
-          if (corner_angle(s_, R, k) > opt_.large_angle_deg) opposite.push_back(R[(k + 2) % 4]);
+          if (corner_angle(s_, R, k) > (on_feature_curve_corner(R, k) ? opt_.large_feature_angle_deg
+                                                                       : opt_.large_angle_deg))
+            opposite.push_back(R[(k + 2) % 4]);
       }
     std::sort(opposite.begin(), opposite.end());
     opposite.erase(std::unique(opposite.begin(), opposite.end()), opposite.end());
@@ -836,7 +849,8 @@ inline Result<int> pillow_quads(Quad_surface& s, const std::vector<int>& quad_se
 /// takes the feature node's place) and, when both nodes are on features or the
 /// collapse would not be valid, pillows the quad first and collapses its inner
 /// copy. Valence-2 nodes left by a collapse get a pillow around each
-/// face-opposite node; corner angles above `large_angle_deg` a pillow around
+/// face-opposite node; corner angles above `large_angle_deg` (between two
+/// feature-curve edges: `large_feature_angle_deg`) a pillow around
 /// the opposite node. Moved and new nodes are projected onto the input
 /// surface (curve nodes onto its feature curves), then smoothed with a
 /// constrained Laplacian that never lowers the local angle quality.

@@ -412,107 +412,131 @@ int main(int argc, char** argv) {
     // (benchmark/quality.md). "auto" pads only a complex that needed §5
     // resolution: a weave without degeneracies (a box) is already regular,
     // and a layer would only add hexes of sj <= 0.58 at its 90-degree corners.
-    {
-      t = now();
-      const std::size_t before = mesh.hexes.size();
-      const int wanted = opt.padding >= 0 ? opt.padding : (D.total() > 0 ? 1 : 0);
-      int layers = 0;
-      for (; layers < wanted; ++layers) {
-        const WW::Status st = WW::boundary_layer(mesh);
-        if (!st.ok()) {
-          std::fprintf(stderr, "whisker_weave: note: padding layer %d failed: %s\n", layers + 1, st.message.c_str());
-          break;
-        }
-      }
-      js.open("padding");
-      js.integer("layers", layers);
-      js.integer("hexes_added", long(mesh.hexes.size() - before));
-      js.close();
-      if (layers) {
-        say("padding: %d layer%s, %zu hexes\n", layers, layers > 1 ? "s" : "", mesh.hexes.size());
-        seconds["padding"] = now() - t;
-      }
-    }
-
-    // ---------------------------------------------------------------- place & improve
-    t = now();
-    WW::Validity_report topo = WW::check_hex_mesh(mesh, &surface, true);
+    // When hexes are still inverted at the end and the padding was chosen
+    // automatically, the whole stage is done again from the resolved mesh
+    // with one more layer (held-out parts: a blind pocket left 2 hexes
+    // inverted with one layer and none with two).
+    const int auto_layers = D.total() > 0 ? 1 : 0;
+    int wanted = opt.padding >= 0 ? opt.padding : auto_layers;
+    const int attempts = opt.padding >= 0 ? 1 : 2;
+    const WW::Hex_mesh resolved_mesh = attempts > 1 ? mesh : WW::Hex_mesh();
     std::size_t edge_splits = 0;
-    double split_seconds = 0;
-    if (topo.valid) {
-      // Interior edges shared by more than 10 hexes (the weave makes some
-      // where many sheets meet) are split first: their hexes would share the
-      // edge's 360 degrees in thin wedges (box_holes: sj min 0.14 -> 0.20).
+    WW::Validity_report topo;
+    int padding_layers = 0;
+    std::size_t padding_hexes = 0;
+    for (int attempt = 0; attempt < attempts; ++attempt) {
+      if (attempt > 0) {
+        mesh = resolved_mesh;
+        ++wanted;
+        edge_splits = 0;
+      }
       {
-        WW::Edge_split_options eo;
-        eo.max_valence = 10;
-        eo.max_splits = 200;
-        const WW::Edge_split_report es = WW::split_high_valence_edges(mesh, eo);
-        edge_splits += es.splits;
-        if (es.splits)
-          say("split %zu interior edges of valence up to %zu\n", es.splits, es.max_valence_before);
-        split_seconds += now() - t;
         t = now();
+        const std::size_t before = mesh.hexes.size();
+        int layers = 0;
+        for (; layers < wanted; ++layers) {
+          const WW::Status st = WW::boundary_layer(mesh);
+          if (!st.ok()) {
+            std::fprintf(stderr, "whisker_weave: note: padding layer %d failed: %s\n", layers + 1, st.message.c_str());
+            break;
+          }
+        }
+        padding_layers = layers;
+        padding_hexes = mesh.hexes.size() - before;
+        if (layers) {
+          say("padding: %d layer%s, %zu hexes\n", layers, layers > 1 ? "s" : "", mesh.hexes.size());
+          seconds["padding"] += now() - t;
+        }
       }
-      say("smoothing and untangling\n");
-      WW::smooth(mesh);
-      seconds["smooth"] = now() - t;
+
+      // ---------------------------------------------------------------- place & improve
       t = now();
-      auto untangle_hard_if_needed = [&mesh](WW::Untangle_report ur) {
-        // (not when only the minimum is low: on a valid mesh the harder pass
-        // re-runs the untangling energy and moves away from the quality optimum)
-        if (ur.inverted_after > 0) {
-          // a harder pass: tighter L-BFGS convergence and more worst-element passes
-          WW::Untangle_options hard;
-          hard.lbfgs_delta = 1e-6;
-          hard.max_lbfgs_iterations = 300;
-          hard.max_outer_iterations = 60;
-          hard.worst_passes = 30;
-          hard.worst_threshold = 0.5;
-          ur = WW::untangle(mesh, hard);
+      topo = WW::check_hex_mesh(mesh, &surface, true);
+      double split_seconds = 0;
+      if (topo.valid) {
+        // Interior edges shared by more than 10 hexes (the weave makes some
+        // where many sheets meet) are split first: their hexes would share the
+        // edge's 360 degrees in thin wedges (box_holes: sj min 0.14 -> 0.20).
+        {
+          WW::Edge_split_options eo;
+          eo.max_valence = 10;
+          eo.max_splits = 200;
+          const WW::Edge_split_report es = WW::split_high_valence_edges(mesh, eo);
+          edge_splits += es.splits;
+          if (es.splits)
+            say("split %zu interior edges of valence up to %zu\n", es.splits, es.max_valence_before);
+          split_seconds += now() - t;
+          t = now();
         }
-        return ur;
-      };
-      WW::Untangle_report ur = WW::untangle(mesh);
-      // Hexes still inverted on an interior edge shared by many hexes: no
-      // motion of the nodes may find a position for them (the hexes share the
-      // edge's 360 degrees). Split such edges (a pillow through each) and
-      // untangle again; the harder untangling pass comes after, for what is
-      // left (it takes long on a mesh that cannot be untangled).
-      const bool splittable = ur.inverted_after > 0 && WW::max_interior_edge_valence(mesh, WW::inverted_hexes(mesh)) >
-                                                           WW::Edge_split_options().max_valence;
-      if (!splittable) ur = untangle_hard_if_needed(ur);
-      seconds["untangle"] = now() - t;
-      t = now();
-      for (int round = 0; round < 3 && ur.inverted_after > 0; ++round) {
-        WW::Edge_split_options eo;
-        // edges above valence 10 first; lower the bar when that was not enough
-        eo.max_valence = std::max<std::size_t>(eo.max_valence - std::size_t(2 * round), 6);
-        eo.near_hexes = WW::inverted_hexes(mesh);
-        WW::Edge_split_report es = WW::split_high_valence_edges(mesh, eo);
-        if (es.splits == 0) {
-          // every split was refused (it would have broken the mesh): the
-          // harder pass, skipped above in the hope of a split, runs now
-          if (round == 0 && splittable) ur = untangle_hard_if_needed(ur);
-          break;
-        }
-        edge_splits += es.splits;
-        say("  %zu inverted hexes: split %zu interior edges of valence up to %zu, untangling again\n",
-            eo.near_hexes.size(), es.splits, es.max_valence_before);
+        say("smoothing and untangling\n");
         WW::smooth(mesh);
-        ur = untangle_hard_if_needed(WW::untangle(mesh));
+        seconds["smooth"] += now() - t;
+        t = now();
+        auto untangle_hard_if_needed = [&mesh](WW::Untangle_report ur) {
+          // (not when only the minimum is low: on a valid mesh the harder pass
+          // re-runs the untangling energy and moves away from the quality optimum)
+          if (ur.inverted_after > 0) {
+            // a harder pass: tighter L-BFGS convergence and more worst-element passes
+            WW::Untangle_options hard;
+            hard.lbfgs_delta = 1e-6;
+            hard.max_lbfgs_iterations = 300;
+            hard.max_outer_iterations = 60;
+            hard.worst_passes = 30;
+            hard.worst_threshold = 0.5;
+            ur = WW::untangle(mesh, hard);
+          }
+          return ur;
+        };
+        WW::Untangle_report ur = WW::untangle(mesh);
+        // Hexes still inverted on an interior edge shared by many hexes: no
+        // motion of the nodes may find a position for them (the hexes share the
+        // edge's 360 degrees). Split such edges (a pillow through each) and
+        // untangle again; the harder untangling pass comes after, for what is
+        // left (it takes long on a mesh that cannot be untangled).
+        const bool splittable = ur.inverted_after > 0 && WW::max_interior_edge_valence(mesh, WW::inverted_hexes(mesh)) >
+                                                             WW::Edge_split_options().max_valence;
+        if (!splittable) ur = untangle_hard_if_needed(ur);
+        seconds["untangle"] += now() - t;
+        t = now();
+        for (int round = 0; round < 3 && ur.inverted_after > 0; ++round) {
+          WW::Edge_split_options eo;
+          // edges above valence 10 first; lower the bar when that was not enough
+          eo.max_valence = std::max<std::size_t>(eo.max_valence - std::size_t(2 * round), 6);
+          eo.near_hexes = WW::inverted_hexes(mesh);
+          WW::Edge_split_report es = WW::split_high_valence_edges(mesh, eo);
+          if (es.splits == 0) {
+            // every split was refused (it would have broken the mesh): the
+            // harder pass, skipped above in the hope of a split, runs now
+            if (round == 0 && splittable) ur = untangle_hard_if_needed(ur);
+            break;
+          }
+          edge_splits += es.splits;
+          say("  %zu inverted hexes: split %zu interior edges of valence up to %zu, untangling again\n",
+              eo.near_hexes.size(), es.splits, es.max_valence_before);
+          WW::smooth(mesh);
+          ur = untangle_hard_if_needed(WW::untangle(mesh));
+        }
+        split_seconds += now() - t;  // the second round's untangling included
+        if (split_seconds > 0 && edge_splits) seconds["edge_split"] += split_seconds;
+        // polish: guarded smoothing (never inverts a hex, never lowers the minimum)
+        t = now();
+        WW::Smooth_options polish;
+        polish.iterations = 200;
+        polish.optimize_passes = 6;
+        polish.optimize_threshold = 0.9;
+        WW::smooth(mesh, polish);
+        seconds["polish"] += now() - t;
       }
-      split_seconds += now() - t;  // the second round's untangling included
-      if (edge_splits) seconds["edge_split"] = split_seconds;
-      // polish: guarded smoothing (never inverts a hex, never lowers the minimum)
-      t = now();
-      WW::Smooth_options polish;
-      polish.iterations = 200;
-      polish.optimize_passes = 6;
-      polish.optimize_threshold = 0.9;
-      WW::smooth(mesh, polish);
-      seconds["polish"] = now() - t;
+      if (!topo.valid || attempt + 1 >= attempts) break;
+      const std::vector<int> still = WW::inverted_hexes(mesh);
+      if (still.empty()) break;
+      say("  %zu hexes still inverted with %d padding layer%s: again from the resolved mesh with %d\n", still.size(),
+          wanted, wanted == 1 ? "" : "s", wanted + 1);
     }
+    js.open("padding");
+    js.integer("layers", padding_layers);
+    js.integer("hexes_added", long(padding_hexes));
+    js.close();
     WW::Quality_report q = WW::compute_quality(mesh);
     WW::Validity_report valid = WW::check_hex_mesh(mesh, &surface, false);
     std::vector<int> per_node(mesh.points.size(), 0);

@@ -2,7 +2,8 @@
 """End-to-end table over the corpus: runs build/bin/whisker_weave on every
 good/ and small/ surface and prints hexes, quality and per-stage seconds.
 
-usage: corpus_quality.py BUILD_DIR [CORPUS_DIR] [-- WHISKER_WEAVE_OPTIONS...]
+usage: corpus_quality.py BUILD_DIR [CORPUS_DIR | FOLDER] [-- WHISKER_WEAVE_OPTIONS...]
+(FOLDER: a folder of surfaces, e.g. test/Whisker_weaving/data/heldout)
 (e.g. `-- --padding 0` for the table without padding layers)
 """
 import json
@@ -21,8 +22,9 @@ exe = os.path.join(build, "bin", "whisker_weave")
 print("| surface | exit | hexes | sj min | sj mean | < 0.2 | < 0.5 | inverted | max hexes/node | "
       "edge splits | padding layers | simplify s | weave s | resolve s | padding s | smooth s | untangle s | edge split s | polish s | total s | peak MB |")
 print("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|")
-for sub in ("good", "small"):
-    for f in sorted(os.listdir(os.path.join(corpus, sub))):
+subs = [s for s in ("good", "small") if os.path.isdir(os.path.join(corpus, s))] or ["."]
+for sub in subs:  # the corpus' good/ and small/, or a folder of surfaces (data/heldout)
+    for f in sorted(x for x in os.listdir(os.path.join(corpus, sub)) if x.endswith((".off", ".obj", ".vtk", ".msh"))):
         with tempfile.TemporaryDirectory() as d:
             p = subprocess.run([exe, os.path.join(corpus, sub, f), "-o", os.path.join(d, "o.vtk"), "--report",
                                 os.path.join(d, "r.json"), "--quiet"] + extra, capture_output=True, text=True)

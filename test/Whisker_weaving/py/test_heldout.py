@@ -1,0 +1,110 @@
+"""End-to-end test on the held-out parts (data/heldout: Gmsh CAD surfaces that
+were not used to tune anything).
+
+Each part is meshed with default options. A part counts as meshed when the
+program exits 0 and the written file, read by VTK, holds only hexahedra,
+none inverted (VTK's Verdict scaled Jacobian > 0), whose boundary quads are
+exactly the quads of the --surface-out surface.
+
+KNOWN_FAILURES are parts the program does not mesh yet (kept, not deleted:
+they are what the next work must fix). For them the test only checks that
+the failure is clean: exit 3, a message, no mesh file left behind. Should one
+of them start to mesh, the test says so (XPASS) without failing. Every other
+part must be meshed.
+"""
+import json
+import os
+import subprocess
+import sys
+import tempfile
+
+import numpy as np
+import vtk
+from vtkmodules.util import numpy_support as ns
+
+BIN = os.path.join(os.environ["WW_BIN_DIR"], "whisker_weave")
+DATA = os.path.join(os.environ["WW_TEST_DATA"], "heldout")
+KNOWN_FAILURES = {
+    "cone": "a non-simplicial meet the section 5 pillows do not remove (the apex)",
+    "filleted_box": "a face shared by 4 hexes after section 5",
+    "t_boxes": "one hex left inverted (a corner Jacobian of -1e-6) next to nodes of 26 and 70 hexes",
+}
+failures = []
+
+
+def check(cond, what):
+    if not cond:
+        failures.append(what)
+        print("FAIL:", what)
+
+
+def read_off_quads(path):
+    with open(path) as f:
+        toks = [t for line in f for t in line.split("#")[0].split()]
+    nv, nf = int(toks[1]), int(toks[2])
+    pts = np.array(toks[4:4 + 3 * nv], dtype=float).reshape(nv, 3)
+    quads, i = [], 4 + 3 * nv
+    for _ in range(nf):
+        k = int(toks[i])
+        quads.append([int(x) for x in toks[i + 1:i + 1 + k]])
+        i += 1 + k
+    return pts, quads
+
+
+def mesh_ok(vtk_path, off_path):
+    """(only hexahedra, VTK sj min, boundary == surface) of a written mesh."""
+    r = vtk.vtkUnstructuredGridReader()
+    r.SetFileName(vtk_path)
+    r.Update()
+    g = r.GetOutput()
+    types = {g.GetCellType(i) for i in range(g.GetNumberOfCells())}
+    q = vtk.vtkMeshQuality()
+    q.SetInputData(g)
+    q.SetHexQualityMeasureToScaledJacobian()
+    q.Update()
+    sj = ns.vtk_to_numpy(q.GetOutput().GetCellData().GetArray("Quality"))
+    P = ns.vtk_to_numpy(g.GetPoints().GetData())
+    C = ns.vtk_to_numpy(g.GetCells().GetData()).reshape(-1, 9)[:, 1:]
+    faces = {}
+    for h in C:
+        for f in ((0, 3, 2, 1), (4, 5, 6, 7), (0, 1, 5, 4), (1, 2, 6, 5), (2, 3, 7, 6), (3, 0, 4, 7)):
+            k = tuple(sorted(h[list(f)]))
+            faces[k] = faces.get(k, 0) + 1
+    key = {tuple(np.round(p, 9)): i for i, p in enumerate(P)}
+    spts, squads = read_off_quads(off_path)
+    m = [key.get(tuple(np.round(p, 9)), -1) for p in spts]
+    surf = {tuple(sorted(m[v] for v in q)) for q in squads}
+    bnd = {k for k, c in faces.items() if c == 1}
+    return types == {12}, float(sj.min()), bnd == surf and -1 not in m, len(C)
+
+
+names = sorted(f[:-4] for f in os.listdir(DATA) if f.endswith(".off"))
+check(len(names) == 13, f"13 held-out parts (found {len(names)})")
+meshed = 0
+for name in names:
+    with tempfile.TemporaryDirectory() as d:
+        p = subprocess.run([BIN, os.path.join(DATA, name + ".off"), "-o", "o.vtk", "--surface-out", "s.off",
+                            "--report", "r.json", "--quiet"], cwd=d, capture_output=True, text=True, timeout=900)
+        rep = json.load(open(os.path.join(d, "r.json")))
+        secs = rep.get("seconds", {}).get("total", 0)
+        if name in KNOWN_FAILURES:
+            if p.returncode == 0:
+                print(f"XPASS {name}: meshed although listed as a known failure ({KNOWN_FAILURES[name]})")
+                meshed += 1
+            else:
+                check(p.returncode == 3 and p.stderr.strip() != "", f"{name}: a clean failure (exit 3 with a message)")
+                check(not os.path.exists(os.path.join(d, "o.vtk")), f"{name}: no mesh left behind")
+                print(f"XFAIL {name} (known: {KNOWN_FAILURES[name]}): {p.stderr.strip()[:200]}")
+            continue
+        check(p.returncode == 0, f"{name}: exit 0 (got {p.returncode}: {p.stderr.strip()[:300]})")
+        if p.returncode != 0:
+            continue
+        hexes_only, sj_min, conform, n = mesh_ok(os.path.join(d, "o.vtk"), os.path.join(d, "s.off"))
+        check(hexes_only, f"{name}: only hexahedra")
+        check(sj_min > 0, f"{name}: no inverted hex (VTK sj min {sj_min})")
+        check(conform, f"{name}: the boundary is the --surface-out surface")
+        meshed += 1
+        print(f"ok {name}: {n} hexes, VTK sj min {sj_min:.3f}, mean {rep['quality']['sj_mean']:.3f}, {secs:.1f} s")
+
+print(f"{meshed} of {len(names)} held-out parts meshed; {len(failures)} failures")
+sys.exit(1 if failures else 0)

@@ -266,14 +266,26 @@ Weave_result weave(const Quad_surface& surface, const WeavingPolicy& policy,
   w.max_hexes = options.max_hexes;
   const bool pure = std::is_same<WeavingPolicy, Null_weaving_policy>::value;
   const int levels = (options.restarts && !pure) ? 3 : 1;
-  // hex budget of one attempt: far above what a sane weave of this surface makes
+  // Hex budget of one attempt, from the volume of a cube with this many
+  // surface quads, (q/6)^1.5. The pure algorithm cannot stall and gets a wide
+  // safety net (16x); an attempt with rules on that has made 2x that many
+  // hexes without closing the front is not converging and counts as stuck
+  // (a sphere of 24k quads: its geometry-off attempt grew to millions of
+  // hexes, 290 s and 9.6 GB, before the pure weave made 195k in 0.4 s).
   const double q6 = double(surface.quads.size()) / 6.0;
-  const std::size_t budget =
-      std::min(options.max_hexes, std::size_t(16.0 * q6 * std::sqrt(q6 + 1.0)) + 4096);
+  const double cube = q6 * std::sqrt(q6 + 1.0);
+  const std::size_t pure_budget = std::min(options.max_hexes, std::size_t(16.0 * cube) + 4096);
+  const std::size_t ruled_budget = std::min(options.max_hexes, std::size_t(2.0 * cube) + 4096);
+  std::size_t budget = pure_budget;
   auto level_rules = [&](int level) {
     return pure ? Rule_state{false, false, false} : Rule_state{level == 0, level <= 1, level <= 1};
   };
-  auto set_level = [&](int level) { w.rules = level_rules(level); };
+  auto set_level = [&](int level) {
+    w.rules = level_rules(level);
+    const Rule_state r = w.rules;
+    budget = (r.geometry || r.connectivity || r.node_valence) ? ruled_budget : pure_budget;
+    w.max_hexes = budget;  // also inside a curve: a stuck curve can grow the front without end
+  };
   int level = 0;
   bool fresh = true;
   // per-curve relaxation: 0 all rules, 1 geometry off, 2 connectivity off but

@@ -1036,6 +1036,7 @@ class Weaver {
     std::size_t guard = 0;
     while (clen > 0) {
       if (++guard > 100 * (slot_of.size() + 100)) return Shrink_result::stuck;  // faces created
+      if (hn.size() >= max_hexes) return Shrink_result::stuck;                   // the attempt's budget
 #ifdef CGAL_WHISKER_WEAVING_TRACE
       if (guard % 20000 == 0) std::fprintf(stderr, "shrink %d: guard %zu clen %zu hexes %zu faces %zu S %d\n", s, guard, clen, hn.size(), alive_faces, S);
 #endif

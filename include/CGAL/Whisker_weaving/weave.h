@@ -262,8 +262,7 @@ Weave_result weave(const Quad_surface& surface, const WeavingPolicy& policy,
   auto t0 = std::chrono::steady_clock::now();
   Weave_result result;
   Weave_report& rep = result.report;
-  internal::Weaver<WeavingPolicy, Visitor> w(policy, visitor);
-  w.max_hexes = options.max_hexes;
+  internal::Weaver<WeavingPolicy, Visitor> w(policy, visitor);  // w.max_hexes: set_level()
   const bool pure = std::is_same<WeavingPolicy, Null_weaving_policy>::value;
   const int levels = (options.restarts && !pure) ? 3 : 1;
   // Hex budget of one attempt, from the volume of a cube with this many

@@ -10,9 +10,10 @@ import subprocess
 import sys
 import tempfile
 
-import numpy as np
 import vtk
-from vtkmodules.util import numpy_support as ns
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from meshcheck import check_mesh, read_off  # noqa: E402  (shared with test_heldout.py)
 
 BIN = os.path.join(os.environ["WW_BIN_DIR"], "whisker_weave")
 DATA = os.path.join(os.environ["WW_TEST_DATA"], "corpus")
@@ -88,42 +89,6 @@ with tempfile.TemporaryDirectory() as d:
     check(not os.path.exists(os.path.join(d, "o.vtk")), "spindle --fixed-surface: no mesh written")
 
 
-def read_off(path):
-    with open(path) as f:
-        toks = [t for line in f for t in line.split("#")[0].split()]
-    assert toks[0].upper().endswith("OFF")
-    nv, nf = int(toks[1]), int(toks[2])
-    pts = np.array(toks[4:4 + 3 * nv], dtype=float).reshape(nv, 3)
-    quads, i = [], 4 + 3 * nv
-    for _ in range(nf):
-        k = int(toks[i]); quads.append([int(x) for x in toks[i + 1:i + 1 + k]]); i += 1 + k
-    return pts, quads
-
-
-def mesh_boundary_matches(vtk_path, off_path):
-    r = vtk.vtkUnstructuredGridReader()
-    r.SetFileName(vtk_path)
-    r.Update()
-    g = r.GetOutput()
-    pts = ns.vtk_to_numpy(g.GetPoints().GetData())
-    types = {g.GetCellType(i) for i in range(g.GetNumberOfCells())}
-    faces = {}
-    F = [(0, 3, 2, 1), (4, 5, 6, 7), (0, 1, 5, 4), (3, 7, 6, 2), (0, 4, 7, 3), (1, 2, 6, 5)]
-    for c in range(g.GetNumberOfCells()):
-        ids = [g.GetCell(c).GetPointId(k) for k in range(8)]
-        for f in F:
-            key = tuple(sorted(ids[k] for k in f))
-            faces[key] = faces.get(key, 0) + 1
-    bnd = {k for k, v in faces.items() if v == 1}
-    spts, squads = read_off(off_path)
-    scale = np.linalg.norm(spts.max(0) - spts.min(0))
-    # match surface vertices to mesh nodes by coordinates
-    index = {tuple(np.round(p / scale * 1e7).astype(np.int64)): i for i, p in enumerate(pts)}
-    m = [index.get(tuple(np.round(p / scale * 1e7).astype(np.int64)), -1) for p in spts]
-    surf = {tuple(sorted(m[v] for v in q)) for q in squads}
-    return types == {12}, g.GetNumberOfCells(), bnd == surf and -1 not in m
-
-
 # surfaces that must mesh now: every regular box, and the tetrahedron split in 4
 MUST = ["good/box_1x1x1.off", "good/box_2x2x2.off", "good/box_2x2x2_one_flipped.off", "good/box_3x4x5.off",
         "good/box_6x2x3.off", "good/box_10x10x10.off", "small/tetra_dice.off"]
@@ -147,7 +112,7 @@ for rel in MUST:
                 check(k in rep, f"{rel}: report has {k}")
             check(rep["quality"]["inverted"] == 0, f"{rel}: no inverted hex")
             check(rep["quality"]["sj_min"] > 0.2, f"{rel}: min scaled Jacobian {rep['quality']['sj_min']}")
-            hexes_ok, n, conform = mesh_boundary_matches(os.path.join(d, name + ".vtk"), os.path.join(DATA, rel))
+            hexes_ok, n, conform, _ = check_mesh(os.path.join(d, name + ".vtk"), os.path.join(DATA, rel))
             check(hexes_ok, f"{rel}: only hexahedra")
             check(conform, f"{rel}: the boundary is the input surface")
             exp = EXPECT_HEXES.get(name, EXPECT_HEXES.get("small/" + name))
@@ -162,7 +127,7 @@ for rel in MUST_MODIFIED:
             continue
         rep = json.load(open(os.path.join(d, "r.json")))
         check(rep["quality"]["inverted"] == 0 and rep["quality"]["sj_min"] > 0, f"{rel}: no inverted hex")
-        hexes_ok, n, conform = mesh_boundary_matches(os.path.join(d, name + ".vtk"), os.path.join(d, "s.off"))
+        hexes_ok, n, conform, _ = check_mesh(os.path.join(d, name + ".vtk"), os.path.join(d, "s.off"))
         check(hexes_ok, f"{rel}: only hexahedra")
         check(conform, f"{rel}: the boundary is the --surface-out surface")
         check(n == rep["mesh"]["hexes"], f"{rel}: hex count as reported")
@@ -188,7 +153,7 @@ for rel, args, extra_layers in (("good/box_2x2x2.off", ["--padding", "2"], 2),
               f"{rel} {args}: {extra_layers} padding layers of {squads} hexes each (report: {pad})")
         check(rep["degeneracies"]["hexes_before_resolve"] <= rep["mesh"]["hexes"] - pad.get("hexes_added", 0),
               f"{rel} {args}: padding hexes come on top of the resolved mesh")
-        hexes_ok, n, conform = mesh_boundary_matches(os.path.join(d, name + ".vtk"), os.path.join(d, "s.off"))
+        hexes_ok, n, conform, _ = check_mesh(os.path.join(d, name + ".vtk"), os.path.join(d, "s.off"))
         check(hexes_ok and conform and rep["quality"]["inverted"] == 0,
               f"{rel} {args}: hexahedra only, boundary = the surface, nothing inverted")
         if rel == "good/box_2x2x2.off" and extra_layers == 2:

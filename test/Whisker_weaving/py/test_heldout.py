@@ -18,9 +18,8 @@ import subprocess
 import sys
 import tempfile
 
-import numpy as np
-import vtk
-from vtkmodules.util import numpy_support as ns
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from meshcheck import check_mesh  # noqa: E402  (shared with test_cli.py)
 
 BIN = os.path.join(os.environ["WW_BIN_DIR"], "whisker_weave")
 DATA = os.path.join(os.environ["WW_TEST_DATA"], "heldout")
@@ -36,46 +35,6 @@ def check(cond, what):
     if not cond:
         failures.append(what)
         print("FAIL:", what)
-
-
-def read_off_quads(path):
-    with open(path) as f:
-        toks = [t for line in f for t in line.split("#")[0].split()]
-    nv, nf = int(toks[1]), int(toks[2])
-    pts = np.array(toks[4:4 + 3 * nv], dtype=float).reshape(nv, 3)
-    quads, i = [], 4 + 3 * nv
-    for _ in range(nf):
-        k = int(toks[i])
-        quads.append([int(x) for x in toks[i + 1:i + 1 + k]])
-        i += 1 + k
-    return pts, quads
-
-
-def mesh_ok(vtk_path, off_path):
-    """(only hexahedra, VTK sj min, boundary == surface) of a written mesh."""
-    r = vtk.vtkUnstructuredGridReader()
-    r.SetFileName(vtk_path)
-    r.Update()
-    g = r.GetOutput()
-    types = {g.GetCellType(i) for i in range(g.GetNumberOfCells())}
-    q = vtk.vtkMeshQuality()
-    q.SetInputData(g)
-    q.SetHexQualityMeasureToScaledJacobian()
-    q.Update()
-    sj = ns.vtk_to_numpy(q.GetOutput().GetCellData().GetArray("Quality"))
-    P = ns.vtk_to_numpy(g.GetPoints().GetData())
-    C = ns.vtk_to_numpy(g.GetCells().GetData()).reshape(-1, 9)[:, 1:]
-    faces = {}
-    for h in C:
-        for f in ((0, 3, 2, 1), (4, 5, 6, 7), (0, 1, 5, 4), (1, 2, 6, 5), (2, 3, 7, 6), (3, 0, 4, 7)):
-            k = tuple(sorted(h[list(f)]))
-            faces[k] = faces.get(k, 0) + 1
-    key = {tuple(np.round(p, 9)): i for i, p in enumerate(P)}
-    spts, squads = read_off_quads(off_path)
-    m = [key.get(tuple(np.round(p, 9)), -1) for p in spts]
-    surf = {tuple(sorted(m[v] for v in q)) for q in squads}
-    bnd = {k for k, c in faces.items() if c == 1}
-    return types == {12}, float(sj.min()), bnd == surf and -1 not in m, len(C)
 
 
 names = sorted(f[:-4] for f in os.listdir(DATA) if f.endswith(".off"))
@@ -99,7 +58,7 @@ for name in names:
         check(p.returncode == 0, f"{name}: exit 0 (got {p.returncode}: {p.stderr.strip()[:300]})")
         if p.returncode != 0:
             continue
-        hexes_only, sj_min, conform, n = mesh_ok(os.path.join(d, "o.vtk"), os.path.join(d, "s.off"))
+        hexes_only, n, conform, sj_min = check_mesh(os.path.join(d, "o.vtk"), os.path.join(d, "s.off"))
         check(hexes_only, f"{name}: only hexahedra")
         check(sj_min > 0, f"{name}: no inverted hex (VTK sj min {sj_min})")
         check(conform, f"{name}: the boundary is the --surface-out surface")

@@ -1,0 +1,56 @@
+"""Independent checks shared by the py tests (not a test itself): an OFF
+reader and a check of a written legacy-VTK hex mesh against a quad surface,
+with VTK's reader and VTK's Verdict scaled Jacobian."""
+import numpy as np
+import vtk
+from vtkmodules.util import numpy_support as ns
+
+HEX_FACES = ((0, 3, 2, 1), (4, 5, 6, 7), (0, 1, 5, 4), (1, 2, 6, 5), (2, 3, 7, 6), (3, 0, 4, 7))
+
+
+def read_off(path):
+    """(points as an n x 3 array, faces as lists of vertex indices) of an OFF file."""
+    with open(path) as f:
+        toks = [t for line in f for t in line.split("#")[0].split()]
+    assert toks[0].upper().endswith("OFF")
+    nv, nf = int(toks[1]), int(toks[2])
+    pts = np.array(toks[4:4 + 3 * nv], dtype=float).reshape(nv, 3)
+    quads, i = [], 4 + 3 * nv
+    for _ in range(nf):
+        k = int(toks[i])
+        quads.append([int(x) for x in toks[i + 1:i + 1 + k]])
+        i += 1 + k
+    return pts, quads
+
+
+def check_mesh(vtk_path, off_path):
+    """(only hexahedra, number of cells, boundary quads == the surface's quads,
+    VTK scaled Jacobian minimum) of the mesh in `vtk_path`; surface vertices are
+    matched to mesh nodes by coordinates (relative to the surface's size)."""
+    r = vtk.vtkUnstructuredGridReader()
+    r.SetFileName(vtk_path)
+    r.Update()
+    g = r.GetOutput()
+    n = g.GetNumberOfCells()
+    types = {g.GetCellType(i) for i in range(n)}
+    if types != {12}:
+        return False, n, False, float("nan")
+    pts = ns.vtk_to_numpy(g.GetPoints().GetData())
+    cells = ns.vtk_to_numpy(g.GetCells().GetData()).reshape(-1, 9)[:, 1:]
+    faces = {}
+    for h in cells:
+        for f in HEX_FACES:
+            key = tuple(sorted(h[list(f)]))
+            faces[key] = faces.get(key, 0) + 1
+    bnd = {k for k, v in faces.items() if v == 1}
+    spts, squads = read_off(off_path)
+    scale = np.linalg.norm(spts.max(0) - spts.min(0))
+    index = {tuple(np.round(p / scale * 1e7).astype(np.int64)): i for i, p in enumerate(pts)}
+    m = [index.get(tuple(np.round(p / scale * 1e7).astype(np.int64)), -1) for p in spts]
+    surf = {tuple(sorted(m[v] for v in q)) for q in squads}
+    q = vtk.vtkMeshQuality()
+    q.SetInputData(g)
+    q.SetHexQualityMeasureToScaledJacobian()
+    q.Update()
+    sj = ns.vtk_to_numpy(q.GetOutput().GetCellData().GetArray("Quality"))
+    return True, n, bnd == surf and -1 not in m, float(sj.min())

@@ -421,7 +421,7 @@ int main(int argc, char** argv) {
     int wanted = opt.padding >= 0 ? opt.padding : auto_layers;
     const int attempts = opt.padding >= 0 ? 1 : 2;
     const WW::Hex_mesh resolved_mesh = attempts > 1 ? mesh : WW::Hex_mesh();
-    std::size_t edge_splits = 0;
+    std::size_t edge_splits = 0, inverted_pillows = 0;
     WW::Validity_report topo;
     int padding_layers = 0;
     std::size_t padding_hexes = 0;
@@ -430,6 +430,7 @@ int main(int argc, char** argv) {
         mesh = resolved_mesh;
         ++wanted;
         edge_splits = 0;
+        inverted_pillows = 0;
       }
       {
         t = now();
@@ -519,6 +520,24 @@ int main(int argc, char** argv) {
         }
         split_seconds += now() - t;  // the second round's untangling included
         if (split_seconds > 0 && edge_splits) seconds["edge_split"] += split_seconds;
+        // Hexes inverted still: a configuration no node motion repairs (a
+        // held-out part kept one corner at -1e-7 with all its nodes free).
+        // A pillow around them and their face neighbours gives their nodes
+        // copies; then untangle again.
+        t = now();
+        for (int round = 0; round < 2 && ur.inverted_after > 0; ++round) {
+          const WW::Hex_mesh before = mesh;
+          const std::size_t n = WW::pillow_inverted_hexes(mesh);
+          if (n == 0 || !WW::check_hex_mesh(mesh, &surface, true).valid) {
+            mesh = before;
+            break;
+          }
+          inverted_pillows += n;
+          say("  %zu inverted hexes: pillowed them with their face neighbours (%zu hexes), untangling again\n",
+              ur.inverted_after, n);
+          ur = untangle_hard_if_needed(WW::untangle(mesh));
+        }
+        if (inverted_pillows) seconds["inverted_pillows"] += now() - t;
         // polish: guarded smoothing (never inverts a hex, never lowers the minimum)
         t = now();
         WW::Smooth_options polish;
@@ -562,6 +581,7 @@ int main(int argc, char** argv) {
     js.integer("below_0_2", long(q.below_0_2));
     js.integer("below_0_5", long(q.below_0_5));
     js.integer("edge_splits", long(edge_splits));
+    js.integer("inverted_pillowed", long(inverted_pillows));
     js.array("sj_histogram_edges", q.histogram_edges);
     js.array("sj_histogram", q.sj_histogram);
     js.close();

@@ -7,6 +7,7 @@
 #include <CGAL/Whisker_weaving/resolve_degeneracies.h>
 #include <CGAL/Whisker_weaving/simplify_loops.h>
 #include <CGAL/Whisker_weaving/surface_stc.h>
+#include <CGAL/Whisker_weaving/untangle.h>
 #include <CGAL/Whisker_weaving/validate_surface.h>
 #include <CGAL/Whisker_weaving/weave.h>
 
@@ -166,6 +167,56 @@ TEST_CASE("pillow of an L of three hexes adds one hex per boundary face") {
 TEST_CASE("pillow of a corner hex touching the mesh boundary keeps the boundary") {
   check_pillow(2, 2, 2, {0}, true);
   check_pillow(3, 2, 2, {0, 1, 2}, true);
+}
+
+TEST_CASE("pillow_inverted_hexes pillows the inverted hexes and their face neighbours") {
+  Hex_mesh m = make_block(4, 4, 4);
+  const Quad_surface s = block_surface(m);
+  // nothing inverted: nothing done
+  {
+    Hex_mesh same = m;
+    CHECK(pillow_inverted_hexes(same) == 0);
+    CHECK(same.hexes == m.hexes);
+    CHECK(same.points == m.points);
+  }
+  // interior node (1,1,1) pushed beyond its neighbours: its hexes fold
+  const int node = 1 + 5 * (1 + 5 * 1);
+  REQUIRE(m.on_surface[node] == 0);
+  m.points[node] = {{2.6, 2.5, 2.7}};
+  const std::vector<int> bad = inverted_hexes(m);
+  REQUIRE(!bad.empty());
+  // the expected set, by brute force: the inverted hexes and every hex sharing a face with one
+  auto face_set = [&](int h) {
+    std::vector<std::array<int, 4>> fs;
+    for (int lf = 0; lf < 6; ++lf) {
+      std::array<int, 4> f;
+      for (int i = 0; i < 4; ++i) f[i] = m.hexes[h][hex_faces()[lf][i]];
+      std::sort(f.begin(), f.end());
+      fs.push_back(f);
+    }
+    return fs;
+  };
+  std::vector<int> expected;
+  for (int h = 0; h < int(m.hexes.size()); ++h) {
+    bool in = false;
+    for (int b : bad)
+      for (const auto& f : face_set(b))
+        for (const auto& g : face_set(h)) in = in || f == g;
+    if (in) expected.push_back(h);
+  }
+  REQUIRE(expected.size() > bad.size());
+  const std::size_t nb = boundary_faces_of(m, expected), before = m.hexes.size();
+  CHECK(pillow_inverted_hexes(m) == expected.size());
+  CHECK(m.hexes.size() == before + nb);
+  const Validity_report topo = check_hex_mesh(m, &s, true);
+  INFO(problems(topo));
+  CHECK(topo.valid);
+  // the copies are free nodes: the untangler repairs every hex
+  untangle(m);
+  const Validity_report v = check_hex_mesh(m, &s, false);
+  INFO(problems(v));
+  CHECK(v.valid);
+  CHECK(inverted_hexes(m).empty());
 }
 
 TEST_CASE("boundary_layer on a 2x2x2 block gives 8 + 24 hexes") {

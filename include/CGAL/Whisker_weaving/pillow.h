@@ -15,6 +15,7 @@
 #include <CGAL/Whisker_weaving/Error.h>
 #include <CGAL/Whisker_weaving/Hex_mesh.h>
 #include <CGAL/Whisker_weaving/Quad_surface.h>
+#include <CGAL/Whisker_weaving/quality.h>
 
 #include <algorithm>
 #include <array>
@@ -362,6 +363,43 @@ inline Status boundary_layer(Hex_mesh& mesh, const Quad_surface& surface, const 
     mesh.hexes.push_back(internal::pillow_layer_hex(q, g));
   }
   return Status();
+}
+
+/// \ingroup PkgWhiskerWeavingRef
+/// Pillows the inverted hexes of `mesh` (`inverted_hexes()`) together with
+/// the hexes that share a face with one of them: one sheet around that set
+/// (`pillow_hexes()`), so that the nodes of the inverted hexes get copies
+/// the untangler can move apart from the rest of the mesh.
+///
+/// This is for hexes that no motion of the interior nodes repairs: on a
+/// held-out part (t_boxes) one hex kept a corner determinant of about
+/// -1e-7 (normalised) whatever the untangler did, every node of it free; the
+/// gradients of the few corner determinants near zero there were linearly
+/// dependent. After this pillow, untangling left no inverted hex. Returns
+/// the number of hexes in the pillowed set (0: nothing inverted, or the
+/// pillow failed and `mesh` is unchanged).
+inline std::size_t pillow_inverted_hexes(Hex_mesh& mesh, const Pillow_options& options = {}) {
+  const std::vector<int> bad = inverted_hexes(mesh);
+  if (bad.empty()) return 0;
+  auto key = [&](std::size_t h, int f) {
+    const auto& F = hex_faces()[static_cast<std::size_t>(f)];
+    const auto& c = mesh.hexes[h];
+    std::array<int, 4> k{{c[F[0]], c[F[1]], c[F[2]], c[F[3]]}};
+    std::sort(k.begin(), k.end());
+    return k;
+  };
+  std::vector<std::array<int, 4>> faces;
+  for (int h : bad)
+    for (int f = 0; f < 6; ++f) faces.push_back(key(static_cast<std::size_t>(h), f));
+  std::sort(faces.begin(), faces.end());
+  std::vector<int> set;
+  for (std::size_t h = 0; h < mesh.hexes.size(); ++h)
+    for (int f = 0; f < 6; ++f)
+      if (std::binary_search(faces.begin(), faces.end(), key(h, f))) {
+        set.push_back(static_cast<int>(h));
+        break;
+      }
+  return pillow_hexes(mesh, set, options).ok() ? set.size() : 0;
 }
 
 }  // namespace Whisker_weaving

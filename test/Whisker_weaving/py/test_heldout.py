@@ -26,7 +26,6 @@ DATA = os.path.join(os.environ["WW_TEST_DATA"], "heldout")
 KNOWN_FAILURES = {
     "cone": "a non-simplicial meet the section 5 pillows do not remove (the apex)",
     "filleted_box": "a face shared by 4 hexes after section 5",
-    "t_boxes": "one hex left inverted (a corner Jacobian of -1e-6) next to nodes of 26 and 70 hexes",
 }
 failures = []
 

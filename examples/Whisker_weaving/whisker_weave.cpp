@@ -288,7 +288,19 @@ int main(int argc, char** argv) {
     }
     bool modified = false;
     WW::Simplify_report simp{};
-    if (!stc.self_intersection_quads.empty() || !sr.even) {
+    const std::vector<int> doublets = WW::doublet_nodes(surface);
+    if (!doublets.empty() && opt.fixed_surface) {
+      js.boolean("modified", false);
+      js.close();
+      finish_report();
+      const WW::Point_3d& p = surface.points[std::size_t(doublets.front())];
+      return fail(3, "cannot mesh with --fixed-surface: " + std::to_string(doublets.size()) +
+                         " node(s) are in only two quads (first: node " + std::to_string(doublets.front()) + " at (" +
+                         std::to_string(p[0]) + ", " + std::to_string(p[1]) + ", " + std::to_string(p[2]) +
+                         ")); no hex mesh has such a boundary (the hexes on the two quads would share two "
+                         "edges); allow the surface to be modified (drop --fixed-surface)");
+    }
+    if (!stc.self_intersection_quads.empty() || !sr.even || !doublets.empty()) {
       if (opt.fixed_surface) {
         js.boolean("modified", false);
         js.close();
@@ -317,6 +329,7 @@ int main(int argc, char** argv) {
     js.integer("quads", long(surface.quads.size()));
     js.integer("collapsed", simp.collapsed);
     js.integer("pillowed_quads", simp.pillowed_quads);
+    js.integer("doublets", simp.doublets);
     if (modified) {
       js.num("min_angle_before", simp.min_angle_before);
       js.num("min_angle_after", simp.min_angle_after);

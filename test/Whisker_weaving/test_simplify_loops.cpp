@@ -332,3 +332,23 @@ TEST_CASE("simplify_loops leaves no new quad with two rim edges at a nearly stra
   REQUIRE(simplify_loops(t, o).ok());
   CHECK(new_large_rim_corners(input, t, 160.0) > 0);
 }
+
+TEST_CASE("simplify_loops removes a doublet of the input (a cone's apex in two quads)", "[simplify_loops][doublet]") {
+  // held-out Gmsh cone: its apex, node 0, is in two quads only
+  Quad_surface s = read_off_quads(std::string(WW_TEST_DATA) + "/heldout/cone.off");
+  REQUIRE(doublet_nodes(s) == std::vector<int>{0});
+  const Point_3d apex = s.points[0];
+  auto r = simplify_loops(s);
+  REQUIRE(r);
+  CHECK(r.value().doublets == 1);
+  CHECK(r.value().modified);
+  CHECK(doublet_nodes(s).empty());
+  CHECK(self_intersections(s) == 0);
+  CHECK(s.quads.size() % 2 == 0);
+  require_closed_oriented_sphere(s);
+  // the apex is a corner of the part: it stays where it was
+  CHECK(std::find(s.points.begin(), s.points.end(), apex) != s.points.end());
+  // a surface without doublets reports none, and the two-quad pillow is all doublets
+  CHECK(doublet_nodes(read_off_quads(corpus("good/box_2x2x2.off"))).empty());
+  CHECK(doublet_nodes(two_quad_pillow()).size() == 4);
+}

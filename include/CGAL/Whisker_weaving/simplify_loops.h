@@ -80,8 +80,26 @@ struct Simplify_report {
   int feature_edges = 0;           ///< feature-curve edges of the input
   int corners = 0;                 ///< corner nodes of the input
   bool reoriented = false;         ///< quads were reoriented consistently
+  /// nodes of the input in only two quads (doublets), each removed by a
+  /// pillow around the two nodes opposite it (no hex mesh has a boundary
+  /// with a doublet: the hexes on its two quads would share two edges)
+  int doublets = 0;
   double seconds = 0;              ///< wall-clock time of the call
 };
+
+/// \ingroup PkgWhiskerWeavingRef
+/// The nodes of `surface` used by exactly two quads (doublets), in
+/// increasing order. No hex mesh has such a boundary (the hexes on the two
+/// quads would share two edges and no face); `simplify_loops()` removes them.
+inline std::vector<int> doublet_nodes(const Quad_surface& surface) {
+  std::vector<int> count(surface.points.size(), 0), out;
+  for (const auto& q : surface.quads)
+    for (int v : q)
+      if (v >= 0 && static_cast<std::size_t>(v) < count.size()) ++count[static_cast<std::size_t>(v)];
+  for (std::size_t v = 0; v < count.size(); ++v)
+    if (count[v] == 2) out.push_back(static_cast<int>(v));
+  return out;
+}
 
 namespace internal {
 
@@ -477,7 +495,7 @@ class Loop_simplifier {
       r.quads = s_.quads.size();
       r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     };
-    if (stc.self_intersection_quads.empty() && s_.quads.size() % 2 == 0) {
+    if (stc.self_intersection_quads.empty() && s_.quads.size() % 2 == 0 && doublet_nodes(s_).empty()) {
       rep.self_intersection_quads_after = 0;
       rep.loops_after = rep.loops_before;
       finish(rep);
@@ -492,6 +510,12 @@ class Loop_simplifier {
       std::vector<std::array<int, 2>> fe;
       for (std::uint64_t k : features_) fe.push_back({{int(k >> 32), int(k & 0xffffffffu)}});
       projector_.build(s_, fe);
+    }
+    inc_ = vertex_incidences(s_);
+    rep.doublets = remove_doublets();
+    if (rep.doublets > 0) {
+      rep.modified = true;
+      stc = compute_surface_stc(s_, false);
     }
     const int cap = opt_.max_iterations > 0 ? opt_.max_iterations
                                             : int(stc.self_intersection_quads.size()) + 16;
@@ -674,6 +698,22 @@ class Loop_simplifier {
     pillowed_quads_ += pr.new_quads;
     ++pillows_;
     inc_ = vertex_incidences(s_);
+  }
+
+  // doublets: pillow around the nodes face-opposite each valence-2 node (as
+  // after a collapse); returns the number of doublets removed
+  int remove_doublets() {
+    int n = 0;
+    for (int X = 0; X < int(inc_.size()); ++X) {
+      if (valence(X) != 2) continue;
+      std::vector<int> opposite;
+      for (const auto& qc : inc_[X]) opposite.push_back(s_.quads[qc.first][(qc.second + 2) % 4]);
+      std::sort(opposite.begin(), opposite.end());
+      opposite.erase(std::unique(opposite.begin(), opposite.end()), opposite.end());
+      for (int Y : opposite) pillow_star(Y);
+      ++n;
+    }
+    return n;
   }
 
   void pillow_star(int v) {
@@ -860,8 +900,11 @@ inline Result<int> pillow_quads(Quad_surface& s, const std::vector<int>& quad_se
 /// loops without self-intersections always cross an even number of times.
 /// Always terminates: at most `max_iterations` collapses, each of which must
 /// lower the number of self-intersection quads; returns
-/// `Error_kind::cannot_mesh` if they do not all go. A surface whose loops
-/// are already simple is returned unchanged (`modified == false`).
+/// `Error_kind::cannot_mesh` if they do not all go. Nodes of the input in
+/// only two quads (`doublet_nodes()`) first get the same pillows as the
+/// valence-2 nodes left by a collapse (`Simplify_report::doublets`). A
+/// surface whose loops are already simple, with an even quad count and no
+/// doublet, is returned unchanged (`modified == false`).
 inline Result<Simplify_report> simplify_loops(Quad_surface& surface, const Simplify_options& options = {}) {
   internal::Loop_simplifier simplifier(surface, options);
   return simplifier.run();

@@ -88,6 +88,13 @@ with tempfile.TemporaryDirectory() as d:
     check(rc == 3, f"spindle --fixed-surface: exit 3 (got {rc})")
     check(not os.path.exists(os.path.join(d, "o.vtk")), "spindle --fixed-surface: no mesh written")
 
+# --fixed-surface on a surface with a node in two quads (a cone's apex): exit 3, the node named, nothing written
+with tempfile.TemporaryDirectory() as d:
+    rc, out, err = run([os.path.join(os.environ["WW_TEST_DATA"], "heldout", "cone.off"), "--fixed-surface", "-o", "o.vtk"], d)
+    check(rc == 3, f"cone --fixed-surface: exit 3 (got {rc})")
+    check("only two quads" in err and "node 0" in err, f"cone --fixed-surface: the doublet is named ({err.strip()[:200]})")
+    check(not os.path.exists(os.path.join(d, "o.vtk")), "cone --fixed-surface: no mesh written")
+
 
 # surfaces that must mesh now: every regular box, and the tetrahedron split in 4
 MUST = ["good/box_1x1x1.off", "good/box_2x2x2.off", "good/box_2x2x2_one_flipped.off", "good/box_3x4x5.off",

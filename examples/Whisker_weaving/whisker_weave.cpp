@@ -7,6 +7,7 @@
 #include <CGAL/Whisker_weaving/IO/write_hex_mesh.h>
 #include <CGAL/Whisker_weaving/IO/write_surface.h>
 #include <CGAL/Whisker_weaving/hex_mesh_validity.h>
+#include <CGAL/Whisker_weaving/make_hex_mesh.h>
 #include <CGAL/Whisker_weaving/pillow.h>
 #include <CGAL/Whisker_weaving/quality.h>
 #include <CGAL/Whisker_weaving/resolve_degeneracies.h>
@@ -377,195 +378,46 @@ int main(int argc, char** argv) {
     js.close();
     const WW::Degeneracy_report& D = wr.degeneracies;
     WW::Hex_mesh& mesh = wr.mesh;
-    // ---------------------------------------------------------------- resolve (paper section 5)
-    WW::Resolve_report rr{};
-    bool resolved = false;
-    if (R.complete && D.total() > 0) {
-      t = now();
-      say("resolving %zu degeneracies\n", D.total());
-      WW::Resolve_options ro;
-      ro.surface_node_map = &wr.surface_node_map;
-      ro.max_pillows = 200;  // bounds the time of the one-by-one pass
-      WW::Result<WW::Resolve_report> res = WW::resolve_degeneracies(mesh, surface, ro);
-      if (res) {
-        rr = res.value();
-        resolved = true;
-      } else {
-        std::fprintf(stderr, "whisker_weave: note: resolving degeneracies failed: %s\n", res.error().message.c_str());
+    // the weave's degeneracies and, when it ran, what the section 5 resolution left
+    auto write_degeneracies = [&](const WW::Resolve_report* rr, std::size_t hexes_before_resolve) {
+      js.open("degeneracies");
+      js.integer("through_cells", long(D.through_cells));
+      js.integer("non_simplicial_meets", long(D.non_simplicial_meets));
+      js.integer("non_distinct_sup_cells", long(D.non_distinct_sup_cells));
+      js.integer("boundary_dihedral", long(D.boundary_dihedral));
+      js.integer("total", long(D.total()));
+      js.integer("pillows_inserted", rr ? long(rr->pillows) : 0);
+      js.integer("boundary_layers", rr ? long(rr->boundary_layers) : 0);
+      js.integer("hexes_before_resolve", long(hexes_before_resolve));
+      if (rr) {
+        js.open("remaining");
+        js.integer("through_cells", long(rr->through_cells.remaining));
+        js.integer("non_simplicial_meets", long(rr->non_simplicial_meets.remaining));
+        js.integer("non_distinct_sup_cells", long(rr->non_distinct_sup_cells.remaining));
+        js.integer("boundary_dihedral", long(rr->boundary_dihedral.remaining));
+        js.close();
       }
-      seconds["resolve"] = now() - t;
-    }
-    js.open("degeneracies");
-    js.integer("through_cells", long(D.through_cells));
-    js.integer("non_simplicial_meets", long(D.non_simplicial_meets));
-    js.integer("non_distinct_sup_cells", long(D.non_distinct_sup_cells));
-    js.integer("boundary_dihedral", long(D.boundary_dihedral));
-    js.integer("total", long(D.total()));
-    js.integer("pillows_inserted", long(rr.pillows));
-    js.integer("boundary_layers", long(rr.boundary_layers));
-    js.integer("hexes_before_resolve", long(resolved ? rr.hexes_before : mesh.hexes.size()));
-    if (resolved) {
-      js.open("remaining");
-      js.integer("through_cells", long(rr.through_cells.remaining));
-      js.integer("non_simplicial_meets", long(rr.non_simplicial_meets.remaining));
-      js.integer("non_distinct_sup_cells", long(rr.non_distinct_sup_cells.remaining));
-      js.integer("boundary_dihedral", long(rr.boundary_dihedral.remaining));
       js.close();
-    }
-    js.close();
+    };
     if (!R.complete) {
+      write_degeneracies(nullptr, mesh.hexes.size());
       finish_report();
       return fail(3, "the weave did not complete: " + R.message);
     }
-    say("  %zu hexes\n", mesh.hexes.size());
-
-    // ---------------------------------------------------------------- padding
-    // Sheets parallel to the surface (the boundary layer of pillow.h, once per
-    // layer): the hexes on the surface then no longer touch the high-valence
-    // nodes of the weave, and the smoother has room between the two
-    // (benchmark/quality.md). "auto" pads only a complex that needed §5
-    // resolution: a weave without degeneracies (a box) is already regular,
-    // and a layer would only add hexes of sj <= 0.58 at its 90-degree corners.
-    // When hexes are still inverted at the end and the padding was chosen
-    // automatically, the whole stage is done again from the resolved mesh
-    // with one more layer (held-out parts: a blind pocket left 2 hexes
-    // inverted with one layer and none with two).
-    const int auto_layers = D.total() > 0 ? 1 : 0;
-    int wanted = opt.padding >= 0 ? opt.padding : auto_layers;
-    const int attempts = opt.padding >= 0 ? 1 : 2;
-    const WW::Hex_mesh resolved_mesh = attempts > 1 ? mesh : WW::Hex_mesh();
-    std::size_t edge_splits = 0, inverted_pillows = 0;
-    WW::Validity_report topo;
-    int padding_layers = 0;
-    std::size_t padding_hexes = 0;
-    for (int attempt = 0; attempt < attempts; ++attempt) {
-      if (attempt > 0) {
-        mesh = resolved_mesh;
-        ++wanted;
-        edge_splits = 0;
-        inverted_pillows = 0;
-      }
-      {
-        t = now();
-        const std::size_t before = mesh.hexes.size();
-        int layers = 0;
-        for (; layers < wanted; ++layers) {
-          const WW::Status st = WW::boundary_layer(mesh);
-          if (!st.ok()) {
-            std::fprintf(stderr, "whisker_weave: note: padding layer %d failed: %s\n", layers + 1, st.message.c_str());
-            break;
-          }
-        }
-        padding_layers = layers;
-        padding_hexes = mesh.hexes.size() - before;
-        if (layers) {
-          say("padding: %d layer%s, %zu hexes\n", layers, layers > 1 ? "s" : "", mesh.hexes.size());
-          seconds["padding"] += now() - t;
-        }
-      }
-
-      // ---------------------------------------------------------------- place & improve
-      t = now();
-      topo = WW::check_hex_mesh(mesh, &surface, true);
-      double split_seconds = 0;
-      if (topo.valid) {
-        // Interior edges shared by more than 10 hexes (the weave makes some
-        // where many sheets meet) are split first: their hexes would share the
-        // edge's 360 degrees in thin wedges (box_holes: sj min 0.14 -> 0.20).
-        {
-          WW::Edge_split_options eo;
-          eo.max_valence = 10;
-          eo.max_splits = 200;
-          const WW::Edge_split_report es = WW::split_high_valence_edges(mesh, eo);
-          edge_splits += es.splits;
-          if (es.splits)
-            say("split %zu interior edges of valence up to %zu\n", es.splits, es.max_valence_before);
-          split_seconds += now() - t;
-          t = now();
-        }
-        say("smoothing and untangling\n");
-        WW::smooth(mesh);
-        seconds["smooth"] += now() - t;
-        t = now();
-        auto untangle_hard_if_needed = [&mesh](WW::Untangle_report ur) {
-          // (not when only the minimum is low: on a valid mesh the harder pass
-          // re-runs the untangling energy and moves away from the quality optimum)
-          if (ur.inverted_after > 0) {
-            // a harder pass: tighter L-BFGS convergence and more worst-element passes
-            WW::Untangle_options hard;
-            hard.lbfgs_delta = 1e-6;
-            hard.max_lbfgs_iterations = 300;
-            hard.max_outer_iterations = 60;
-            hard.worst_passes = 30;
-            hard.worst_threshold = 0.5;
-            ur = WW::untangle(mesh, hard);
-          }
-          return ur;
-        };
-        WW::Untangle_report ur = WW::untangle(mesh);
-        // Hexes still inverted on an interior edge shared by many hexes: no
-        // motion of the nodes may find a position for them (the hexes share the
-        // edge's 360 degrees). Split such edges (a pillow through each) and
-        // untangle again; the harder untangling pass comes after, for what is
-        // left (it takes long on a mesh that cannot be untangled).
-        const bool splittable = ur.inverted_after > 0 && WW::max_interior_edge_valence(mesh, WW::inverted_hexes(mesh)) >
-                                                             WW::Edge_split_options().max_valence;
-        if (!splittable) ur = untangle_hard_if_needed(ur);
-        seconds["untangle"] += now() - t;
-        t = now();
-        for (int round = 0; round < 3 && ur.inverted_after > 0; ++round) {
-          WW::Edge_split_options eo;
-          // edges above valence 10 first; lower the bar when that was not enough
-          eo.max_valence = std::max<std::size_t>(eo.max_valence - std::size_t(2 * round), 6);
-          eo.near_hexes = WW::inverted_hexes(mesh);
-          WW::Edge_split_report es = WW::split_high_valence_edges(mesh, eo);
-          if (es.splits == 0) {
-            // every split was refused (it would have broken the mesh): the
-            // harder pass, skipped above in the hope of a split, runs now
-            if (round == 0 && splittable) ur = untangle_hard_if_needed(ur);
-            break;
-          }
-          edge_splits += es.splits;
-          say("  %zu inverted hexes: split %zu interior edges of valence up to %zu, untangling again\n",
-              eo.near_hexes.size(), es.splits, es.max_valence_before);
-          WW::smooth(mesh);
-          ur = untangle_hard_if_needed(WW::untangle(mesh));
-        }
-        split_seconds += now() - t;  // the second round's untangling included
-        if (split_seconds > 0 && edge_splits) seconds["edge_split"] += split_seconds;
-        // Hexes inverted still: a configuration no node motion repairs (a
-        // held-out part kept one corner at -1e-7 with all its nodes free).
-        // A pillow around them and their face neighbours gives their nodes
-        // copies; then untangle again.
-        t = now();
-        for (int round = 0; round < 2 && ur.inverted_after > 0; ++round) {
-          const WW::Hex_mesh before = mesh;
-          const std::size_t n = WW::pillow_inverted_hexes(mesh);
-          if (n == 0 || !WW::check_hex_mesh(mesh, &surface, true).valid) {
-            mesh = before;
-            break;
-          }
-          inverted_pillows += n;
-          say("  %zu inverted hexes: pillowed them with their face neighbours (%zu hexes), untangling again\n",
-              ur.inverted_after, n);
-          ur = untangle_hard_if_needed(WW::untangle(mesh));
-        }
-        if (inverted_pillows) seconds["inverted_pillows"] += now() - t;
-        // polish: guarded smoothing (never inverts a hex, never lowers the minimum)
-        t = now();
-        WW::Smooth_options polish;
-        polish.iterations = 200;
-        polish.optimize_passes = 6;
-        polish.optimize_threshold = 0.9;
-        WW::smooth(mesh, polish);
-        seconds["polish"] += now() - t;
-      }
-      if (!topo.valid || attempt + 1 >= attempts) break;
-      const std::vector<int> still = WW::inverted_hexes(mesh);
-      if (still.empty()) break;
-      say("  %zu hexes still inverted with %d padding layer%s: again from the resolved mesh with %d\n", still.size(),
-          wanted, wanted == 1 ? "" : "s", wanted + 1);
-    }
+    // ---------------------------------------------------------------- resolve, pad, improve (make_hex_mesh.h)
+    const std::size_t woven_hexes = mesh.hexes.size();
+    WW::Finish_options fo;
+    fo.padding = opt.padding;
+    if (progress) fo.progress = [](const std::string& line) { std::fputs(line.c_str(), stderr); };
+    const WW::Finish_report fr = WW::finish_hex_mesh(mesh, surface, D, wr.surface_node_map, fo);
+    for (const auto& n : fr.notes) std::fprintf(stderr, "whisker_weave: note: %s\n", n.c_str());
+    for (const auto& kv : fr.seconds) seconds[kv.first] += kv.second;
+    const WW::Resolve_report& rr = fr.resolve;
+    const bool resolved = fr.resolved;
+    write_degeneracies(resolved ? &rr : nullptr, resolved ? rr.hexes_before : woven_hexes);
+    const int padding_layers = fr.padding_layers;
+    const std::size_t padding_hexes = fr.padding_hexes, edge_splits = fr.edge_splits,
+                      inverted_pillows = fr.inverted_pillowed;
     js.open("padding");
     js.integer("layers", padding_layers);
     js.integer("hexes_added", long(padding_hexes));

@@ -47,6 +47,9 @@
 #  if __has_include(<CGAL/Whisker_weaving/resolve_degeneracies.h>)
 #    include <CGAL/Whisker_weaving/resolve_degeneracies.h>
 #  endif
+#  if __has_include(<CGAL/Whisker_weaving/make_hex_mesh.h>)
+#    include <CGAL/Whisker_weaving/make_hex_mesh.h>
+#  endif
 #endif
 
 #endif  // CGAL_WHISKER_WEAVING_H

@@ -8,7 +8,9 @@
    -DCMAKE_PREFIX_PATH=<tmp>/prefix (find_package(Whisker_weaving REQUIRED),
    target CGAL::Whisker_weaving) and checks that the package was found in
    the prefix, not in the source or build tree;
-4. builds it and runs it: it weaves a 3x2x2 box and checks the hex count.
+4. builds it and runs it: it weaves a 3x2x2 box and checks the hex count,
+   then runs the README's library example (make_hex_mesh) on the bundled
+   bent pipe and the written mesh is checked with VTK (meshcheck.py).
 
 Every failing step is a failure, never a skip. The install needs every
 installed target built (the whisker_weave program): build the project first.
@@ -118,10 +120,19 @@ def main():
         # 4. build and run
         run(["cmake", "--build", dbuild, "-j2"], "build the downstream project")
         exe = os.path.join(dbuild, "downstream")
-        out = run([exe], "run the downstream program")
+        part = os.path.join(REPO, "examples", "Whisker_weaving", "data", "bent_pipe.off")
+        out = run([exe, part], "run the downstream program", cwd=dbuild)
         print(out.strip())
-        if "downstream: ok" not in out or "hexes=12" not in out:
+        if "downstream: ok" not in out or "hexes=12" not in out or "inverted=0" not in out:
             fail("unexpected output of the downstream program", out)
+        # the README's example wrote a mesh and its surface: an independent reader checks them
+        sys.path.insert(0, HERE)
+        from meshcheck import check_mesh
+        hexes_only, n, conform, sj_min = check_mesh(os.path.join(dbuild, "part.vtk"),
+                                                    os.path.join(dbuild, "part_surface.off"))
+        if not (hexes_only and conform and sj_min > 0):
+            fail("the README example's mesh: hexes only %s, conforming %s, VTK sj min %s" % (hexes_only, conform, sj_min))
+        print("ok   the README example meshed bent_pipe: %d hexes, VTK sj min %.3f" % (n, sj_min))
     print("all ok")
     return 0
 

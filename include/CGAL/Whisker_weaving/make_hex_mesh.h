@@ -1,0 +1,362 @@
+// Copyright (c) 2026 Whisker Weaving contributors.
+// SPDX-License-Identifier: GPL-3.0-or-later
+#ifndef CGAL_WHISKER_WEAVING_MAKE_HEX_MESH_H
+#define CGAL_WHISKER_WEAVING_MAKE_HEX_MESH_H
+
+/// \file make_hex_mesh.h
+/// The whole pipeline in two calls: `finish_hex_mesh()` turns a woven hex
+/// complex into a valid hex mesh (paper §5 resolution, padding, edge splits,
+/// smoothing, untangling, pillows around what stays inverted, polish), and
+/// `make_hex_mesh()` runs everything from a validated quad surface (loop
+/// simplification, weave, then `finish_hex_mesh()`). The `whisker_weave`
+/// program is these calls plus input, output and the JSON report.
+
+#include <CGAL/Whisker_weaving/Error.h>
+#include <CGAL/Whisker_weaving/Hex_mesh.h>
+#include <CGAL/Whisker_weaving/Quad_surface.h>
+#include <CGAL/Whisker_weaving/hex_mesh_validity.h>
+#include <CGAL/Whisker_weaving/pillow.h>
+#include <CGAL/Whisker_weaving/quality.h>
+#include <CGAL/Whisker_weaving/resolve_degeneracies.h>
+#include <CGAL/Whisker_weaving/simplify_loops.h>
+#include <CGAL/Whisker_weaving/smooth.h>
+#include <CGAL/Whisker_weaving/split_high_valence_edges.h>
+#include <CGAL/Whisker_weaving/surface_stc.h>
+#include <CGAL/Whisker_weaving/untangle.h>
+#include <CGAL/Whisker_weaving/weave.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <functional>
+#include <map>
+#include <string>
+#include <vector>
+
+namespace CGAL {
+namespace Whisker_weaving {
+
+/// \ingroup PkgWhiskerWeavingRef
+/// Options of `finish_hex_mesh()`.
+struct Finish_options {
+  /// layers of hexes added parallel to the surface before smoothing (0-10),
+  /// or -1 (auto): 1 when the weave left degeneracies, else 0 (a regular
+  /// weave, e.g. a box, stays the structured grid); with auto, when hexes are
+  /// still inverted at the end, padding and improvement are redone from the
+  /// resolved mesh with one more layer
+  int padding = -1;
+  /// at most this many pillows in the §5 resolution (bounds its one-by-one pass)
+  std::size_t max_pillows = 200;
+  /// receives one line per stage (progress); empty: silent
+  std::function<void(const std::string&)> progress;
+};
+
+/// \ingroup PkgWhiskerWeavingRef
+/// What `finish_hex_mesh()` did.
+struct Finish_report {
+  /// the §5 resolution ran and returned a report (`resolve`)
+  bool resolved = false;
+  /// the report of `resolve_degeneracies()` (when `resolved`)
+  Resolve_report resolve;
+  /// padding layers inserted (in the last attempt)
+  int padding_layers = 0;
+  /// hexes those layers added
+  std::size_t padding_hexes = 0;
+  /// interior edges split (`split_high_valence_edges()`)
+  std::size_t edge_splits = 0;
+  /// hexes in the sets pillowed around inverted hexes (`pillow_inverted_hexes()`)
+  std::size_t inverted_pillowed = 0;
+  /// the topology after padding was valid, so smoothing and untangling ran
+  bool topology_valid = false;
+  /// wall-clock seconds per stage: resolve, padding, edge_split, smooth,
+  /// untangle, inverted_pillows, polish (stages that did nothing are absent)
+  std::map<std::string, double> seconds;
+  /// what went wrong on the way without stopping it, in words
+  std::vector<std::string> notes;
+};
+
+namespace internal {
+inline double mhm_now() {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+}  // namespace internal
+
+/// \ingroup PkgWhiskerWeavingRef
+/// Turns the hex complex `mesh` woven inside `surface` (`weave()`'s mesh,
+/// its `degeneracies` and `surface_node_map`) into a hex mesh whose boundary
+/// is `surface`, with its interior nodes placed so that, when possible, no
+/// hex is inverted. Boundary nodes never move. In order:
+///  1. `resolve_degeneracies()` (paper §5) when the weave left degeneracies;
+///  2. padding (`boundary_layer()`, `Finish_options::padding` layers);
+///  3. interior edges shared by more than 10 hexes are split
+///     (`split_high_valence_edges()`), then `smooth()` and `untangle()`;
+///  4. while hexes stay inverted: more edge splits near them (valence 10,
+///     8, 6), a harder untangling pass, then up to two pillows around the
+///     inverted hexes and their face neighbours (`pillow_inverted_hexes()`);
+///  5. a guarded smoothing that never lowers the minimum (polish);
+///  6. with automatic padding, if hexes are still inverted, steps 2-5 again
+///     from the resolved mesh with one more layer.
+///
+/// The result may still be invalid (a degeneracy §5 could not remove, a hex
+/// left inverted): check it with `check_hex_mesh(mesh, &surface)`.
+inline Finish_report finish_hex_mesh(Hex_mesh& mesh, const Quad_surface& surface, const Degeneracy_report& degeneracies,
+                                     const std::vector<int>& surface_node_map, const Finish_options& options = {}) {
+  using internal::mhm_now;
+  Finish_report rep;
+  auto say = [&](const char* fmt, auto... xs) {
+    if (!options.progress) return;
+    char buf[512];
+    std::snprintf(buf, sizeof buf, fmt, xs...);
+    options.progress(buf);
+  };
+  double t = mhm_now();
+  // ---------------------------------------------------------------- resolve (paper section 5)
+  if (degeneracies.total() > 0) {
+    say("resolving %zu degeneracies\n", degeneracies.total());
+    Resolve_options ro;
+    ro.surface_node_map = &surface_node_map;
+    ro.max_pillows = options.max_pillows;
+    Result<Resolve_report> res = resolve_degeneracies(mesh, surface, ro);
+    if (res) {
+      rep.resolve = res.value();
+      rep.resolved = true;
+    } else {
+      rep.notes.push_back("resolving degeneracies failed: " + res.error().message);
+    }
+    rep.seconds["resolve"] = mhm_now() - t;
+  }
+  say("  %zu hexes\n", mesh.hexes.size());
+
+  // ---------------------------------------------------------------- padding
+  // Sheets parallel to the surface (the boundary layer of pillow.h, once per
+  // layer): the hexes on the surface then no longer touch the high-valence
+  // nodes of the weave, and the smoother has room between the two
+  // (benchmark/quality.md). Auto pads only a complex that needed §5
+  // resolution: a weave without degeneracies (a box) is already regular,
+  // and a layer would only add hexes of sj <= 0.58 at its 90-degree corners.
+  // When hexes are still inverted at the end and the padding was chosen
+  // automatically, the whole stage is done again from the resolved mesh
+  // with one more layer (held-out parts: a blind pocket left 2 hexes
+  // inverted with one layer and none with two).
+  const int auto_layers = degeneracies.total() > 0 ? 1 : 0;
+  int wanted = options.padding >= 0 ? options.padding : auto_layers;
+  const int attempts = options.padding >= 0 ? 1 : 2;
+  const Hex_mesh resolved_mesh = attempts > 1 ? mesh : Hex_mesh();
+  for (int attempt = 0; attempt < attempts; ++attempt) {
+    if (attempt > 0) {
+      mesh = resolved_mesh;
+      ++wanted;
+      rep.edge_splits = 0;
+      rep.inverted_pillowed = 0;
+    }
+    {
+      t = mhm_now();
+      const std::size_t before = mesh.hexes.size();
+      int layers = 0;
+      for (; layers < wanted; ++layers) {
+        const Status st = boundary_layer(mesh);
+        if (!st.ok()) {
+          rep.notes.push_back("padding layer " + std::to_string(layers + 1) + " failed: " + st.message);
+          break;
+        }
+      }
+      rep.padding_layers = layers;
+      rep.padding_hexes = mesh.hexes.size() - before;
+      if (layers) {
+        say("padding: %d layer%s, %zu hexes\n", layers, layers > 1 ? "s" : "", mesh.hexes.size());
+        rep.seconds["padding"] += mhm_now() - t;
+      }
+    }
+
+    // ---------------------------------------------------------------- place & improve
+    t = mhm_now();
+    rep.topology_valid = check_hex_mesh(mesh, &surface, true).valid;
+    double split_seconds = 0;
+    if (rep.topology_valid) {
+      // Interior edges shared by more than 10 hexes (the weave makes some
+      // where many sheets meet) are split first: their hexes would share the
+      // edge's 360 degrees in thin wedges (box_holes: sj min 0.14 -> 0.20).
+      {
+        Edge_split_options eo;
+        eo.max_valence = 10;
+        eo.max_splits = 200;
+        const Edge_split_report es = split_high_valence_edges(mesh, eo);
+        rep.edge_splits += es.splits;
+        if (es.splits) say("split %zu interior edges of valence up to %zu\n", es.splits, es.max_valence_before);
+        split_seconds += mhm_now() - t;
+        t = mhm_now();
+      }
+      say("smoothing and untangling\n");
+      smooth(mesh);
+      rep.seconds["smooth"] += mhm_now() - t;
+      t = mhm_now();
+      auto untangle_hard_if_needed = [&mesh](Untangle_report ur) {
+        // (not when only the minimum is low: on a valid mesh the harder pass
+        // re-runs the untangling energy and moves away from the quality optimum)
+        if (ur.inverted_after > 0) {
+          // a harder pass: tighter L-BFGS convergence and more worst-element passes
+          Untangle_options hard;
+          hard.lbfgs_delta = 1e-6;
+          hard.max_lbfgs_iterations = 300;
+          hard.max_outer_iterations = 60;
+          hard.worst_passes = 30;
+          hard.worst_threshold = 0.5;
+          ur = untangle(mesh, hard);
+        }
+        return ur;
+      };
+      Untangle_report ur = untangle(mesh);
+      // Hexes still inverted on an interior edge shared by many hexes: no
+      // motion of the nodes may find a position for them (the hexes share the
+      // edge's 360 degrees). Split such edges (a pillow through each) and
+      // untangle again; the harder untangling pass comes after, for what is
+      // left (it takes long on a mesh that cannot be untangled).
+      const bool splittable = ur.inverted_after > 0 && max_interior_edge_valence(mesh, inverted_hexes(mesh)) >
+                                                           Edge_split_options().max_valence;
+      if (!splittable) ur = untangle_hard_if_needed(ur);
+      rep.seconds["untangle"] += mhm_now() - t;
+      t = mhm_now();
+      for (int round = 0; round < 3 && ur.inverted_after > 0; ++round) {
+        Edge_split_options eo;
+        // edges above valence 10 first; lower the bar when that was not enough
+        eo.max_valence = std::max<std::size_t>(eo.max_valence - std::size_t(2 * round), 6);
+        eo.near_hexes = inverted_hexes(mesh);
+        Edge_split_report es = split_high_valence_edges(mesh, eo);
+        if (es.splits == 0) {
+          // every split was refused (it would have broken the mesh): the
+          // harder pass, skipped above in the hope of a split, runs now
+          if (round == 0 && splittable) ur = untangle_hard_if_needed(ur);
+          break;
+        }
+        rep.edge_splits += es.splits;
+        say("  %zu inverted hexes: split %zu interior edges of valence up to %zu, untangling again\n",
+            eo.near_hexes.size(), es.splits, es.max_valence_before);
+        smooth(mesh);
+        ur = untangle_hard_if_needed(untangle(mesh));
+      }
+      split_seconds += mhm_now() - t;  // the second round's untangling included
+      if (split_seconds > 0 && rep.edge_splits) rep.seconds["edge_split"] += split_seconds;
+      // Hexes inverted still: a configuration no node motion repairs (a
+      // held-out part kept one corner at -1e-7 with all its nodes free).
+      // A pillow around them and their face neighbours gives their nodes
+      // copies; then untangle again.
+      t = mhm_now();
+      for (int round = 0; round < 2 && ur.inverted_after > 0; ++round) {
+        const Hex_mesh before = mesh;
+        const std::size_t n = pillow_inverted_hexes(mesh);
+        if (n == 0 || !check_hex_mesh(mesh, &surface, true).valid) {
+          mesh = before;
+          break;
+        }
+        rep.inverted_pillowed += n;
+        say("  %zu inverted hexes: pillowed them with their face neighbours (%zu hexes), untangling again\n",
+            ur.inverted_after, n);
+        ur = untangle_hard_if_needed(untangle(mesh));
+      }
+      if (rep.inverted_pillowed) rep.seconds["inverted_pillows"] += mhm_now() - t;
+      // polish: guarded smoothing (never inverts a hex, never lowers the minimum)
+      t = mhm_now();
+      Smooth_options polish;
+      polish.iterations = 200;
+      polish.optimize_passes = 6;
+      polish.optimize_threshold = 0.9;
+      smooth(mesh, polish);
+      rep.seconds["polish"] += mhm_now() - t;
+    }
+    if (!rep.topology_valid || attempt + 1 >= attempts) break;
+    const std::vector<int> still = inverted_hexes(mesh);
+    if (still.empty()) break;
+    say("  %zu hexes still inverted with %d padding layer%s: again from the resolved mesh with %d\n", still.size(),
+        wanted, wanted == 1 ? "" : "s", wanted + 1);
+  }
+  return rep;
+}
+
+/// \ingroup PkgWhiskerWeavingRef
+/// Options of `make_hex_mesh()`.
+struct Make_hex_mesh_options {
+  /// never modify the surface: fail (`Error_kind::cannot_mesh`) when its
+  /// loops self-intersect, its quad count is odd, or a node is in only two quads
+  bool fixed_surface = false;
+  /// options of the weave
+  Weave_options weave;
+  /// options of loop simplification
+  Simplify_options simplify;
+  /// options of the stages after the weave (padding, progress, ...)
+  Finish_options finish;
+};
+
+/// \ingroup PkgWhiskerWeavingRef
+/// The result of `make_hex_mesh()`.
+struct Make_hex_mesh_result {
+  Hex_mesh mesh;                 ///< the hex mesh; its boundary is the surface as modified by the call
+  Simplify_report simplify;      ///< loop simplification (`modified == false` when it was not needed)
+  Weave_report weave;            ///< the weave
+  Degeneracy_report degeneracies;  ///< what the weave left for paper §5
+  Finish_report finish;          ///< resolution, padding, improvement
+  Quality_report quality;        ///< scaled Jacobians of `mesh`
+  Validity_report validity;      ///< `check_hex_mesh(mesh, &surface)`: `validity.valid` says whether the mesh is usable
+};
+
+/// \ingroup PkgWhiskerWeavingRef
+/// The whole pipeline on a validated, outward-oriented closed genus-0 quad
+/// surface (`validate_surface()`'s result): loop simplification when the
+/// loops self-intersect, the quad count is odd or a node is in two quads
+/// only (`surface` is modified in place: the mesh conforms to the modified
+/// surface), the weave with `policy`, then `finish_hex_mesh()`, the quality
+/// and a full validity check.
+///
+/// Returns an error when the surface cannot be meshed in the requested mode
+/// (`fixed_surface`), when loop simplification fails, or when the weave does
+/// not complete. A result is returned otherwise; look at
+/// `result.validity.valid` before using the mesh (a degeneracy the §5
+/// pillows cannot remove or a hex left inverted makes it invalid).
+///
+/// \tparam WeavingPolicy a model of `WeavingPolicy` (`Default_weaving_policy`, `Null_weaving_policy`, ...)
+/// \tparam Visitor derives from `Weave_visitor_base`
+template <class WeavingPolicy, class Visitor>
+Result<Make_hex_mesh_result> make_hex_mesh(Quad_surface& surface, const WeavingPolicy& policy,
+                                           const Make_hex_mesh_options& options, Visitor& visitor) {
+  Make_hex_mesh_result r;
+  const Surface_stc stc = compute_surface_stc(surface);
+  const std::vector<int> doublets = doublet_nodes(surface);
+  const bool odd = surface.quads.size() % 2 != 0;
+  if (!stc.self_intersection_quads.empty() || odd || !doublets.empty()) {
+    if (options.fixed_surface) {
+      std::string why = odd ? "the quad count is odd (" + std::to_string(surface.quads.size()) + ")"
+                      : !doublets.empty()
+                          ? std::to_string(doublets.size()) + " node(s) are in only two quads (first: node " +
+                                std::to_string(doublets.front()) + ")"
+                          : std::to_string(stc.self_intersection_quads.size()) +
+                                " quads are self-intersections of their loops (weaving from self-intersecting "
+                                "loops, paper section 7, is not implemented)";
+      return Error(Error_kind::cannot_mesh, "make_hex_mesh: cannot mesh the fixed surface: " + why);
+    }
+    Result<Simplify_report> s = simplify_loops(surface, options.simplify);
+    if (!s) return s.error();
+    r.simplify = s.value();
+  }
+  Weave_result w = weave(surface, policy, options.weave, visitor);
+  r.weave = w.report;
+  r.degeneracies = w.degeneracies;
+  if (!w.report.complete)
+    return Error(Error_kind::cannot_mesh, "make_hex_mesh: the weave did not complete: " + w.report.message);
+  r.mesh = std::move(w.mesh);
+  r.finish = finish_hex_mesh(r.mesh, surface, w.degeneracies, w.surface_node_map, options.finish);
+  r.quality = compute_quality(r.mesh);
+  r.validity = check_hex_mesh(r.mesh, &surface, false);
+  return r;
+}
+
+/// \ingroup PkgWhiskerWeavingRef
+/// `make_hex_mesh()` with the default policy, options and no visitor.
+inline Result<Make_hex_mesh_result> make_hex_mesh(Quad_surface& surface,
+                                                  const Make_hex_mesh_options& options = {}) {
+  Weave_visitor_base v;
+  return make_hex_mesh(surface, Default_weaving_policy(), options, v);
+}
+
+}  // namespace Whisker_weaving
+}  // namespace CGAL
+
+#endif

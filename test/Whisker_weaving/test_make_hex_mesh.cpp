@@ -1,0 +1,88 @@
+// The whole pipeline as library calls (make_hex_mesh.h): what a downstream
+// program gets without re-implementing the whisker_weave program.
+#include <CGAL/Whisker_weaving/IO/read_surface.h>
+#include <CGAL/Whisker_weaving/generators.h>
+#include <CGAL/Whisker_weaving/make_hex_mesh.h>
+#include <CGAL/Whisker_weaving/validate_surface.h>
+
+#include <catch2/catch.hpp>
+
+#include <string>
+
+using namespace CGAL::Whisker_weaving;
+
+namespace {
+const std::string data = std::string(WW_TEST_DATA);
+
+Quad_surface load(const std::string& path) {
+  Result<Polygon_soup> soup = read_polygon_soup(path);
+  REQUIRE(soup);
+  Result<Validated_surface> v = validate_surface(soup.value());
+  REQUIRE(v);
+  return v.value().surface;
+}
+}  // namespace
+
+TEST_CASE("make_hex_mesh on a real part: a valid mesh whose boundary is the modified surface", "[make_hex_mesh]") {
+  Quad_surface s = load(data + "/corpus/good/bent_pipe.off");
+  const std::size_t quads_in = s.quads.size();
+  std::size_t lines = 0;
+  Make_hex_mesh_options o;
+  o.finish.progress = [&](const std::string&) { ++lines; };
+  Weave_visitor_base vis;
+  Result<Make_hex_mesh_result> r = make_hex_mesh(s, Default_weaving_policy(), o, vis);
+  REQUIRE(r);
+  const Make_hex_mesh_result& m = r.value();
+  INFO((m.validity.problems.empty() ? std::string() : m.validity.problems.front()));
+  CHECK(m.simplify.modified);           // its loops self-intersect: simplified first
+  CHECK(s.quads.size() != quads_in);    // ... in place
+  CHECK(m.weave.complete);
+  CHECK(m.degeneracies.total() > 0);
+  CHECK(m.finish.resolved);
+  CHECK(m.finish.padding_layers == 1);  // auto: one layer after a degenerate weave
+  CHECK(m.validity.valid);
+  CHECK(m.quality.inverted == 0);
+  CHECK(m.quality.sj_min > 0.1);
+  // the library's own check against the surface it returned, once more
+  CHECK(check_hex_mesh(m.mesh, &s, false).valid);
+  CHECK(lines > 0);
+}
+
+TEST_CASE("make_hex_mesh on a box gives the structured grid, also with a fixed surface", "[make_hex_mesh]") {
+  for (bool fixed : {false, true}) {
+    Quad_surface s = make_box_surface(3, 4, 5);
+    Make_hex_mesh_options o;
+    o.fixed_surface = fixed;
+    Result<Make_hex_mesh_result> r = make_hex_mesh(s, o);
+    REQUIRE(r);
+    CHECK(r.value().mesh.hexes.size() == 60);
+    CHECK(r.value().finish.padding_layers == 0);
+    CHECK(r.value().validity.valid);
+    CHECK(r.value().quality.sj_min == Approx(1.0));
+  }
+  // two padding layers asked for: 60 + 2 * 94 hexes, still valid
+  Quad_surface s = make_box_surface(3, 4, 5);
+  Make_hex_mesh_options o;
+  o.finish.padding = 2;
+  Result<Make_hex_mesh_result> r = make_hex_mesh(s, o);
+  REQUIRE(r);
+  CHECK(r.value().finish.padding_layers == 2);
+  CHECK(r.value().mesh.hexes.size() == 60 + 2 * 94);
+  CHECK(r.value().validity.valid);
+}
+
+TEST_CASE("make_hex_mesh with a fixed surface refuses what it would have to modify", "[make_hex_mesh]") {
+  Make_hex_mesh_options o;
+  o.fixed_surface = true;
+  Quad_surface spindle = load(data + "/corpus/small/octagonal_spindle.off");
+  const Quad_surface spindle_in = spindle;
+  Result<Make_hex_mesh_result> r = make_hex_mesh(spindle, o);
+  REQUIRE_FALSE(r);
+  CHECK(r.error().kind == Error_kind::cannot_mesh);
+  CHECK(r.error().message.find("self-intersections") != std::string::npos);
+  CHECK(spindle.quads == spindle_in.quads);
+  Quad_surface cone = load(data + "/heldout/cone.off");
+  Result<Make_hex_mesh_result> c = make_hex_mesh(cone, o);
+  REQUIRE_FALSE(c);
+  CHECK(c.error().message.find("only two quads") != std::string::npos);
+}

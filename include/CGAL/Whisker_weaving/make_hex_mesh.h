@@ -47,6 +47,8 @@ struct Finish_options {
   int padding = -1;
   /// at most this many pillows in the §5 resolution (bounds its one-by-one pass)
   std::size_t max_pillows = 200;
+  /// interior edges shared by more hexes than this are split before smoothing
+  std::size_t max_edge_valence = 10;
   /// receives one line per stage (progress); empty: silent
   std::function<void(const std::string&)> progress;
 };
@@ -178,7 +180,7 @@ inline Finish_report finish_hex_mesh(Hex_mesh& mesh, const Quad_surface& surface
       // edge's 360 degrees in thin wedges (box_holes: sj min 0.14 -> 0.20).
       {
         Edge_split_options eo;
-        eo.max_valence = 10;
+        eo.max_valence = options.max_edge_valence;
         eo.max_splits = 200;
         const Edge_split_report es = split_high_valence_edges(mesh, eo);
         rep.edge_splits += es.splits;

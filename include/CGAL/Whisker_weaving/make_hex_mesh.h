@@ -99,6 +99,9 @@ inline double mhm_now() {
 ///  6. with automatic padding, if hexes are still inverted, steps 2-5 again
 ///     from the resolved mesh with one more layer.
 ///
+/// \pre `mesh` is a complete weave of `surface` (`Weave_report::complete`);
+/// `degeneracies` and `surface_node_map` are the weave's.
+///
 /// The result may still be invalid (a degeneracy §5 could not remove, a hex
 /// left inverted): check it with `check_hex_mesh(mesh, &surface)`.
 inline Finish_report finish_hex_mesh(Hex_mesh& mesh, const Quad_surface& surface, const Degeneracy_report& degeneracies,

@@ -250,6 +250,10 @@ inline Finish_report finish_hex_mesh(Hex_mesh& mesh, const Quad_surface& surface
         const Hex_mesh before = mesh;
         const std::size_t n = pillow_inverted_hexes(mesh);
         if (n == 0 || !check_hex_mesh(mesh, &surface, true).valid) {
+          if (n > 0)
+            rep.notes.push_back("the pillow around " + std::to_string(ur.inverted_after) +
+                                " inverted hexes and their face neighbours (" + std::to_string(n) +
+                                " hexes) made the topology invalid; undone");
           mesh = before;
           break;
         }

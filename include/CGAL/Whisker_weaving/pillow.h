@@ -381,13 +381,7 @@ inline Status boundary_layer(Hex_mesh& mesh, const Quad_surface& surface, const 
 inline std::size_t pillow_inverted_hexes(Hex_mesh& mesh, const Pillow_options& options = {}) {
   const std::vector<int> bad = inverted_hexes(mesh);
   if (bad.empty()) return 0;
-  auto key = [&](std::size_t h, int f) {
-    const auto& F = hex_faces()[static_cast<std::size_t>(f)];
-    const auto& c = mesh.hexes[h];
-    std::array<int, 4> k{{c[F[0]], c[F[1]], c[F[2]], c[F[3]]}};
-    std::sort(k.begin(), k.end());
-    return k;
-  };
+  auto key = [&](std::size_t h, int f) { return internal::sorted_quad(internal::hex_face_nodes(mesh.hexes[h], f)); };
   std::vector<std::array<int, 4>> faces;
   for (int h : bad)
     for (int f = 0; f < 6; ++f) faces.push_back(key(static_cast<std::size_t>(h), f));

@@ -700,19 +700,21 @@ class Loop_simplifier {
     inc_ = vertex_incidences(s_);
   }
 
-  // doublets: pillow around the nodes face-opposite each valence-2 node (as
-  // after a collapse); returns the number of doublets removed
+  // a valence-2 node X (a doublet): pillow around each node face-opposite
+  // it, which raises X's valence to 4; returns whether X was one
+  bool pillow_if_doublet(int X) {
+    if (valence(X) != 2) return false;
+    std::vector<int> opposite;
+    for (const auto& qc : inc_[X]) opposite.push_back(s_.quads[qc.first][(qc.second + 2) % 4]);
+    for (int Y : opposite) pillow_star(Y);  // twice when both quads have the same opposite node
+    return true;
+  }
+
+  // the doublets of the input, as after a collapse; returns how many there were
   int remove_doublets() {
     int n = 0;
-    for (int X = 0; X < int(inc_.size()); ++X) {
-      if (valence(X) != 2) continue;
-      std::vector<int> opposite;
-      for (const auto& qc : inc_[X]) opposite.push_back(s_.quads[qc.first][(qc.second + 2) % 4]);
-      std::sort(opposite.begin(), opposite.end());
-      opposite.erase(std::unique(opposite.begin(), opposite.end()), opposite.end());
-      for (int Y : opposite) pillow_star(Y);
-      ++n;
-    }
+    for (int X = 0; X < int(inc_.size()); ++X)
+      if (pillow_if_doublet(X)) ++n;
     return n;
   }
 
@@ -743,12 +745,7 @@ class Loop_simplifier {
     modified_.push_back(D);
     inc_ = vertex_incidences(s_);
     // doublets: pillow around the nodes face-opposite a valence-2 node
-    for (int X : {B, D}) {
-      if (valence(X) != 2) continue;
-      std::vector<int> opposite;
-      for (const auto& qc : inc_[X]) opposite.push_back(s_.quads[qc.first][(qc.second + 2) % 4]);
-      for (int Y : opposite) pillow_star(Y);
-    }
+    for (int X : {B, D}) pillow_if_doublet(X);
     // nearly obtuse angles around the touched nodes that smoothing cannot
     // open: pillow the node opposite the large angle
     smooth_around({A, B, D}, 3);

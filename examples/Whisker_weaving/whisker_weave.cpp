@@ -57,7 +57,7 @@ const char* usage_text =
     "  --policy default|none  local rules of the weave (none: the pure algorithm)\n"
     "  --padding N|auto       sheets of hexes added parallel to the surface after\n"
     "                         the weave, before smoothing: more hexes, better ones\n"
-    "                         near the boundary. auto (default): 1 when the weave\n"
+    "                         near the boundary. auto (default): 2 when the weave\n"
     "                         left degeneracies to resolve, else 0 (a box stays\n"
     "                         the structured grid), and once more with one more\n"
     "                         layer if hexes are still inverted at the end\n"

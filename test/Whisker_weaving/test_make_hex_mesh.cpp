@@ -39,7 +39,7 @@ TEST_CASE("make_hex_mesh on a real part: a valid mesh whose boundary is the modi
   CHECK(m.weave.complete);
   CHECK(m.degeneracies.total() > 0);
   CHECK(m.finish.resolved);
-  CHECK(m.finish.padding_layers == 1);  // auto: one layer after a degenerate weave
+  CHECK(m.finish.padding_layers == 2);  // auto: two layers after a degenerate weave
   CHECK(m.validity.valid);
   CHECK(m.quality.inverted == 0);
   CHECK(m.quality.sj_min > 0.1);

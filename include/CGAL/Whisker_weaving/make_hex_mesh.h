@@ -40,11 +40,15 @@ namespace Whisker_weaving {
 /// Options of `finish_hex_mesh()`.
 struct Finish_options {
   /// layers of hexes added parallel to the surface before smoothing (0-10),
-  /// or -1 (auto): 1 when the weave left degeneracies, else 0 (a regular
-  /// weave, e.g. a box, stays the structured grid); with auto, when hexes are
-  /// still inverted at the end, padding and improvement are redone from the
-  /// resolved mesh with one more layer
+  /// or -1 (auto): `auto_padding_layers` when the weave left degeneracies,
+  /// else 0 (a regular weave, e.g. a box, stays the structured grid); with
+  /// auto, when hexes are still inverted at the end, padding and improvement
+  /// are redone from the resolved mesh with one more layer
   int padding = -1;
+  /// the layers of automatic padding after a weave that left degeneracies
+  /// (benchmark/quality.md: 2 raises the mean scaled Jacobian of every
+  /// non-box corpus part by 0.02-0.07 over 1, for about 25 % more hexes)
+  int auto_padding_layers = 2;
   /// at most this many pillows in the §5 resolution (bounds its one-by-one pass)
   std::size_t max_pillows = 200;
   /// interior edges shared by more hexes than this are split before smoothing
@@ -139,11 +143,14 @@ inline Finish_report finish_hex_mesh(Hex_mesh& mesh, const Quad_surface& surface
   // (benchmark/quality.md). Auto pads only a complex that needed §5
   // resolution: a weave without degeneracies (a box) is already regular,
   // and a layer would only add hexes of sj <= 0.58 at its 90-degree corners.
-  // When hexes are still inverted at the end and the padding was chosen
+  // Two layers by default: the second raises the mean scaled Jacobian of
+  // every non-box corpus part (bent_pipe 0.678 -> 0.711, cylinder 0.707 ->
+  // 0.738) and the minimum of some (cylinder 0.232 -> 0.251); a third adds
+  // more hexes for less (bent_pipe and l_bracket minima go down). When hexes are still inverted at the end and the padding was chosen
   // automatically, the whole stage is done again from the resolved mesh
   // with one more layer (held-out parts: a blind pocket left 2 hexes
   // inverted with one layer and none with two).
-  const int auto_layers = degeneracies.total() > 0 ? 1 : 0;
+  const int auto_layers = degeneracies.total() > 0 ? std::max(0, options.auto_padding_layers) : 0;
   int wanted = options.padding >= 0 ? options.padding : auto_layers;
   const int attempts = options.padding >= 0 ? 1 : 2;
   const Hex_mesh resolved_mesh = attempts > 1 ? mesh : Hex_mesh();

@@ -142,11 +142,12 @@ for rel in MUST_MODIFIED:
 
 # padding: --padding N adds N sheets parallel to the surface (one hex per
 # surface quad each) and keeps the boundary; auto pads a box (no degeneracy
-# left by the weave) with nothing, and a part that needed resolution with one
+# left by the weave) with nothing, and a part that needed resolution with two
 for rel, args, extra_layers in (("good/box_2x2x2.off", ["--padding", "2"], 2),
                                 ("good/box_2x2x2.off", ["--padding", "0"], 0),
                                 ("small/fig10.off", ["--padding", "0"], 0),
-                                ("small/fig10.off", [], 1)):
+                                ("small/fig10.off", ["--padding", "1"], 1),
+                                ("small/fig10.off", [], 2)):
     name = os.path.basename(rel)[:-4]
     with tempfile.TemporaryDirectory() as d:
         rc, out, err = run([os.path.join(DATA, rel), "--report", "r.json", "--surface-out", "s.off"] + args, d)

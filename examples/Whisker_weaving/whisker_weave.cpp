@@ -388,6 +388,7 @@ int main(int argc, char** argv) {
       js.integer("total", long(D.total()));
       js.integer("pillows_inserted", rr ? long(rr->pillows) : 0);
       js.integer("boundary_layers", rr ? long(rr->boundary_layers) : 0);
+      js.integer("separated_faces", rr ? long(rr->separated_faces) : 0);
       js.integer("hexes_before_resolve", long(hexes_before_resolve));
       if (rr) {
         js.open("remaining");

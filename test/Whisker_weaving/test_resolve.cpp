@@ -277,6 +277,32 @@ TEST_CASE("pillow_hexes works on a degenerate complex (two hexes sharing 3 nodes
   CHECK(m.hexes.size() > 8);
 }
 
+TEST_CASE("a face of 4 hexes: un-identifying its nodes restores a column whose faces were identified") {
+  // a column of 6 hexes whose faces at z = 1 and z = 4 are one face (its
+  // nodes identified): hexes 0, 1, 3 and 4 have it, and no pillow separates them
+  Hex_mesh m = make_block(1, 1, 6);
+  const Hex_mesh column = m;
+  for (auto& h : m.hexes)
+    for (int& v : h)
+      if (v >= 4 * 4 && v < 5 * 4) v -= 3 * 4;  // the nodes of z = 4 are those of z = 1
+  REQUIRE(internal::topology_defects(m).overfull_faces == 1);
+  REQUIRE(!check_hex_mesh(m, nullptr, true).valid);
+  Hex_mesh pillowed = m;
+  REQUIRE(pillow_hexes(pillowed, {1}).ok());
+  CHECK(internal::topology_defects(pillowed).overfull_faces == 1);  // the pillow's hex takes hex 1's place
+  // the matching of the face's hexes that gives back the column wins
+  CHECK(internal::rd_separate_overfull_faces(m) == 1);
+  CHECK(internal::topology_defects(m).total() == 0);
+  CHECK(check_hex_mesh(m, nullptr, true).valid);
+  CHECK(m.points.size() == column.points.size() + 4);
+  // hexes 3 and 4 now share the 4 new nodes (at the positions of those of z = 1)
+  for (int c = 0; c < 4; ++c) {
+    CHECK(m.hexes[4][c] >= static_cast<int>(column.points.size()));  // hex 4's bottom
+    CHECK(m.hexes[3][c + 4] == m.hexes[4][c]);                       // is hex 3's top
+  }
+  CHECK(find_non_simplicial_meets(m).empty());
+}
+
 // ====================================================================== detectors
 
 TEST_CASE("detectors find nothing on structured blocks") {
@@ -416,10 +442,12 @@ TEST_CASE("weave + resolve_degeneracies: l_bracket") { end_to_end("good/l_bracke
 
 namespace {
 // Seeds whose weave glues two pairs of faces that node identifications later
-// make the same quad (a face of 4 hexes): pillowing cannot separate them yet.
-const std::vector<std::uint32_t> known_shared_face_seeds = {103, 194, 261, 262};
+// make the same quad (a face of 4 hexes): step 5 of resolve_degeneracies()
+// (un-identification of the face's nodes) separates them.
+const std::vector<std::uint32_t> shared_face_seeds = {103, 194, 261, 262};
 
-bool weave_and_resolve(std::uint32_t seed, std::string& why, std::size_t& degeneracies) {
+bool weave_and_resolve(std::uint32_t seed, std::string& why, std::size_t& degeneracies,
+                       std::size_t* separated_faces = nullptr) {
   const Quad_surface s = make_random_simple_surface(seed);
   Weave_result w = weave(s, Default_weaving_policy());
   if (!w.report.complete) { why = "incomplete"; return false; }
@@ -428,6 +456,7 @@ bool weave_and_resolve(std::uint32_t seed, std::string& why, std::size_t& degene
   ro.surface_node_map = &w.surface_node_map;
   auto r = resolve_degeneracies(w.mesh, s, ro);
   if (!r.ok()) { why = r.error().message; return false; }
+  if (separated_faces) *separated_faces = r.value().separated_faces;
   const Validity_report v = check_hex_mesh(w.mesh, &s, true);
   why = v.problems.empty() ? std::string() : v.problems.front();
   return v.valid && v.euler_characteristic == 1;
@@ -437,9 +466,6 @@ bool weave_and_resolve(std::uint32_t seed, std::string& why, std::size_t& degene
 TEST_CASE("weave + resolve_degeneracies: 300 random pillowed surfaces become valid hex meshes", "[random]") {
   std::size_t with_degeneracies = 0;
   for (std::uint32_t seed = 0; seed < 300; ++seed) {
-    if (std::find(known_shared_face_seeds.begin(), known_shared_face_seeds.end(), seed) !=
-        known_shared_face_seeds.end())
-      continue;
     INFO("seed " << seed);
     std::string why;
     std::size_t deg = 0;
@@ -452,14 +478,16 @@ TEST_CASE("weave + resolve_degeneracies: 300 random pillowed surfaces become val
   REQUIRE(with_degeneracies > 100);
 }
 
-TEST_CASE("known gap: faces shared by four hexes are detected but not resolved", "[random][!mayfail]") {
-  for (std::uint32_t seed : known_shared_face_seeds) {
+TEST_CASE("weave + resolve_degeneracies: faces shared by four hexes are separated by un-identification",
+          "[random]") {
+  for (std::uint32_t seed : shared_face_seeds) {
     INFO("seed " << seed);
     std::string why;
-    std::size_t deg = 0;
-    bool ok = weave_and_resolve(seed, why, deg);
-    CHECK(deg > 0);  // the weave reports the defect (this part passes)
+    std::size_t deg = 0, separated = 0;
+    bool ok = weave_and_resolve(seed, why, deg, &separated);
+    CHECK(deg > 0);
     INFO(why);
-    CHECK(ok);       // expected to fail until the engine or §5 handles it
+    CHECK(ok);
+    CHECK(separated > 0);  // pillows alone left the face of 4 hexes
   }
 }

@@ -588,7 +588,7 @@ inline std::map<std::array<int, 4>, std::vector<int>> rd_face_hexes(const Hex_me
 /// \ingroup PkgWhiskerWeavingRef
 /// Parameters of `resolve_degeneracies()`.
 struct Resolve_options {
-  /// rounds of the four steps (each round runs the detectors again)
+  /// rounds of the steps (each round runs the detectors again)
   int max_rounds = 8;
   /// boundary hexes whose two boundary faces make a larger dihedral angle are pillowed
   double max_dihedral_deg = 150.0;
@@ -600,6 +600,9 @@ struct Resolve_options {
   std::size_t max_shrink_set = 64;
   /// at most this many pillows for meets and sup-cells in all
   std::size_t max_pillows = 2000;
+  /// when the pillows are stuck and a face is still had by more than two
+  /// hexes, un-identify its nodes (`resolve_degeneracies()`, step 5)
+  bool separate_overfull_faces = true;
   /// the surface node -> mesh node map, when known (e.g. from
   /// `surface_node_map(mesh, surface, &weave_result.neighbours)`); otherwise
   /// reconstructed with `surface_node_map(mesh, surface)`
@@ -626,9 +629,11 @@ struct Resolve_report {
   std::size_t pillows = 0;          ///< pillow sheets inserted in all (boundary layers included)
   std::size_t boundary_layers = 0;  ///< of which boundary layers
   std::size_t grouped_pillows = 0;  ///< meet pillows inserted by the grouped pass
+  /// faces had by more than two hexes whose nodes step 5 un-identified
+  std::size_t separated_faces = 0;
   std::size_t hexes_before = 0;     ///< hexes of the mesh before the resolution
   std::size_t hexes_after = 0;      ///< hexes of the mesh after it
-  int rounds = 0;                   ///< rounds of the four steps run (at most `Resolve_options::max_rounds`)
+  int rounds = 0;                   ///< rounds of the steps run (at most `Resolve_options::max_rounds`)
   /// check_hex_mesh(mesh, &surface, true).valid after the resolution
   bool valid = false;
   /// wall-clock time of the call
@@ -759,6 +764,153 @@ inline std::size_t rd_grouped_meets(Hex_mesh& mesh, const Resolve_options& opt, 
   return chosen.size();
 }
 
+// Un-identifies nodes by a gluing of the hex faces: two hex corners are one
+// node when a chain of glued faces containing them joins them. A face key
+// had by at most two hexes glues its hexes; an overfull face key (more than
+// two hexes) glues only the pairs of (hex, local face) listed for it in
+// `pairing` (consecutive entries). Only the nodes of the keys of `pairing`
+// are split: every class of their corners but the largest gets a new node
+// (same position and surface flag), appended. Returns the number of new nodes.
+inline std::size_t rd_split_nodes_by_gluing(
+    Hex_mesh& mesh, const std::map<std::array<int, 4>, std::vector<std::pair<int, int>>>& pairing) {
+  const std::size_t H = mesh.hexes.size();
+  std::vector<int> parent(8 * H);
+  for (std::size_t i = 0; i < parent.size(); ++i) parent[i] = static_cast<int>(i);
+  auto find = [&](int x) {
+    while (parent[static_cast<std::size_t>(x)] != x) {
+      parent[static_cast<std::size_t>(x)] = parent[static_cast<std::size_t>(parent[static_cast<std::size_t>(x)])];
+      x = parent[static_cast<std::size_t>(x)];
+    }
+    return x;
+  };
+  auto unite = [&](int a, int b) {
+    a = find(a);
+    b = find(b);
+    if (a != b) parent[static_cast<std::size_t>(std::max(a, b))] = std::min(a, b);
+  };
+  // the corners of face lf of hex h and of face lg of hex g with the same node
+  auto glue = [&](int h, int lf, int g, int lg) {
+    const auto& A = mesh.hexes[static_cast<std::size_t>(h)];
+    const auto& B = mesh.hexes[static_cast<std::size_t>(g)];
+    for (int ca : hex_faces()[static_cast<std::size_t>(lf)])
+      for (int cb : hex_faces()[static_cast<std::size_t>(lg)])
+        if (A[static_cast<std::size_t>(ca)] == B[static_cast<std::size_t>(cb)]) unite(8 * h + ca, 8 * g + cb);
+  };
+  std::map<std::array<int, 4>, std::vector<std::pair<int, int>>> occurrences;
+  for (std::size_t h = 0; h < H; ++h)
+    for (int lf = 0; lf < 6; ++lf)
+      occurrences[sorted_quad(hex_face_nodes(mesh.hexes[h], lf))].push_back({static_cast<int>(h), lf});
+  std::set<int> split;
+  for (const auto& o : occurrences) {
+    const auto it = pairing.find(o.first);
+    if (it == pairing.end()) {
+      if (o.second.size() <= 2)
+        for (std::size_t i = 1; i < o.second.size(); ++i)
+          glue(o.second[0].first, o.second[0].second, o.second[i].first, o.second[i].second);
+      continue;
+    }
+    const auto& P = it->second;
+    for (std::size_t i = 0; i + 1 < P.size(); i += 2) glue(P[i].first, P[i].second, P[i + 1].first, P[i + 1].second);
+    split.insert(o.first.begin(), o.first.end());
+  }
+  // overfull keys not in `pairing` glue all their hexes (not split anyway)
+  for (const auto& o : occurrences)
+    if (o.second.size() > 2 && !pairing.count(o.first))
+      for (std::size_t i = 1; i < o.second.size(); ++i)
+        glue(o.second[0].first, o.second[0].second, o.second[i].first, o.second[i].second);
+  // a node repeated in a hex is one node
+  for (std::size_t h = 0; h < H; ++h)
+    for (int a = 0; a < 8; ++a)
+      for (int b = a + 1; b < 8; ++b)
+        if (mesh.hexes[h][static_cast<std::size_t>(a)] == mesh.hexes[h][static_cast<std::size_t>(b)])
+          unite(static_cast<int>(8 * h) + a, static_cast<int>(8 * h) + b);
+  std::map<int, std::map<int, std::vector<int>>> classes;  // node -> class -> corners
+  for (std::size_t h = 0; h < H; ++h)
+    for (int a = 0; a < 8; ++a) {
+      const int v = mesh.hexes[h][static_cast<std::size_t>(a)];
+      if (split.count(v)) classes[v][find(static_cast<int>(8 * h) + a)].push_back(static_cast<int>(8 * h) + a);
+    }
+  std::size_t added = 0;
+  for (const auto& nc : classes) {
+    if (nc.second.size() < 2) continue;
+    std::vector<const std::vector<int>*> cs;
+    for (const auto& c : nc.second) cs.push_back(&c.second);
+    std::stable_sort(cs.begin(), cs.end(), [](const std::vector<int>* a, const std::vector<int>* b) {
+      return a->size() > b->size();
+    });
+    for (std::size_t i = 1; i < cs.size(); ++i) {
+      const int n = static_cast<int>(mesh.points.size());
+      mesh.points.push_back(mesh.points[static_cast<std::size_t>(nc.first)]);
+      if (mesh.on_surface.size() + 1 == mesh.points.size())
+        mesh.on_surface.push_back(mesh.on_surface[static_cast<std::size_t>(nc.first)]);
+      for (int c : *cs[i]) mesh.hexes[static_cast<std::size_t>(c / 8)][static_cast<std::size_t>(c % 8)] = n;
+      ++added;
+    }
+  }
+  return added;
+}
+
+// Separates the hexes of overfull faces (one face key had by more than two
+// hexes: the weave, or pillows on such a face, identified the nodes of
+// several faces). A pillow cannot do it (every hex it moves off the face is
+// replaced by a new hex on the face), so the nodes are un-identified
+// instead: the hexes on the face, two to four on either side, are matched
+// across it (each matching is tried), the face's nodes are split by that
+// gluing (`rd_split_nodes_by_gluing()`), and the matching leaving the fewest
+// topological defects is kept when it lowers their number. One face at a
+// time, until none improves. Returns the number of faces separated.
+inline std::size_t rd_separate_overfull_faces(Hex_mesh& mesh) {
+  std::size_t separated = 0;
+  std::set<std::array<int, 4>> hopeless;
+  Topology_defects cur = topology_defects(mesh);
+  while (cur.overfull_faces > 0) {
+    std::map<std::array<int, 4>, std::vector<std::pair<int, int>>> occurrences;
+    for (std::size_t h = 0; h < mesh.hexes.size(); ++h)
+      for (int lf = 0; lf < 6; ++lf)
+        occurrences[sorted_quad(hex_face_nodes(mesh.hexes[h], lf))].push_back({static_cast<int>(h), lf});
+    bool done = false;
+    for (const auto& o : occurrences) {
+      if (o.second.size() <= 2 || hopeless.count(o.first)) continue;
+      hopeless.insert(o.first);  // tried now: a face whose key comes back is not tried again
+      // the two sides of the face (same cyclic orientation as the first occurrence, or reversed)
+      std::vector<std::pair<int, int>> side[2];
+      const auto f0 = hex_face_nodes(mesh.hexes[static_cast<std::size_t>(o.second[0].first)], o.second[0].second);
+      for (const auto& hf : o.second) {
+        const auto f = hex_face_nodes(mesh.hexes[static_cast<std::size_t>(hf.first)], hf.second);
+        side[validity_same_orientation(f0, f) ? 0 : 1].push_back(hf);
+      }
+      if (side[0].size() != side[1].size() || side[0].size() > 4) continue;
+      std::vector<std::size_t> perm(side[1].size());
+      for (std::size_t i = 0; i < perm.size(); ++i) perm[i] = i;
+      Hex_mesh best_mesh;
+      std::size_t best = cur.total();
+      do {
+        std::map<std::array<int, 4>, std::vector<std::pair<int, int>>> pairing;
+        auto& P = pairing[o.first];
+        for (std::size_t i = 0; i < perm.size(); ++i) {
+          P.push_back(side[0][i]);
+          P.push_back(side[1][perm[i]]);
+        }
+        Hex_mesh trial = mesh;
+        if (rd_split_nodes_by_gluing(trial, pairing) == 0) continue;
+        const std::size_t t = topology_defects(trial).total();
+        if (t < best) {
+          best = t;
+          best_mesh = std::move(trial);
+        }
+      } while (std::next_permutation(perm.begin(), perm.end()));
+      if (best >= cur.total()) continue;
+      mesh = std::move(best_mesh);
+      cur = topology_defects(mesh);
+      ++separated;
+      done = true;
+      break;  // detect again
+    }
+    if (!done) break;
+  }
+  return separated;
+}
+
 }  // namespace internal
 
 /// \ingroup PkgWhiskerWeavingRef
@@ -779,7 +931,21 @@ inline std::size_t rd_grouped_meets(Hex_mesh& mesh, const Resolve_options& opt, 
 ///     defects most;
 ///  4. non-distinct sup-cells: pillows around the hex (alone, with its
 ///     neighbours, the hexes around its repeated node), kept when they lower
-///     the number of defects.
+///     the number of defects;
+///  5. faces had by more than two hexes, when steps 1-4 changed nothing in a
+///     round (`separate_overfull_faces`): no pillow separates them (each hex
+///     a pillow moves off such a face is replaced on it by the pillow's new
+///     hex), so their nodes are un-identified instead. The hexes on the face
+///     are matched across it (each matching of the hexes on one side to
+///     those on the other is tried); two hex corners stay one node only when
+///     a chain of glued faces (the face itself glued by the matching) joins
+///     them, every other class of corners of the face's nodes gets a new
+///     node at the same place; the matching leaving the fewest topological
+///     defects is kept when it lowers their number. Where the two glued
+///     pairs of the face are twisted (the hexes around two edges of the face
+///     close up with one matching, around the other two with the other one:
+///     filleted_box), either matching leaves two hexes sharing 3 nodes,
+///     which the pillows of step 3 then separate in the next round.
 /// The steps are repeated until the detectors find nothing (at most
 /// `max_rounds` rounds). New nodes are placed by the pillows (inward
 /// offsets); the result is meant to be smoothed / untangled afterwards.
@@ -856,6 +1022,12 @@ inline Result<Resolve_report> resolve_degeneracies(Hex_mesh& mesh, const Quad_su
                        find_non_simplicial_meets(mesh).empty() && find_non_distinct_sup_cells(mesh).empty() &&
                        (find_boundary_dihedral(mesh, options.max_dihedral_deg).empty() ||
                         static_cast<int>(rep.boundary_layers) >= options.max_boundary_layers);
+    // (5) overfull faces, when no pillow helped any more: un-identification
+    if (!clean && !changed && options.separate_overfull_faces) {
+      const std::size_t n = internal::rd_separate_overfull_faces(mesh);
+      rep.separated_faces += n;
+      if (n) changed = true;
+    }
     if (clean || !changed) break;
   }
   rep.through_cells.remaining = count(find_through_cells(mesh, surface, &map));

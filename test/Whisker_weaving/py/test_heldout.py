@@ -23,9 +23,7 @@ from meshcheck import check_mesh  # noqa: E402  (shared with test_cli.py)
 
 BIN = os.path.join(os.environ["WW_BIN_DIR"], "whisker_weave")
 DATA = os.path.join(os.environ["WW_TEST_DATA"], "heldout")
-KNOWN_FAILURES = {
-    "filleted_box": "a face shared by 4 hexes after section 5",
-}
+KNOWN_FAILURES = {}
 failures = []
 
 

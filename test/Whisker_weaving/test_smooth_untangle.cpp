@@ -177,6 +177,47 @@ TEST_CASE("untangle on a valid mesh does not lower the minimum", "[untangle]") {
   CHECK(surface_bit_identical(in, m));
 }
 
+TEST_CASE("untangle_near repairs a local fold and moves nothing outside its region", "[untangle]") {
+  // a 10x10x10 box with one interior node pushed through its neighbours:
+  // only the hexes around it are inverted
+  WW::Hex_mesh m = WW::make_block_mesh(10, 10, 10, box);
+  std::size_t centre = m.points.size();
+  for (std::size_t i = 0; i < m.points.size(); ++i)
+    if (std::abs(m.points[i][0] - 1.0) < 1e-9 && std::abs(m.points[i][1] - 0.5) < 1e-9 &&
+        std::abs(m.points[i][2] - 0.75) < 1e-9)
+      centre = i;
+  REQUIRE(centre < m.points.size());
+  REQUIRE_FALSE(m.is_surface_node(centre));
+  m.points[centre][0] += 0.35;  // past the next node (spacing 0.2)
+  const std::vector<int> bad = WW::inverted_hexes(m);
+  REQUIRE(!bad.empty());
+  REQUIRE(bad.size() < 16);
+  const WW::Hex_mesh in = m;
+  WW::Untangle_report r = WW::untangle_near(m, bad, 2);
+  CHECK(r.inverted_before == bad.size());
+  CHECK(r.inverted_after == 0);
+  CHECK(WW::inverted_hexes(m).empty());
+  CHECK(r.free_nodes > 0);
+  CHECK(r.free_nodes < 200);  // the region, not the 729 interior nodes of the box
+  // nodes farther than the region (3 node rings of 0.2-0.25) stay bit-identical
+  std::size_t moved = 0, far_moved = 0;
+  for (std::size_t i = 0; i < m.points.size(); ++i) {
+    if (std::memcmp(&m.points[i], &in.points[i], sizeof(WW::Point_3d)) == 0) continue;
+    ++moved;
+    double d2 = 0;
+    for (int a = 0; a < 3; ++a) d2 += (in.points[i][a] - in.points[centre][a]) * (in.points[i][a] - in.points[centre][a]);
+    if (std::sqrt(d2) > 1.2) ++far_moved;
+  }
+  CHECK(moved > 0);
+  CHECK(far_moved == 0);
+  CHECK(surface_bit_identical(in, m));
+  // nothing to do: an empty set of hexes leaves the mesh as it is
+  const WW::Hex_mesh fixed = m;
+  WW::Untangle_report e = WW::untangle_near(m, {}, 2);
+  CHECK(e.free_nodes == 0);
+  CHECK(std::memcmp(m.points.data(), fixed.points.data(), m.points.size() * sizeof(WW::Point_3d)) == 0);
+}
+
 TEST_CASE("smooth never inverts a valid mesh", "[smooth]") {
   for (auto f : {Map(box), Map(cylinder_sector), Map(shell_sector), Map(thick_c)}) {
     WW::Hex_mesh m = WW::make_block_mesh(6, 12, 4, f);

@@ -97,8 +97,11 @@ inline double mhm_now() {
 ///  3. interior edges shared by more than 10 hexes are split
 ///     (`split_high_valence_edges()`), then `smooth()` and `untangle()`;
 ///  4. while hexes stay inverted: more edge splits near them (valence 10,
-///     8, 6), a harder untangling pass, then up to two pillows around the
-///     inverted hexes and their face neighbours (`pillow_inverted_hexes()`);
+///     8, 6), a harder untangling pass (only around them, `untangle_near()`,
+///     when they are at most 50), then up to two pillows around the
+///     inverted hexes and their face neighbours (`pillow_inverted_hexes()`),
+///     each untangled around the new sheet first; after such a local repair,
+///     `optimize_quality()` on the whole mesh;
 ///  5. a guarded smoothing that never lowers the minimum (polish);
 ///  6. with automatic padding, if hexes are still inverted, steps 2-5 again
 ///     from the resolved mesh with one more layer.
@@ -202,22 +205,41 @@ inline Finish_report finish_hex_mesh(Hex_mesh& mesh, const Quad_surface& surface
       smooth(mesh);
       rep.seconds["smooth"] += mhm_now() - t;
       t = mhm_now();
-      auto untangle_hard_if_needed = [&mesh](Untangle_report ur) {
-        // (not when only the minimum is low: on a valid mesh the harder pass
-        // re-runs the untangling energy and moves away from the quality optimum)
+      // a harder untangling pass: tighter L-BFGS convergence and more
+      // worst-element passes
+      Untangle_options hard;
+      hard.lbfgs_delta = 1e-6;
+      hard.max_lbfgs_iterations = 300;
+      hard.max_outer_iterations = 60;
+      hard.worst_passes = 30;
+      hard.worst_threshold = 0.5;
+      // true while the last repair was a local one (the global quality
+      // optimisation of untangle() has then not run on the result)
+      bool fixed_locally = false;
+      constexpr std::size_t few_inverted = 50;
+      constexpr int local_rings = 3;
+      // The harder pass when hexes are still inverted (not when only the
+      // minimum is low: on a valid mesh it re-runs the untangling energy and
+      // moves away from the quality optimum). For a few hexes, only around
+      // them (`untangle_near()`, 3 node rings): the global pass costs the
+      // whole mesh and, on the parts measured, never repaired what the local
+      // one left (benchmark/untangle.md); what stays inverted goes to the
+      // edge splits and pillows below.
+      auto untangle_hard_if_needed = [&](Untangle_report ur) {
+        if (ur.inverted_after > 0 && ur.inverted_after <= few_inverted) {
+          untangle_near(mesh, inverted_hexes(mesh), local_rings, hard);
+          ur.inverted_after = inverted_hexes(mesh).size();
+          fixed_locally = ur.inverted_after == 0;
+          return ur;
+        }
         if (ur.inverted_after > 0) {
-          // a harder pass: tighter L-BFGS convergence and more worst-element passes
-          Untangle_options hard;
-          hard.lbfgs_delta = 1e-6;
-          hard.max_lbfgs_iterations = 300;
-          hard.max_outer_iterations = 60;
-          hard.worst_passes = 30;
-          hard.worst_threshold = 0.5;
           ur = untangle(mesh, hard);
+          fixed_locally = false;
         }
         return ur;
       };
       Untangle_report ur = untangle(mesh);
+      fixed_locally = false;
       // Hexes still inverted on an interior edge shared by many hexes: no
       // motion of the nodes may find a position for them (the hexes share the
       // edge's 360 degrees). Split such edges (a pillow through each) and
@@ -255,6 +277,7 @@ inline Finish_report finish_hex_mesh(Hex_mesh& mesh, const Quad_surface& surface
       t = mhm_now();
       for (int round = 0; round < 2 && ur.inverted_after > 0; ++round) {
         const Hex_mesh before = mesh;
+        const std::size_t hexes_before = mesh.hexes.size();
         const std::size_t n = pillow_inverted_hexes(mesh);
         if (n == 0 || !check_hex_mesh(mesh, &surface, true).valid) {
           if (n > 0)
@@ -267,9 +290,30 @@ inline Finish_report finish_hex_mesh(Hex_mesh& mesh, const Quad_surface& surface
         rep.inverted_pillowed += n;
         say("  %zu inverted hexes: pillowed them with their face neighbours (%zu hexes), untangling again\n",
             ur.inverted_after, n);
-        ur = untangle_hard_if_needed(untangle(mesh));
+        // the rest of the mesh is untangled already: first around the new sheet only
+        std::vector<int> sheet;
+        for (std::size_t h = hexes_before; h < mesh.hexes.size(); ++h) sheet.push_back(static_cast<int>(h));
+        untangle_near(mesh, sheet, local_rings);
+        std::size_t left = inverted_hexes(mesh).size();
+        if (left > 0) {
+          untangle_near(mesh, sheet, local_rings, hard);
+          left = inverted_hexes(mesh).size();
+        }
+        if (left == 0) {
+          ur.inverted_after = 0;
+          fixed_locally = true;
+        } else {
+          ur = untangle_hard_if_needed(untangle(mesh));
+        }
       }
       if (rep.inverted_pillowed) rep.seconds["inverted_pillows"] += mhm_now() - t;
+      // after a local repair, the global quality optimisation that untangle()
+      // runs on a mesh it leaves valid
+      if (fixed_locally && inverted_hexes(mesh).empty()) {
+        t = mhm_now();
+        optimize_quality(mesh);
+        rep.seconds["untangle"] += mhm_now() - t;
+      }
       // polish: guarded smoothing (never inverts a hex, never lowers the minimum)
       t = mhm_now();
       Smooth_options polish;

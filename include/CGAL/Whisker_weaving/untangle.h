@@ -459,6 +459,82 @@ inline Untangle_report untangle(Hex_mesh& mesh, const Untangle_options& opt = {}
   return call.finish();
 }
 
+/// \ingroup PkgWhiskerWeavingRef
+/// `untangle()` restricted to a neighbourhood of the hexes `hexes`: the
+/// hexes within `rings` node rings of them (a hex is one ring further when
+/// it shares a node with the region) form a submesh whose free nodes are the
+/// interior nodes of `mesh` that no hex outside the region uses; every other
+/// node stays where it is. For a few hexes left inverted in a large mesh
+/// (after a global `untangle()`, or around a pillow just inserted) it costs
+/// the size of the region instead of the mesh.
+///
+/// The report's qualities and counts are those of the region's hexes (the
+/// rest of the mesh does not change). Hex indices out of range are ignored;
+/// an empty `hexes` does nothing.
+inline Untangle_report untangle_near(Hex_mesh& mesh, const std::vector<int>& hexes, int rings,
+                                     const Untangle_options& options = {}) {
+  const std::size_t H = mesh.hexes.size(), N = mesh.points.size();
+  Untangle_report none;
+  if (!internal::hex_geometry::indices_valid(mesh)) {
+    none.message = internal::hex_geometry::message_bad_indices;
+    return none;
+  }
+  std::vector<char> in(H, 0);
+  std::vector<std::size_t> frontier;
+  for (int h : hexes)
+    if (h >= 0 && static_cast<std::size_t>(h) < H && !in[static_cast<std::size_t>(h)]) {
+      in[static_cast<std::size_t>(h)] = 1;
+      frontier.push_back(static_cast<std::size_t>(h));
+    }
+  if (frontier.empty()) {
+    none.message = "no hex to untangle around";
+    return none;
+  }
+  const internal::hex_geometry::Node_hex_adjacency adj = internal::hex_geometry::make_node_hex_adjacency(mesh);
+  for (int r = 0; r < rings && !frontier.empty(); ++r) {
+    std::vector<std::size_t> next;
+    for (std::size_t h : frontier)
+      for (int v : mesh.hexes[h])
+        for (std::size_t k = adj.begin(static_cast<std::size_t>(v)); k < adj.end(static_cast<std::size_t>(v)); ++k) {
+          const std::size_t o = static_cast<std::size_t>(adj.hexes[k]);
+          if (!in[o]) {
+            in[o] = 1;
+            next.push_back(o);
+          }
+        }
+    frontier.swap(next);
+  }
+  // the submesh: its nodes are fixed when on the surface or used outside the region
+  Hex_mesh sub;
+  std::vector<int> local(N, -1), global;
+  for (std::size_t h = 0; h < H; ++h) {
+    if (!in[h]) continue;
+    std::array<int, 8> q;
+    for (int c = 0; c < 8; ++c) {
+      const std::size_t v = static_cast<std::size_t>(mesh.hexes[h][static_cast<std::size_t>(c)]);
+      if (local[v] < 0) {
+        local[v] = static_cast<int>(global.size());
+        global.push_back(static_cast<int>(v));
+        sub.points.push_back(mesh.points[v]);
+      }
+      q[static_cast<std::size_t>(c)] = local[v];
+    }
+    sub.hexes.push_back(q);
+  }
+  sub.on_surface.assign(global.size(), 0);
+  for (std::size_t i = 0; i < global.size(); ++i) {
+    const std::size_t v = static_cast<std::size_t>(global[i]);
+    bool fixed = mesh.is_surface_node(v);
+    for (std::size_t k = adj.begin(v); k < adj.end(v) && !fixed; ++k)
+      fixed = !in[static_cast<std::size_t>(adj.hexes[k])];
+    sub.on_surface[i] = fixed ? 1 : 0;
+  }
+  Untangle_report rep = untangle(sub, options);
+  for (std::size_t i = 0; i < global.size(); ++i)
+    if (!sub.on_surface[i]) mesh.points[static_cast<std::size_t>(global[i])] = sub.points[i];
+  return rep;
+}
+
 }  // namespace Whisker_weaving
 }  // namespace CGAL
 

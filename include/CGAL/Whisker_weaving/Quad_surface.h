@@ -55,6 +55,20 @@ inline std::array<int, 4> sorted_quad(std::array<int, 4> f) {
   return f;
 }
 
+/// hash of a fixed-size array of node indices (a face key from
+/// `sorted_quad()`, a sorted hex), for unordered containers
+struct Index_array_hash {
+  template <std::size_t K>
+  std::size_t operator()(const std::array<int, K>& a) const noexcept {
+    std::uint64_t h = 0x9E3779B97F4A7C15ull;
+    for (int x : a) {
+      h ^= std::uint64_t(std::uint32_t(x)) + 0x9E3779B97F4A7C15ull + (h << 6) + (h >> 2);
+      h *= 0xBF58476D1CE4E5B9ull;
+    }
+    return static_cast<std::size_t>(h ^ (h >> 31));
+  }
+};
+
 }  // namespace internal
 
 }  // namespace Whisker_weaving

@@ -162,7 +162,8 @@ inline Validity_report check_hex_mesh(const Hex_mesh& mesh, const Quad_surface* 
       }
   }
   {
-    std::map<std::array<int, 8>, std::size_t> seen;
+    std::unordered_map<std::array<int, 8>, std::size_t, internal::Index_array_hash> seen;
+    seen.reserve(H + 16);
     for (std::size_t h = 0; h < H; ++h) {
       auto ins = seen.emplace(sorted_hex[h], h);
       if (!ins.second)
@@ -171,7 +172,8 @@ inline Validity_report check_hex_mesh(const Hex_mesh& mesh, const Quad_surface* 
   }
 
   // ---- faces
-  std::map<std::array<int, 4>, std::size_t> face_id;
+  std::unordered_map<std::array<int, 4>, std::size_t, internal::Index_array_hash> face_id;
+  face_id.reserve(3 * H + 16);
   std::vector<std::vector<std::pair<std::size_t, int>>> face_hexes;  // (hex, local face)
   std::vector<std::array<std::size_t, 6>> hex_face(H);
   for (std::size_t h = 0; h < H; ++h)

@@ -23,6 +23,7 @@
 #include <cstddef>
 #include <map>
 #include <string>
+#include <unordered_map>
 #include <vector>
 
 namespace CGAL {
@@ -207,11 +208,27 @@ inline Status pillow_hexes(Hex_mesh& mesh, const std::vector<int>& shrink_set, c
         return Error(Error_kind::index_out_of_range,
                      "pillow_hexes: hex " + std::to_string(h) + " refers to node " + std::to_string(v) +
                          ", but there are " + std::to_string(N) + " nodes");
-  // face key -> (occurrences in the set, occurrences outside)
-  std::map<std::array<int, 4>, std::array<int, 2>> count;
-  for (std::size_t h = 0; h < H; ++h)
+  // face key -> (occurrences in the set, occurrences outside), for the faces
+  // of the set's hexes (a hex outside the set is looked at only for its
+  // faces whose 4 nodes are nodes of the set)
+  std::unordered_map<std::array<int, 4>, std::array<int, 2>, internal::Index_array_hash> count;
+  std::vector<char> set_node(N, 0);
+  for (int h : shrink_set) {
+    for (int v : mesh.hexes[static_cast<std::size_t>(h)]) set_node[static_cast<std::size_t>(v)] = 1;
     for (int lf = 0; lf < 6; ++lf)
-      count[internal::sorted_quad(internal::hex_face_nodes(mesh.hexes[h], lf))][in_set[h] ? 0 : 1]++;
+      count[internal::sorted_quad(internal::hex_face_nodes(mesh.hexes[static_cast<std::size_t>(h)], lf))][0]++;
+  }
+  for (std::size_t h = 0; h < H; ++h) {
+    if (in_set[h]) continue;
+    for (int lf = 0; lf < 6; ++lf) {
+      const auto f = internal::hex_face_nodes(mesh.hexes[h], lf);
+      if (!set_node[static_cast<std::size_t>(f[0])] || !set_node[static_cast<std::size_t>(f[1])] ||
+          !set_node[static_cast<std::size_t>(f[2])] || !set_node[static_cast<std::size_t>(f[3])])
+        continue;
+      const auto it = count.find(internal::sorted_quad(f));
+      if (it != count.end()) it->second[1]++;
+    }
+  }
   // boundary faces of the set: (outward, original nodes)
   std::vector<std::array<int, 4>> bfaces, outer, inner;
   for (int h : shrink_set)

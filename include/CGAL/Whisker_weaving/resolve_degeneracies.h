@@ -25,6 +25,7 @@
 #include <set>
 #include <string>
 #include <unordered_map>
+#include <unordered_set>
 #include <utility>
 #include <vector>
 
@@ -125,9 +126,13 @@ inline std::vector<std::vector<int>> rd_node_hexes(const Hex_mesh& m) {
   return nh;
 }
 
+// face key (sorted_quad) -> the hexes having that face, once per occurrence
+using Face_hexes = std::unordered_map<std::array<int, 4>, std::vector<int>, Index_array_hash>;
+
 // number of times each face key occurs
-inline std::map<std::array<int, 4>, int> rd_face_counts(const Hex_mesh& m) {
-  std::map<std::array<int, 4>, int> c;
+inline std::unordered_map<std::array<int, 4>, int, Index_array_hash> rd_face_counts(const Hex_mesh& m) {
+  std::unordered_map<std::array<int, 4>, int, Index_array_hash> c;
+  c.reserve(3 * m.hexes.size() + 16);
   for (const auto& h : m.hexes)
     for (int lf = 0; lf < 6; ++lf) c[sorted_quad(hex_face_nodes(h, lf))]++;
   return c;
@@ -464,14 +469,16 @@ inline Topology_defects topology_defects(const Hex_mesh& mesh) {
   d.repeated = find_non_distinct_sup_cells(mesh).size();
   const std::size_t H = mesh.hexes.size();
   {
-    std::set<std::array<int, 8>> seen;
+    std::unordered_set<std::array<int, 8>, Index_array_hash> seen;
+    seen.reserve(H + 16);
     for (const auto& h : mesh.hexes) {
       auto s = h;
       std::sort(s.begin(), s.end());
       if (!seen.insert(s).second) ++d.duplicates;
     }
   }
-  std::map<std::array<int, 4>, int> fid;
+  std::unordered_map<std::array<int, 4>, int, Index_array_hash> fid;
+  fid.reserve(3 * H + 16);
   std::vector<int> fcount;
   std::vector<std::array<int, 6>> hf(H);
   for (std::size_t h = 0; h < H; ++h)
@@ -527,7 +534,7 @@ inline Topology_defects topology_defects(const Hex_mesh& mesh) {
 // something the new hex on f could not share with g (3 nodes, 2 that are not
 // an edge of f and g, 4 that are not a face of g). Empty when it would need g
 // or a face of the mesh boundary, or grows beyond `cap` hexes.
-inline std::vector<int> separating_set(const Hex_mesh& mesh, const std::map<std::array<int, 4>, std::vector<int>>& fh,
+inline std::vector<int> separating_set(const Hex_mesh& mesh, const Face_hexes& fh,
                                        int h, int g, std::size_t cap) {
   const auto& G = mesh.hexes[static_cast<std::size_t>(g)];
   const std::vector<int> gn = rd_distinct(G);
@@ -571,8 +578,9 @@ inline std::vector<int> separating_set(const Hex_mesh& mesh, const std::map<std:
   return set;
 }
 
-inline std::map<std::array<int, 4>, std::vector<int>> rd_face_hexes(const Hex_mesh& m) {
-  std::map<std::array<int, 4>, std::vector<int>> fh;
+inline Face_hexes rd_face_hexes(const Hex_mesh& m) {
+  Face_hexes fh;
+  fh.reserve(3 * m.hexes.size() + 16);
   for (std::size_t h = 0; h < m.hexes.size(); ++h)
     for (int lf = 0; lf < 6; ++lf) {
       auto& v = fh[sorted_quad(hex_face_nodes(m.hexes[h], lf))];

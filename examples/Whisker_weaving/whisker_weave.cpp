@@ -331,6 +331,10 @@ int main(int argc, char** argv) {
     js.integer("collapsed", simp.collapsed);
     js.integer("pillowed_quads", simp.pillowed_quads);
     js.integer("doublets", simp.doublets);
+    // quad corners that are reflex (a hex on such a quad is inverted there
+    // unless its interior edge leaves the quad's plane on the outer side)
+    const std::vector<WW::Reflex_corner> reflex = WW::reflex_quad_corners(surface);
+    js.integer("reflex_corners", long(reflex.size()));
     if (modified) {
       js.num("min_angle_before", simp.min_angle_before);
       js.num("min_angle_after", simp.min_angle_after);
@@ -474,6 +478,39 @@ int main(int argc, char** argv) {
     if (!valid.valid) {
       std::string why = valid.problems.empty() ? std::string("invalid mesh") : valid.problems.front();
       std::string msg = "no valid hex mesh: " + why;
+      // inverted hexes on a surface quad with a reflex corner: name the quad
+      if (!reflex.empty()) {
+        std::map<std::array<int, 4>, std::size_t> quad_of;
+        for (std::size_t i = 0; i < surface.quads.size(); ++i)
+          quad_of[WW::internal::sorted_quad(surface.quads[i])] = i;
+        std::vector<char> is_reflex(surface.quads.size(), 0);
+        for (const auto& r : reflex) is_reflex[r.quad] = 1;
+        std::size_t on_reflex = 0, inverted_n = 0;
+        long first = -1;
+        for (int h : WW::inverted_hexes(mesh)) {
+          ++inverted_n;
+          bool hit = false;
+          for (int lf = 0; lf < 6 && !hit; ++lf) {
+            auto it = quad_of.find(WW::internal::sorted_quad(WW::internal::hex_face_nodes(mesh.hexes[std::size_t(h)], lf)));
+            if (it != quad_of.end() && is_reflex[it->second]) {
+              hit = true;
+              if (first < 0) first = long(it->second);
+            }
+          }
+          if (hit) ++on_reflex;
+        }
+        if (on_reflex > 0) {
+          const WW::Reflex_corner* rc = nullptr;
+          for (const auto& r : reflex)
+            if (long(r.quad) == first && !rc) rc = &r;
+          const WW::Point_3d& p = surface.points[std::size_t(rc->node)];
+          msg += "; " + std::to_string(on_reflex) + " of the " + std::to_string(inverted_n) +
+                 " inverted hexes are on surface quads with a reflex corner (first: quad " + std::to_string(first) +
+                 ", corner at node " + std::to_string(rc->node) + " (" + std::to_string(p[0]) + ", " +
+                 std::to_string(p[1]) + ", " + std::to_string(p[2]) + ")): a hex on such a quad is inverted "
+                 "there unless the volume leaves the quad's plane on its outer side; make that quad convex";
+        }
+      }
       if (D.total() > 0)
         msg += " (the weave left " + std::to_string(D.total()) + " degeneracies" +
                (resolved ? "; after resolving them (paper section 5) " + std::to_string(rr.non_simplicial_meets.remaining) +

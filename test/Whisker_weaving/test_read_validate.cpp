@@ -2,6 +2,7 @@
 // No CGAL includes: index-based core only.
 
 #include <CGAL/Whisker_weaving/IO/read_surface.h>
+#include <CGAL/Whisker_weaving/generators.h>
 #include <CGAL/Whisker_weaving/validate_surface.h>
 
 #include <catch2/catch.hpp>
@@ -701,4 +702,26 @@ TEST_CASE("readers survive mutated input without throwing") {
     }
   CHECK(ok > 0);
   CHECK(failed > 0);
+}
+
+TEST_CASE("reflex_quad_corners finds a quad made non-convex, and none on a box", "[validate]") {
+  CGAL::Whisker_weaving::Quad_surface s = CGAL::Whisker_weaving::make_box_surface(2, 2, 2);
+  CHECK(CGAL::Whisker_weaving::reflex_quad_corners(s).empty());
+  // the centre node of the top face, moved towards a corner past the
+  // diagonal of one of its quads: that quad's corner there becomes reflex
+  std::size_t c = s.points.size();
+  for (std::size_t i = 0; i < s.points.size(); ++i)
+    if (std::abs(s.points[i][0] - 1) < 1e-12 && std::abs(s.points[i][1] - 1) < 1e-12 &&
+        std::abs(s.points[i][2] - 2) < 1e-12)
+      c = i;
+  REQUIRE(c < s.points.size());
+  s.points[c][0] = 1.9;
+  s.points[c][1] = 1.9;
+  const auto r = CGAL::Whisker_weaving::reflex_quad_corners(s);
+  REQUIRE(!r.empty());
+  for (const auto& x : r) {
+    CHECK(x.node == static_cast<int>(c));
+    CHECK(x.sine < 0);
+    CHECK(s.quads[x.quad][static_cast<std::size_t>(x.corner)] == static_cast<int>(c));
+  }
 }

@@ -540,6 +540,57 @@ inline Status check_even(const Surface_report& report) {
                                                 " quads: an odd count has no conforming all-hex mesh");
 }
 
+/// \ingroup PkgWhiskerWeavingRef
+/// A corner of a surface quad that is reflex: the cross product of its two
+/// edges points against the quad's (Newell) normal, the outward normal of
+/// an outward-oriented surface. The hex on such a quad has its corner
+/// Jacobian there of the wrong sign unless its interior edge at the corner
+/// leaves the quad's plane on the outer side, so a mesh with this boundary
+/// is usually inverted there whatever the interior nodes do.
+struct Reflex_corner {
+  std::size_t quad = 0;  ///< index of the quad in `Quad_surface::quads`
+  int corner = 0;        ///< local corner (0-3)
+  int node = 0;          ///< the surface node at that corner
+  /// normalised cross product of the corner's edges along the normal
+  /// (the sine of the corner angle, negative: reflex)
+  double sine = 0;
+};
+
+/// \ingroup PkgWhiskerWeavingRef
+/// The reflex corners of the quads of `surface` (see `Reflex_corner`),
+/// in quad order. Degenerate quads (zero normal or zero edge) are skipped.
+inline std::vector<Reflex_corner> reflex_quad_corners(const Quad_surface& surface) {
+  std::vector<Reflex_corner> out;
+  const auto& P = surface.points;
+  for (std::size_t q = 0; q < surface.quads.size(); ++q) {
+    const auto& Q = surface.quads[q];
+    double n[3] = {0, 0, 0};
+    for (int i = 0; i < 4; ++i) {
+      const Point_3d& a = P[static_cast<std::size_t>(Q[static_cast<std::size_t>(i)])];
+      const Point_3d& b = P[static_cast<std::size_t>(Q[static_cast<std::size_t>((i + 1) % 4)])];
+      n[0] += (a[1] - b[1]) * (a[2] + b[2]);
+      n[1] += (a[2] - b[2]) * (a[0] + b[0]);
+      n[2] += (a[0] - b[0]) * (a[1] + b[1]);
+    }
+    const double nn = std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
+    if (!(nn > 0)) continue;
+    for (int i = 0; i < 4; ++i) {
+      const Point_3d& p = P[static_cast<std::size_t>(Q[static_cast<std::size_t>(i)])];
+      const Point_3d& a = P[static_cast<std::size_t>(Q[static_cast<std::size_t>((i + 1) % 4)])];
+      const Point_3d& b = P[static_cast<std::size_t>(Q[static_cast<std::size_t>((i + 3) % 4)])];
+      const double u[3] = {a[0] - p[0], a[1] - p[1], a[2] - p[2]};
+      const double w[3] = {b[0] - p[0], b[1] - p[1], b[2] - p[2]};
+      const double c[3] = {u[1] * w[2] - u[2] * w[1], u[2] * w[0] - u[0] * w[2], u[0] * w[1] - u[1] * w[0]};
+      const double lu = std::sqrt(u[0] * u[0] + u[1] * u[1] + u[2] * u[2]);
+      const double lw = std::sqrt(w[0] * w[0] + w[1] * w[1] + w[2] * w[2]);
+      if (!(lu > 0) || !(lw > 0)) continue;
+      const double sine = (c[0] * n[0] + c[1] * n[1] + c[2] * n[2]) / (nn * lu * lw);
+      if (sine < 0) out.push_back({q, i, Q[static_cast<std::size_t>(i)], sine});
+    }
+  }
+  return out;
+}
+
 }  // namespace Whisker_weaving
 }  // namespace CGAL
 

@@ -211,5 +211,20 @@ with tempfile.TemporaryDirectory() as d:
               f"split mesh: {g.GetNumberOfCells()} hexes (more than 3239), VTK scaled Jacobian min {min(sj):.3f} > 0")
         print(f"untangle_mesh --split-edges: {g.GetNumberOfCells()} hexes, sj min {min(sj):.3f}")
 
+# a surface with reflex quad corners (make_random_simple_surface(140)): the
+# report counts them, and when hexes stay inverted on such a quad the message
+# names it (exit 3, no file); a valid mesh would be fine too
+with tempfile.TemporaryDirectory() as d:
+    src = os.path.join(os.environ["WW_TEST_DATA"], "random_pillowed_140.off")
+    rc, out, err = run([src, "--report", "r.json"], d)
+    rep = json.load(open(os.path.join(d, "r.json")))
+    check(rep["surface"].get("reflex_corners", 0) == 3,
+          f"random_pillowed_140: 3 reflex quad corners counted (report: {rep['surface'].get('reflex_corners')})")
+    check(rc in (0, 3), f"random_pillowed_140: exit 0 or 3 (got {rc}: {err.strip()[:200]})")
+    if rc == 3:
+        check("reflex corner" in err and "quad 23" in err and not os.path.exists(os.path.join(d, "random_pillowed_140.vtk")),
+              f"random_pillowed_140: the message names the reflex quad, no file written ({err.strip()[-300:]})")
+    print(f"random_pillowed_140: exit {rc}, reflex corners {rep['surface'].get('reflex_corners')}")
+
 print(f"{len(failures)} failures")
 sys.exit(1 if failures else 0)

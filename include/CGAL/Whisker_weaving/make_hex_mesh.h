@@ -149,7 +149,8 @@ inline Finish_report finish_hex_mesh(Hex_mesh& mesh, const Quad_surface& surface
   // Two layers by default: the second raises the mean scaled Jacobian of
   // every non-box corpus part (bent_pipe 0.678 -> 0.711, cylinder 0.707 ->
   // 0.738) and the minimum of some (cylinder 0.232 -> 0.251); a third adds
-  // more hexes for less (bent_pipe and l_bracket minima go down). When hexes are still inverted at the end and the padding was chosen
+  // more hexes for less (bent_pipe and l_bracket minima go down). When
+  // hexes are still inverted at the end and the padding was chosen
   // automatically, the whole stage is done again from the resolved mesh
   // with one more layer (held-out parts: a blind pocket left 2 hexes
   // inverted with one layer and none with two).

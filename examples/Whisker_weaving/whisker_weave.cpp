@@ -64,6 +64,8 @@ const char* usage_text =
     "  --write-invalid        debugging: write the mesh even when it is not a valid\n"
     "                         hex mesh yet (the exit status is still 3)\n"
     "  --quiet                no progress output\n"
+    "  --progress             progress output on stderr even when it is not a\n"
+    "                         terminal (logs of long runs)\n"
     "  -h, --help             this help\n"
     "\n"
     "exit status: 0 a valid mesh was written; 1 the input was rejected (the message\n"
@@ -111,6 +113,7 @@ struct Json {
 struct Options {
   std::string input, output, report, surface_out;
   bool fixed_surface = false, quiet = false, write_invalid = false;
+  bool force_progress = false;  // --progress: also when stderr is not a terminal
   std::string policy = "default";
   int padding = -1;  // auto
 };
@@ -128,19 +131,21 @@ long peak_memory_mb() {
 
 struct Progress : WW::Weave_visitor_base {
   bool on = false;
+  bool terminal = true;  // false: one line per update (a log), at most one a second
   double last = 0;
   void on_restart(int attempt, const WW::Rule_state& r) {
     if (on)
-      std::fprintf(stderr, "\r  weave: restart %d (geometry rules %s, connectivity rules %s)\n", attempt,
+      std::fprintf(stderr, "%s  weave: restart %d (geometry rules %s, connectivity rules %s)\n", terminal ? "\r" : "", attempt,
                    r.geometry ? "on" : "off", r.connectivity ? "on" : "off");
   }
   void on_curve_done(int, std::size_t done, std::size_t total, std::size_t hexes) {
     if (!on) return;
     double t = now();
-    if (t - last < 0.1 && done != total) return;
+    if (t - last < (terminal ? 0.1 : 1.0) && done != total) return;
     last = t;
-    std::fprintf(stderr, "\r  weave: %zu/%zu curves shrunk, %zu hexes", done, total, hexes);
-    if (done == total) std::fprintf(stderr, "\n");
+    std::fprintf(stderr, terminal ? "\r  weave: %zu/%zu curves shrunk, %zu hexes" : "  weave: %zu/%zu curves shrunk, %zu hexes\n",
+                 done, total, hexes);
+    if (terminal && done == total) std::fprintf(stderr, "\n");
   }
 };
 
@@ -185,6 +190,8 @@ int main(int argc, char** argv) {
       opt.fixed_surface = true;
     } else if (a == "--quiet") {
       opt.quiet = true;
+    } else if (a == "--progress") {
+      opt.force_progress = true;
     } else if (a == "--write-invalid") {
       opt.write_invalid = true;
     } else if (!a.empty() && a[0] == '-' && a != "-") {
@@ -208,7 +215,7 @@ int main(int argc, char** argv) {
       return usage_error("cannot tell the output format of '" + opt.output +
                          "' (use .vtk .vtu .mesh .msh .exo)");
   }
-  const bool progress = !opt.quiet && isatty(2);
+  const bool progress = !opt.quiet && (opt.force_progress || isatty(2));
   auto say = [&](const char* fmt, auto... xs) {
     if (progress) std::fprintf(stderr, fmt, xs...);
   };
@@ -349,6 +356,7 @@ int main(int argc, char** argv) {
     say("weaving\n");
     Progress prog;
     prog.on = progress;
+    prog.terminal = isatty(2) != 0;
     WW::Weave_result wr = opt.policy == "none"
                               ? WW::weave(surface, WW::Null_weaving_policy(), WW::Weave_options(), prog)
                               : WW::weave(surface, WW::Default_weaving_policy(), WW::Weave_options(), prog);

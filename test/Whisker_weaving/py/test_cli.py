@@ -226,5 +226,13 @@ with tempfile.TemporaryDirectory() as d:
               f"random_pillowed_140: the message names the reflex quad, no file written ({err.strip()[-300:]})")
     print(f"random_pillowed_140: exit {rc}, reflex corners {rep['surface'].get('reflex_corners')}")
 
+# --progress: progress lines on stderr although it is not a terminal here
+with tempfile.TemporaryDirectory() as d:
+    rc, out, err = run([os.path.join(DATA, "good", "box_2x2x2.off"), "--progress"], d)
+    check(rc == 0 and "weaving" in err and "weave: 6/6 curves shrunk" in err and "\r" not in err,
+          f"--progress: progress lines in a log ({err.strip()[:200]!r})")
+    rc, out, err = run([os.path.join(DATA, "good", "box_2x2x2.off")], d)
+    check(rc == 0 and "weaving" not in err, "no progress on a non-terminal without --progress")
+
 print(f"{len(failures)} failures")
 sys.exit(1 if failures else 0)

@@ -491,29 +491,26 @@ int main(int argc, char** argv) {
         std::map<std::array<int, 4>, std::size_t> quad_of;
         for (std::size_t i = 0; i < surface.quads.size(); ++i)
           quad_of[WW::internal::sorted_quad(surface.quads[i])] = i;
-        std::vector<char> is_reflex(surface.quads.size(), 0);
-        for (const auto& r : reflex) is_reflex[r.quad] = 1;
-        std::size_t on_reflex = 0, inverted_n = 0;
-        long first = -1;
-        for (int h : WW::inverted_hexes(mesh)) {
-          ++inverted_n;
-          bool hit = false;
+        // the first reflex corner of each quad (reflex_quad_corners() is in quad order)
+        std::vector<const WW::Reflex_corner*> reflex_of(surface.quads.size(), nullptr);
+        for (auto r = reflex.rbegin(); r != reflex.rend(); ++r) reflex_of[r->quad] = &*r;
+        const std::vector<int> inverted = WW::inverted_hexes(mesh);
+        std::size_t on_reflex = 0;
+        const WW::Reflex_corner* rc = nullptr;
+        for (int h : inverted) {
+          const WW::Reflex_corner* hit = nullptr;
           for (int lf = 0; lf < 6 && !hit; ++lf) {
             auto it = quad_of.find(WW::internal::sorted_quad(WW::internal::hex_face_nodes(mesh.hexes[std::size_t(h)], lf)));
-            if (it != quad_of.end() && is_reflex[it->second]) {
-              hit = true;
-              if (first < 0) first = long(it->second);
-            }
+            if (it != quad_of.end()) hit = reflex_of[it->second];
           }
-          if (hit) ++on_reflex;
+          if (!hit) continue;
+          ++on_reflex;
+          if (!rc) rc = hit;
         }
-        if (on_reflex > 0) {
-          const WW::Reflex_corner* rc = nullptr;
-          for (const auto& r : reflex)
-            if (long(r.quad) == first && !rc) rc = &r;
+        if (rc) {
           const WW::Point_3d& p = surface.points[std::size_t(rc->node)];
-          msg += "; " + std::to_string(on_reflex) + " of the " + std::to_string(inverted_n) +
-                 " inverted hexes are on surface quads with a reflex corner (first: quad " + std::to_string(first) +
+          msg += "; " + std::to_string(on_reflex) + " of the " + std::to_string(inverted.size()) +
+                 " inverted hexes are on surface quads with a reflex corner (first: quad " + std::to_string(rc->quad) +
                  ", corner at node " + std::to_string(rc->node) + " (" + std::to_string(p[0]) + ", " +
                  std::to_string(p[1]) + ", " + std::to_string(p[2]) + ")): a hex on such a quad is inverted "
                  "there unless the volume leaves the quad's plane on its outer side; make that quad convex";

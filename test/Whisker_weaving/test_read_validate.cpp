@@ -5,6 +5,8 @@
 #include <CGAL/Whisker_weaving/generators.h>
 #include <CGAL/Whisker_weaving/validate_surface.h>
 
+#include "test_util_blocks.h"
+
 #include <catch2/catch.hpp>
 
 #include <algorithm>
@@ -709,11 +711,7 @@ TEST_CASE("reflex_quad_corners finds a quad made non-convex, and none on a box",
   CHECK(CGAL::Whisker_weaving::reflex_quad_corners(s).empty());
   // the centre node of the top face, moved towards a corner past the
   // diagonal of one of its quads: that quad's corner there becomes reflex
-  std::size_t c = s.points.size();
-  for (std::size_t i = 0; i < s.points.size(); ++i)
-    if (std::abs(s.points[i][0] - 1) < 1e-12 && std::abs(s.points[i][1] - 1) < 1e-12 &&
-        std::abs(s.points[i][2] - 2) < 1e-12)
-      c = i;
+  const std::size_t c = ww_test::point_at(s.points, 1, 1, 2, 1e-12);
   REQUIRE(c < s.points.size());
   s.points[c][0] = 1.9;
   s.points[c][1] = 1.9;

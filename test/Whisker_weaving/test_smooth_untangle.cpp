@@ -11,6 +11,8 @@
 
 #include <catch2/catch.hpp>
 
+#include "test_util_blocks.h"
+
 #include <cmath>
 #include <cstring>
 #include <functional>
@@ -181,11 +183,7 @@ TEST_CASE("untangle_near repairs a local fold and moves nothing outside its regi
   // a 10x10x10 box with one interior node pushed through its neighbours:
   // only the hexes around it are inverted
   WW::Hex_mesh m = WW::make_block_mesh(10, 10, 10, box);
-  std::size_t centre = m.points.size();
-  for (std::size_t i = 0; i < m.points.size(); ++i)
-    if (std::abs(m.points[i][0] - 1.0) < 1e-9 && std::abs(m.points[i][1] - 0.5) < 1e-9 &&
-        std::abs(m.points[i][2] - 0.75) < 1e-9)
-      centre = i;
+  const std::size_t centre = ww_test::point_at(m.points, 1.0, 0.5, 0.75);
   REQUIRE(centre < m.points.size());
   REQUIRE_FALSE(m.is_surface_node(centre));
   m.points[centre][0] += 0.35;  // past the next node (spacing 0.2)

@@ -9,6 +9,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cmath>
 #include <cstddef>
 #include <random>
 #include <utility>
@@ -19,6 +20,16 @@ namespace ww_test {
 using CGAL::Whisker_weaving::Hex_mesh;
 using CGAL::Whisker_weaving::Point_3d;
 using CGAL::Whisker_weaving::Quad_surface;
+
+/// index of the point of `points` within `tol` of (x, y, z) in every
+/// coordinate (the last one when several are), or `points.size()` when none is
+inline std::size_t point_at(const std::vector<Point_3d>& points, double x, double y, double z, double tol = 1e-9) {
+  std::size_t found = points.size();
+  for (std::size_t i = 0; i < points.size(); ++i)
+    if (std::abs(points[i][0] - x) < tol && std::abs(points[i][1] - y) < tol && std::abs(points[i][2] - z) < tol)
+      found = i;
+  return found;
+}
 
 /// node index of grid point (i,j,k) of an nx*ny*nz block
 inline int block_node(int nx, int ny, int i, int j, int k) { return i + (nx + 1) * (j + (ny + 1) * k); }

@@ -240,7 +240,6 @@ inline Finish_report finish_hex_mesh(Hex_mesh& mesh, const Quad_surface& surface
         return ur;
       };
       Untangle_report ur = untangle(mesh);
-      fixed_locally = false;
       // Hexes still inverted on an interior edge shared by many hexes: no
       // motion of the nodes may find a position for them (the hexes share the
       // edge's 360 degrees). Split such edges (a pillow through each) and

@@ -778,9 +778,11 @@ inline std::size_t rd_grouped_meets(Hex_mesh& mesh, const Resolve_options& opt, 
 // two hexes) glues only the pairs of (hex, local face) listed for it in
 // `pairing` (consecutive entries). Only the nodes of the keys of `pairing`
 // are split: every class of their corners but the largest gets a new node
-// (same position and surface flag), appended. Returns the number of new nodes.
+// (same position and surface flag), appended. `occurrences` is every face
+// key of `mesh` with its (hex, local face) pairs. Returns the number of new nodes.
 inline std::size_t rd_split_nodes_by_gluing(
-    Hex_mesh& mesh, const std::map<std::array<int, 4>, std::vector<std::pair<int, int>>>& pairing) {
+    Hex_mesh& mesh, const std::map<std::array<int, 4>, std::vector<std::pair<int, int>>>& occurrences,
+    const std::map<std::array<int, 4>, std::vector<std::pair<int, int>>>& pairing) {
   const std::size_t H = mesh.hexes.size();
   std::vector<int> parent(8 * H);
   for (std::size_t i = 0; i < parent.size(); ++i) parent[i] = static_cast<int>(i);
@@ -804,28 +806,19 @@ inline std::size_t rd_split_nodes_by_gluing(
       for (int cb : hex_faces()[static_cast<std::size_t>(lg)])
         if (A[static_cast<std::size_t>(ca)] == B[static_cast<std::size_t>(cb)]) unite(8 * h + ca, 8 * g + cb);
   };
-  std::map<std::array<int, 4>, std::vector<std::pair<int, int>>> occurrences;
-  for (std::size_t h = 0; h < H; ++h)
-    for (int lf = 0; lf < 6; ++lf)
-      occurrences[sorted_quad(hex_face_nodes(mesh.hexes[h], lf))].push_back({static_cast<int>(h), lf});
   std::set<int> split;
   for (const auto& o : occurrences) {
     const auto it = pairing.find(o.first);
     if (it == pairing.end()) {
-      if (o.second.size() <= 2)
-        for (std::size_t i = 1; i < o.second.size(); ++i)
-          glue(o.second[0].first, o.second[0].second, o.second[i].first, o.second[i].second);
+      // (an overfull key not in `pairing` glues all its hexes: not split anyway)
+      for (std::size_t i = 1; i < o.second.size(); ++i)
+        glue(o.second[0].first, o.second[0].second, o.second[i].first, o.second[i].second);
       continue;
     }
     const auto& P = it->second;
     for (std::size_t i = 0; i + 1 < P.size(); i += 2) glue(P[i].first, P[i].second, P[i + 1].first, P[i + 1].second);
     split.insert(o.first.begin(), o.first.end());
   }
-  // overfull keys not in `pairing` glue all their hexes (not split anyway)
-  for (const auto& o : occurrences)
-    if (o.second.size() > 2 && !pairing.count(o.first))
-      for (std::size_t i = 1; i < o.second.size(); ++i)
-        glue(o.second[0].first, o.second[0].second, o.second[i].first, o.second[i].second);
   // a node repeated in a hex is one node
   for (std::size_t h = 0; h < H; ++h)
     for (int a = 0; a < 8; ++a)
@@ -900,7 +893,7 @@ inline std::size_t rd_separate_overfull_faces(Hex_mesh& mesh) {
           P.push_back(side[1][perm[i]]);
         }
         Hex_mesh trial = mesh;
-        if (rd_split_nodes_by_gluing(trial, pairing) == 0) continue;
+        if (rd_split_nodes_by_gluing(trial, occurrences, pairing) == 0) continue;
         const std::size_t t = topology_defects(trial).total();
         if (t < best) {
           best = t;

@@ -86,3 +86,37 @@ TEST_CASE("make_hex_mesh with a fixed surface refuses what it would have to modi
   REQUIRE_FALSE(c);
   CHECK(c.error().message.find("only two quads") != std::string::npos);
 }
+
+TEST_CASE("make_hex_mesh with auto padding tries one layer fewer when more layers leave hexes inverted",
+          "[make_hex_mesh]") {
+  // A small random pillowed surface (make_random_simple_surface(103), 36
+  // quads) on which two and three padding layers leave one hex inverted
+  // whatever the untangling does, and one layer gives a valid mesh.
+  Quad_surface s = make_random_simple_surface(103);
+  std::vector<std::string> lines;
+  Make_hex_mesh_options o;
+  o.finish.progress = [&](const std::string& l) { lines.push_back(l); };
+  Weave_visitor_base vis;
+  Result<Make_hex_mesh_result> r = make_hex_mesh(s, Default_weaving_policy(), o, vis);
+  REQUIRE(r);
+  const Make_hex_mesh_result& m = r.value();
+  INFO((m.validity.problems.empty() ? std::string() : m.validity.problems.front()));
+  CHECK(m.validity.valid);
+  CHECK(m.quality.inverted == 0);
+  CHECK(m.finish.padding_layers == 1);
+  // the progress says why it went back to fewer layers
+  bool said = false;
+  for (const std::string& l : lines)
+    if (l.find("still inverted with 3 padding layers: again from the resolved mesh with 1") != std::string::npos)
+      said = true;
+  CHECK(said);
+
+  // with the padding fixed at two layers the same surface stays invalid:
+  // the test above shows the retry, not a surface that meshes anyway
+  Quad_surface s2 = make_random_simple_surface(103);
+  Make_hex_mesh_options two;
+  two.finish.padding = 2;
+  Result<Make_hex_mesh_result> r2 = make_hex_mesh(s2, two);
+  REQUIRE(r2);
+  CHECK_FALSE(r2.value().validity.valid);
+}

@@ -43,7 +43,8 @@ struct Finish_options {
   /// or -1 (auto): `auto_padding_layers` when the weave left degeneracies,
   /// else 0 (a regular weave, e.g. a box, stays the structured grid); with
   /// auto, when hexes are still inverted at the end, padding and improvement
-  /// are redone from the resolved mesh with one more layer
+  /// are redone from the resolved mesh with one more layer, then (if still
+  /// inverted) with one layer fewer than `auto_padding_layers`
   int padding = -1;
   /// the layers of automatic padding after a weave that left degeneracies
   /// (benchmark/quality.md: 2 raises the mean scaled Jacobian of every
@@ -104,7 +105,8 @@ inline double mhm_now() {
 ///     `optimize_quality()` on the whole mesh;
 ///  5. a guarded smoothing that never lowers the minimum (polish);
 ///  6. with automatic padding, if hexes are still inverted, steps 2-5 again
-///     from the resolved mesh with one more layer.
+///     from the resolved mesh with one more layer, then with one layer fewer
+///     than the automatic count.
 ///
 /// \pre `mesh` is a complete weave of `surface` (`Weave_report::complete`);
 /// `degeneracies` and `surface_node_map` are the weave's.
@@ -154,14 +156,23 @@ inline Finish_report finish_hex_mesh(Hex_mesh& mesh, const Quad_surface& surface
   // automatically, the whole stage is done again from the resolved mesh
   // with one more layer (held-out parts: a blind pocket left 2 hexes
   // inverted with one layer and none with two).
+  // Still inverted after that, one layer fewer than the automatic count is
+  // tried last (small random surfaces: one of 300 was valid with one layer,
+  // not with two or three).
   const int auto_layers = degeneracies.total() > 0 ? std::max(0, options.auto_padding_layers) : 0;
-  int wanted = options.padding >= 0 ? options.padding : auto_layers;
-  const int attempts = options.padding >= 0 ? 1 : 2;
+  std::vector<int> schedule;
+  if (options.padding >= 0) {
+    schedule = {options.padding};
+  } else {
+    schedule = {auto_layers, auto_layers + 1};
+    if (auto_layers > 0) schedule.push_back(auto_layers - 1);
+  }
+  const int attempts = int(schedule.size());
   const Hex_mesh resolved_mesh = attempts > 1 ? mesh : Hex_mesh();
   for (int attempt = 0; attempt < attempts; ++attempt) {
+    const int wanted = schedule[std::size_t(attempt)];
     if (attempt > 0) {
       mesh = resolved_mesh;
-      ++wanted;
       rep.edge_splits = 0;
       rep.inverted_pillowed = 0;
     }
@@ -327,7 +338,7 @@ inline Finish_report finish_hex_mesh(Hex_mesh& mesh, const Quad_surface& surface
     const std::vector<int> still = inverted_hexes(mesh);
     if (still.empty()) break;
     say("  %zu hexes still inverted with %d padding layer%s: again from the resolved mesh with %d\n", still.size(),
-        wanted, wanted == 1 ? "" : "s", wanted + 1);
+        wanted, wanted == 1 ? "" : "s", schedule[std::size_t(attempt) + 1]);
   }
   return rep;
 }

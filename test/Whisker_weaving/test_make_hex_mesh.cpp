@@ -120,3 +120,25 @@ TEST_CASE("make_hex_mesh with auto padding tries one layer fewer when more layer
   REQUIRE(r2);
   CHECK_FALSE(r2.value().validity.valid);
 }
+
+TEST_CASE("make_hex_mesh keeps the padding attempt with the fewest inverted hexes when none is valid",
+          "[make_hex_mesh]") {
+  // make_random_simple_surface(11) has a surface quad with a reflex corner:
+  // the hex on it stays inverted with 2, 3 and 1 padding layers (1 inverted
+  // hex with 2 layers, the first attempt). The result is that first attempt,
+  // not the last one tried. (If the pipeline one day meshes this surface,
+  // this test must move to another one that it cannot mesh.)
+  Quad_surface s = make_random_simple_surface(11);
+  REQUIRE_FALSE(reflex_quad_corners(s).empty());
+  Result<Make_hex_mesh_result> r = make_hex_mesh(s);
+  REQUIRE(r);
+  const Make_hex_mesh_result& m = r.value();
+  CHECK_FALSE(m.validity.valid);
+  CHECK(m.quality.inverted == 1);
+  CHECK(m.finish.padding_layers == 2);
+  bool said = false;
+  for (const std::string& n : m.finish.notes)
+    if (n.find("kept the mesh with 2 layer(s), which has the fewest inverted hexes (1)") != std::string::npos)
+      said = true;
+  CHECK(said);
+}

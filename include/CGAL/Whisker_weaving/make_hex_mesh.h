@@ -30,6 +30,7 @@
 #include <cstdio>
 #include <functional>
 #include <map>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -106,7 +107,8 @@ inline double mhm_now() {
 ///  5. a guarded smoothing that never lowers the minimum (polish);
 ///  6. with automatic padding, if hexes are still inverted, steps 2-5 again
 ///     from the resolved mesh with one more layer, then with one layer fewer
-///     than the automatic count.
+///     than the automatic count; when none leaves every hex valid, the
+///     attempt with the fewest inverted hexes is kept (a note says so).
 ///
 /// \pre `mesh` is a complete weave of `surface` (`Weave_report::complete`);
 /// `degeneracies` and `surface_node_map` are the weave's.
@@ -169,8 +171,19 @@ inline Finish_report finish_hex_mesh(Hex_mesh& mesh, const Quad_surface& surface
   }
   const int attempts = int(schedule.size());
   const Hex_mesh resolved_mesh = attempts > 1 ? mesh : Hex_mesh();
+  // when no attempt succeeds, the one that left the fewest hexes inverted is
+  // returned (not merely the last one tried; the first of equals)
+  struct Attempt {
+    int index;
+    Hex_mesh mesh;
+    int padding_layers;
+    std::size_t padding_hexes, edge_splits, inverted_pillowed, inverted;
+  };
+  std::unique_ptr<Attempt> best;
+  int last_attempt = 0;
   for (int attempt = 0; attempt < attempts; ++attempt) {
     const int wanted = schedule[std::size_t(attempt)];
+    last_attempt = attempt;
     if (attempt > 0) {
       mesh = resolved_mesh;
       rep.edge_splits = 0;
@@ -334,11 +347,27 @@ inline Finish_report finish_hex_mesh(Hex_mesh& mesh, const Quad_surface& surface
       smooth(mesh, polish);
       rep.seconds["polish"] += mhm_now() - t;
     }
-    if (!rep.topology_valid || attempt + 1 >= attempts) break;
-    const std::vector<int> still = inverted_hexes(mesh);
-    if (still.empty()) break;
-    say("  %zu hexes still inverted with %d padding layer%s: again from the resolved mesh with %d\n", still.size(),
-        wanted, wanted == 1 ? "" : "s", schedule[std::size_t(attempt) + 1]);
+    if (!rep.topology_valid) break;
+    const std::size_t left = inverted_hexes(mesh).size();
+    if (left == 0 || attempts == 1) break;
+    if (!best || left < best->inverted)
+      best.reset(new Attempt{attempt, mesh, rep.padding_layers, rep.padding_hexes, rep.edge_splits,
+                             rep.inverted_pillowed, left});
+    if (attempt + 1 >= attempts) break;
+    say("  %zu hexes still inverted with %d padding layer%s: again from the resolved mesh with %d\n", left, wanted,
+        wanted == 1 ? "" : "s", schedule[std::size_t(attempt) + 1]);
+  }
+  if (best && best->index != last_attempt &&
+      (!rep.topology_valid || inverted_hexes(mesh).size() >= best->inverted)) {
+    mesh = std::move(best->mesh);
+    rep.topology_valid = true;
+    rep.padding_layers = best->padding_layers;
+    rep.padding_hexes = best->padding_hexes;
+    rep.edge_splits = best->edge_splits;
+    rep.inverted_pillowed = best->inverted_pillowed;
+    rep.notes.push_back("no padding count left every hex valid; kept the mesh with " +
+                        std::to_string(best->padding_layers) + " layer(s), which has the fewest inverted hexes (" +
+                        std::to_string(best->inverted) + ")");
   }
   return rep;
 }

@@ -363,54 +363,58 @@ inline Untangle_report untangle(Hex_mesh& mesh, const Untangle_options& opt = {}
   for (std::size_t i = 0; i < N; ++i) work.points[i] = frame.to_normalised(mesh.points[i]);
 
   // ---- foldover-free energy, decreasing epsilon
-  const auto t1 = Clock::now();
-  internal::hex_geometry::Untangle_energy energy(work, var_of_node, node_of_var, opt.theta, T);
-  const Eigen::Index n = static_cast<Eigen::Index>(3 * node_of_var.size());
-  Eigen::VectorXd x(n), g(n);
-  for (std::size_t k = 0; k < node_of_var.size(); ++k)
-    for (int a = 0; a < 3; ++a) x[static_cast<Eigen::Index>(3 * k + a)] = work.points[static_cast<std::size_t>(node_of_var[k])][a];
-  energy.set_x(x);
-  double dmin = energy.min_det();
-  energy.eps = dmin > 0 ? 1e-10 : std::sqrt(1e-12 + 0.04 * dmin * dmin);
+  // (in a block: the energy's per-hex data and the L-BFGS vectors are freed
+  // before optimize_quality() builds its own, which lowers the peak memory)
   {
-    const LBFGSpp::LBFGSParam<double> param =
-        internal::hex_geometry::lbfgs_param(opt.lbfgs_memory, opt.lbfgs_delta, opt.max_lbfgs_iterations);
-    LBFGSpp::LBFGSSolver<double> solver(param);
-    for (int outer = 0; outer < opt.max_outer_iterations; ++outer) {
-      const double E_prev = energy(x, g);
-      internal::hex_geometry::Best_point_tracker<internal::hex_geometry::Untangle_energy> tr{&energy, x, E_prev};
-      double fx = E_prev;
-      int its = 0;
-      try {
-        its = solver.minimize(tr, x, fx);
-      } catch (const std::exception&) {
-        its = param.max_iterations;  // line search gave up: keep the best point seen
-      }
-      if (tr.best_f <= fx || !std::isfinite(fx)) {
-        x = tr.best;
-        fx = tr.best_f;
-      }
-      rep.iterations += its;
-      ++rep.outer_iterations;
-      energy.set_x(x);
-      const double E = fx;
-      dmin = energy.min_det();
-      const double sigma = (std::max)(1.0 - E / E_prev, 0.1);
-      const double mu = (1.0 - sigma) * internal::hex_geometry::untangle_chi(dmin, energy.eps);
-      if (dmin < mu)
-        energy.eps = 2.0 * std::sqrt(mu * (mu - dmin));
-      else
-        energy.eps = 1e-10;
-      if (dmin <= 0 && opt.eps_restart_period > 0 && (outer + 1) % opt.eps_restart_period == 0)
-        energy.eps = std::sqrt(1e-12 + 0.04 * dmin * dmin);  // the initial rule, from where we are now
-      if (dmin > 0 && std::abs(E_prev - E) <= opt.energy_tolerance * std::abs(E)) break;
-    }
+    const auto t1 = Clock::now();
+    internal::hex_geometry::Untangle_energy energy(work, var_of_node, node_of_var, opt.theta, T);
+    const Eigen::Index n = static_cast<Eigen::Index>(3 * node_of_var.size());
+    Eigen::VectorXd x(n), g(n);
     for (std::size_t k = 0; k < node_of_var.size(); ++k)
-      for (int a = 0; a < 3; ++a)
-        work.points[static_cast<std::size_t>(node_of_var[k])][a] = x[static_cast<Eigen::Index>(3 * k + a)];
+      for (int a = 0; a < 3; ++a) x[static_cast<Eigen::Index>(3 * k + a)] = work.points[static_cast<std::size_t>(node_of_var[k])][a];
+    energy.set_x(x);
+    double dmin = energy.min_det();
+    energy.eps = dmin > 0 ? 1e-10 : std::sqrt(1e-12 + 0.04 * dmin * dmin);
+    {
+      const LBFGSpp::LBFGSParam<double> param =
+          internal::hex_geometry::lbfgs_param(opt.lbfgs_memory, opt.lbfgs_delta, opt.max_lbfgs_iterations);
+      LBFGSpp::LBFGSSolver<double> solver(param);
+      for (int outer = 0; outer < opt.max_outer_iterations; ++outer) {
+        const double E_prev = energy(x, g);
+        internal::hex_geometry::Best_point_tracker<internal::hex_geometry::Untangle_energy> tr{&energy, x, E_prev};
+        double fx = E_prev;
+        int its = 0;
+        try {
+          its = solver.minimize(tr, x, fx);
+        } catch (const std::exception&) {
+          its = param.max_iterations;  // line search gave up: keep the best point seen
+        }
+        if (tr.best_f <= fx || !std::isfinite(fx)) {
+          x = tr.best;
+          fx = tr.best_f;
+        }
+        rep.iterations += its;
+        ++rep.outer_iterations;
+        energy.set_x(x);
+        const double E = fx;
+        dmin = energy.min_det();
+        const double sigma = (std::max)(1.0 - E / E_prev, 0.1);
+        const double mu = (1.0 - sigma) * internal::hex_geometry::untangle_chi(dmin, energy.eps);
+        if (dmin < mu)
+          energy.eps = 2.0 * std::sqrt(mu * (mu - dmin));
+        else
+          energy.eps = 1e-10;
+        if (dmin <= 0 && opt.eps_restart_period > 0 && (outer + 1) % opt.eps_restart_period == 0)
+          energy.eps = std::sqrt(1e-12 + 0.04 * dmin * dmin);  // the initial rule, from where we are now
+        if (dmin > 0 && std::abs(E_prev - E) <= opt.energy_tolerance * std::abs(E)) break;
+      }
+      for (std::size_t k = 0; k < node_of_var.size(); ++k)
+        for (int a = 0; a < 3; ++a)
+          work.points[static_cast<std::size_t>(node_of_var[k])][a] = x[static_cast<Eigen::Index>(3 * k + a)];
+    }
+    rep.evaluations = energy.evaluations;
+    rep.seconds_lbfgs = std::chrono::duration<double>(Clock::now() - t1).count();
   }
-  rep.evaluations = energy.evaluations;
-  rep.seconds_lbfgs = std::chrono::duration<double>(Clock::now() - t1).count();
 
   // ---- global quality optimisation, when nothing is inverted
   double worst_threshold = opt.worst_threshold;

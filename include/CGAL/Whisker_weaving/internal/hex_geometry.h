@@ -428,11 +428,15 @@ class Free_node_hexes {
     P_.resize(3 * points.size());
     for (std::size_t i = 0; i < points.size(); ++i)
       for (int a = 0; a < 3; ++a) P_[3 * i + a] = points[i][a];
-    for (const auto& h : hexes) {
-      bool active = false;
-      for (int v : h) active = active || var_of_node[static_cast<std::size_t>(v)] >= 0;
-      if (active) act_.push_back(h);
-    }
+    auto active = [&](const std::array<int, 8>& h) {
+      for (int v : h)
+        if (var_of_node[static_cast<std::size_t>(v)] >= 0) return true;
+      return false;
+    };
+    // counted first: no spare capacity (and no copy while growing) on a large mesh
+    act_.reserve(static_cast<std::size_t>(std::count_if(hexes.begin(), hexes.end(), active)));
+    for (const auto& h : hexes)
+      if (active(h)) act_.push_back(h);
     // goff_[k]..goff_[k+1]: the slots (8 * hex + corner) of free node k in hgrad_
     const std::size_t nv = node_of_var.size();
     goff_.assign(nv + 1, 0);

@@ -13,6 +13,7 @@
 
 #include "test_util_blocks.h"
 
+#include <array>
 #include <cmath>
 #include <cstring>
 #include <functional>
@@ -114,6 +115,67 @@ TEST_CASE("foldover-free energy gradient matches finite differences", "[untangle
     double fp = E(xp, gd), fm = E(xm, gd);
     REQUIRE(g[i] == Approx((fp - fm) / (2 * h)).epsilon(1e-4).margin(1e-5));
   }
+}
+
+TEST_CASE("the 8-corner energy kernel agrees bit for bit with the corner-by-corner one", "[untangle]") {
+  // untangle_hex() computes the 8 corners in SIMD lanes; it must give the
+  // same doubles as untangle_corner() called corner after corner (scrambled
+  // hexes with inverted corners, a flat hex, eps small and large, a corner so
+  // large that its chi leaves the range of the cube root's bit trick)
+  static constexpr int F[8][4] = {{0, 1, 3, 4}, {1, 2, 0, 5}, {2, 3, 1, 6}, {3, 0, 2, 7},
+                                  {4, 7, 5, 0}, {5, 4, 6, 1}, {6, 5, 7, 2}, {7, 6, 4, 3}};
+  WW::Hex_mesh m = WW::make_block_mesh(4, 4, 4, shell_sector);
+  WW::scramble_interior_nodes(m, 1.0, 11);
+  std::vector<std::array<std::array<double, 3>, 8>> hexes;
+  for (const auto& h : m.hexes) {
+    std::array<std::array<double, 3>, 8> q;
+    for (int i = 0; i < 8; ++i)
+      for (int a = 0; a < 3; ++a) q[i][a] = m.points[h[i]][a];
+    hexes.push_back(q);
+  }
+  std::array<std::array<double, 3>, 8> flat = hexes.front();
+  for (auto& p : flat) p[2] = 0;  // every corner determinant 0
+  hexes.push_back(flat);
+  std::array<std::array<double, 3>, 8> huge = hexes.front();
+  for (auto& p : huge)
+    for (double& c : p) c *= 1e110;  // det ~ 1e330: not finite, chi out of the bit trick's range
+  hexes.push_back(huge);
+  int inverted_corners = 0;
+  for (double eps : {1e-10, 1e-3, 0.3, 40.0})
+    for (const auto& h : hexes) {
+      double q[8][3], g_ref[8][3] = {}, g_hex[8][3] = {};
+      for (int i = 0; i < 8; ++i)
+        for (int a = 0; a < 3; ++a) q[i][a] = h[i][a];
+      const double eps2 = eps * eps, th = 1.0 / 128;
+      double E_ref = 0, E_hex = 0;
+      for (int c = 0; c < 8; ++c) {
+        double e1[3], e2[3], e3[3], g1[3] = {0, 0, 0}, g2[3] = {0, 0, 0}, g3[3] = {0, 0, 0};
+        for (int a = 0; a < 3; ++a) {
+          e1[a] = q[F[c][1]][a] - q[F[c][0]][a];
+          e2[a] = q[F[c][2]][a] - q[F[c][0]][a];
+          e3[a] = q[F[c][3]][a] - q[F[c][0]][a];
+        }
+        const double D = e1[0] * (e2[1] * e3[2] - e2[2] * e3[1]) + e1[1] * (e2[2] * e3[0] - e2[0] * e3[2]) +
+                         e1[2] * (e2[0] * e3[1] - e2[1] * e3[0]);
+        if (D < 0) ++inverted_corners;
+        E_ref += HG::untangle_corner(e1, e2, e3, eps2, 2.0 / eps2, th, g1, g2, g3);
+        for (int a = 0; a < 3; ++a) {
+          g_ref[F[c][1]][a] += g1[a];
+          g_ref[F[c][2]][a] += g2[a];
+          g_ref[F[c][3]][a] += g3[a];
+          g_ref[F[c][0]][a] -= g1[a] + g2[a] + g3[a];
+        }
+      }
+      HG::untangle_hex(q, eps2, 2.0 / eps2, th, g_hex, E_hex);
+      // bitwise; both NaN counts as equal (the overflowing hex)
+      auto same = [](double a, double b) {
+        return (std::isnan(a) && std::isnan(b)) || std::memcmp(&a, &b, sizeof a) == 0;
+      };
+      REQUIRE(same(E_ref, E_hex));
+      for (int i = 0; i < 8; ++i)
+        for (int a = 0; a < 3; ++a) REQUIRE(same(g_ref[i][a], g_hex[i][a]));
+    }
+  REQUIRE(inverted_corners > 0);
 }
 
 TEST_CASE("untangle a scrambled 6x6x6 box", "[untangle]") {

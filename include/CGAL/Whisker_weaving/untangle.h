@@ -137,7 +137,9 @@ inline double untangle_cbrt(double x) {
 }
 
 /// Energy of one corner tetrahedron with edge vectors e1, e2, e3 (reference:
-/// the unit right corner). Accumulates dE/de_k into g1, g2, g3.
+/// the unit right corner). Accumulates dE/de_k into g1, g2, g3. The energy
+/// uses `untangle_hex()`, the same computation for the 8 corners of a hex at
+/// once; this one is its reference (the tests check they agree bit for bit).
 /// `eps2` is eps^2 and `two_over_eps2` is 2 / eps^2.
 inline double untangle_corner(const double* e1, const double* e2, const double* e3, double eps2,
                               double two_over_eps2, double theta, double* g1, double* g2, double* g3) {
@@ -174,6 +176,85 @@ inline double untangle_corner(const double* e1, const double* e2, const double* 
   return (1.0 - theta) * f + theta * g;
 }
 
+/// Energy of the 8 corner tetrahedra of one hex (corner c: origin F[c][0],
+/// edges to F[c][1..3]) added to `sum` corner after corner; their gradients
+/// are added to gq in the same order. Bit-identical to `untangle_corner()`
+/// called corner by corner (the same IEEE operations in the same order), but
+/// the 8 corners are computed together as Eigen arrays, in SIMD lanes: the
+/// serial dependency chain of one corner (divisions, the cube root's
+/// refinement steps) was what bounded the scalar loop.
+#if defined(__GNUC__)
+__attribute__((flatten))
+#endif
+inline void untangle_hex(const double q[8][3], double eps2, double two_over_eps2, double theta, double gq[8][3],
+                         double& sum) {
+  using A8 = Eigen::Array<double, 8, 1>;
+  static constexpr int F[8][4] = {{0, 1, 3, 4}, {1, 2, 0, 5}, {2, 3, 1, 6}, {3, 0, 2, 7},
+                                  {4, 7, 5, 0}, {5, 4, 6, 1}, {6, 5, 7, 2}, {7, 6, 4, 3}};
+  A8 e1[3], e2[3], e3[3];
+  for (int c = 0; c < 8; ++c)
+    for (int a = 0; a < 3; ++a) {
+      e1[a][c] = q[F[c][1]][a] - q[F[c][0]][a];
+      e2[a][c] = q[F[c][2]][a] - q[F[c][0]][a];
+      e3[a][c] = q[F[c][3]][a] - q[F[c][0]][a];
+    }
+  const A8 c1[3] = {e2[1] * e3[2] - e2[2] * e3[1], e2[2] * e3[0] - e2[0] * e3[2], e2[0] * e3[1] - e2[1] * e3[0]};
+  const A8 c2[3] = {e3[1] * e1[2] - e3[2] * e1[1], e3[2] * e1[0] - e3[0] * e1[2], e3[0] * e1[1] - e3[1] * e1[0]};
+  const A8 c3[3] = {e1[1] * e2[2] - e1[2] * e2[1], e1[2] * e2[0] - e1[0] * e2[2], e1[0] * e2[1] - e1[1] * e2[0]};
+  const A8 D = e1[0] * c1[0] + e1[1] * c1[1] + e1[2] * c1[2];
+  const A8 tr = e1[0] * e1[0] + e1[1] * e1[1] + e1[2] * e1[2] + e2[0] * e2[0] + e2[1] * e2[1] + e2[2] * e2[2] +
+                e3[0] * e3[0] + e3[1] * e3[1] + e3[2] * e3[2];
+  const A8 s = (eps2 + D * D).sqrt();
+  // D >= 0: chi = (D + s) / 2, then 1 / chi; D < 0: 1 / chi = (s - D) 2 / eps^2, then chi
+  const auto pos = D >= 0.0;
+  const A8 t = pos.select(0.5 * (D + s), (s - D) * two_over_eps2);
+  const A8 u = t.inverse();
+  const A8 chi = pos.select(t, u), inv_chi = pos.select(u, t);
+  // cube root of chi as in untangle_cbrt(): the bit trick, then the refinement steps
+  A8 r;
+  bool slow = false;
+  for (int c = 0; c < 8; ++c) {
+    const double x = chi[c];
+    slow = slow || !(x > 1e-300) || !(x < 1e300);
+    std::uint64_t i;
+    std::memcpy(&i, &x, sizeof i);
+    i = i / 3 + 0x2A9F7893782DA1CEull;
+    std::memcpy(&r[c], &i, sizeof i);
+  }
+  for (int k = 0; k < 2; ++k) {
+    const A8 r3 = r * r * r;
+    r = r * (r3 + 2.0 * chi) / (2.0 * r3 + chi);
+  }
+  r = r - (r * r * r - chi) / (3.0 * r * r);
+  if (slow)
+    for (int c = 0; c < 8; ++c)
+      if (!(chi[c] > 1e-300) || !(chi[c] < 1e300)) r[c] = std::cbrt(chi[c]);
+  const A8 chip = 0.5 * (1.0 + D / s);
+  const A8 chim23 = r * inv_chi;
+  const A8 f = tr * chim23;
+  const A8 g = (1.0 + D * D) * inv_chi;
+  const double k_f = (1.0 - theta) * (-2.0 / 3.0), k_a = (1.0 - theta) * 2.0, k_e = 1.0 - theta;
+  const A8 dEdD = (k_f * f * chip + theta * (2.0 * D - g * chip)) * inv_chi;
+  const A8 a = k_a * chim23;
+  A8 G1[3], G2[3], G3[3];
+  for (int k = 0; k < 3; ++k) {
+    G1[k] = a * e1[k] + dEdD * c1[k];
+    G2[k] = a * e2[k] + dEdD * c2[k];
+    G3[k] = a * e3[k] + dEdD * c3[k];
+  }
+  const A8 Ec = k_e * f + theta * g;
+  for (int c = 0; c < 8; ++c) {
+    sum += Ec[c];
+    const int o = F[c][0], ia = F[c][1], ib = F[c][2], ic = F[c][3];
+    for (int k = 0; k < 3; ++k) {
+      gq[ia][k] += G1[k][c];
+      gq[ib][k] += G2[k][c];
+      gq[ic][k] += G3[k][c];
+      gq[o][k] -= G1[k][c] + G2[k][c] + G3[k][c];
+    }
+  }
+}
+
 /// The global energy over the active hexes (those with a free node).
 class Untangle_energy : public Free_node_hexes {
  public:
@@ -188,31 +269,14 @@ class Untangle_energy : public Free_node_hexes {
   double operator()(const Eigen::VectorXd& x, Eigen::VectorXd& grad) {
     ++evaluations;
     set_x(x);
-    static constexpr int F[8][4] = {{0, 1, 3, 4}, {1, 2, 0, 5}, {2, 3, 1, 6}, {3, 0, 2, 7},
-                                    {4, 7, 5, 0}, {5, 4, 6, 1}, {6, 5, 7, 2}, {7, 6, 4, 3}};
     const double eps2 = eps * eps, two_over_eps2 = 2.0 / eps2, th = theta_;
     double E = 0;
     // never fails (chi > 0 for eps > 0); each corner goes straight into the
     // running sum, not through a per-hex subtotal, which keeps the result
-    // bit-identical to the former loop
+    // bit-identical to the former corner-by-corner loop
     sum_over_hexes(
         [&](const double q[8][3], double gq[8][3], double& sum) {
-          for (int c = 0; c < 8; ++c) {
-            const int o = F[c][0], ia = F[c][1], ib = F[c][2], ic = F[c][3];
-            double e1[3], e2[3], e3[3], g1[3] = {0, 0, 0}, g2[3] = {0, 0, 0}, g3[3] = {0, 0, 0};
-            for (int a = 0; a < 3; ++a) {
-              e1[a] = q[ia][a] - q[o][a];
-              e2[a] = q[ib][a] - q[o][a];
-              e3[a] = q[ic][a] - q[o][a];
-            }
-            sum += untangle_corner(e1, e2, e3, eps2, two_over_eps2, th, g1, g2, g3);
-            for (int a = 0; a < 3; ++a) {
-              gq[ia][a] += g1[a];
-              gq[ib][a] += g2[a];
-              gq[ic][a] += g3[a];
-              gq[o][a] -= g1[a] + g2[a] + g3[a];
-            }
-          }
+          untangle_hex(q, eps2, two_over_eps2, th, gq, sum);
           return true;
         },
         E);

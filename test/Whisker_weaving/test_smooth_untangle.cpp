@@ -376,6 +376,29 @@ TEST_CASE("smooth gives the same result on 1 and 2 threads", "[smooth]") {
   CHECK(rb.inverted_after <= rb.inverted_before);
 }
 
+TEST_CASE("the quality kernel with corners in lanes agrees bit for bit with qo_hex", "[smooth][optimize_quality]") {
+  // qo_hex_lanes() (used by the energy) against qo_hex() (its reference):
+  // valid and inverted hexes, with and without the penalty
+  WW::Hex_mesh m = WW::make_block_mesh(4, 4, 4, shell_sector);
+  WW::scramble_interior_nodes(m, 0.6, 5);
+  int valid = 0, invalid = 0;
+  for (double c : {0.0, 10.0})
+    for (const auto& h : m.hexes) {
+      double q[8][3], g_ref[8][3] = {}, g_lanes[8][3] = {};
+      for (int i = 0; i < 8; ++i)
+        for (int a = 0; a < 3; ++a) q[i][a] = m.points[h[i]][a];
+      double E_ref = -1, E_lanes = -1;
+      const bool ok_ref = HG::qo_hex(q, 16.0, c, 1.0 / 0.9, E_ref, g_ref);
+      const bool ok_lanes = HG::qo_hex_lanes(q, 16.0, c, 1.0 / 0.9, E_lanes, g_lanes);
+      REQUIRE(ok_ref == ok_lanes);
+      ++(ok_ref ? valid : invalid);
+      REQUIRE(std::memcmp(&E_ref, &E_lanes, sizeof(double)) == 0);
+      REQUIRE(std::memcmp(g_ref, g_lanes, sizeof g_ref) == 0);
+    }
+  REQUIRE(valid > 0);
+  REQUIRE(invalid > 0);
+}
+
 TEST_CASE("quality energy gradient matches finite differences", "[smooth][optimize_quality]") {
   WW::Hex_mesh m = WW::make_block_mesh(3, 3, 3, shell_sector);
   WW::scramble_interior_nodes(m, 0.3, 31);

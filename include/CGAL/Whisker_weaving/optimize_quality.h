@@ -91,6 +91,8 @@ inline bool qo_frame(const double* a, const double* b, const double* c, double& 
 /// Energy of one hex, \f$M + c\,(M - M_0)_+^3\f$ with the soft minimum
 /// \f$M = (\sum_k n_k^{-q})^{1/q}\f$ over the 9 normalised determinants;
 /// adds its gradient to gq. Returns false when a determinant is not positive.
+/// The energy uses `qo_hex_lanes()`, the same computation with the corners in
+/// SIMD lanes; this is its reference (the tests check they agree bit for bit).
 inline bool qo_hex(const double q[8][3], double qexp, double c, double M0, double& E, double gq[8][3]) {
   const auto& F = hex_corner_frames();
   double nd[9], G[9][3][3];
@@ -149,6 +151,90 @@ inline bool qo_hex(const double q[8][3], double qexp, double c, double M0, doubl
   return true;
 }
 
+/// `qo_hex()` with the 8 corner frames computed together as Eigen arrays
+/// (SIMD lanes; the divisions of `qo_frame()` dominated the scalar loop).
+/// Bit-identical to `qo_hex()`: the same IEEE operations in the same order
+/// (the tests check it); the centre frame, the powers and the sums stay
+/// scalar. Returns false, with gq untouched, when a determinant is not positive.
+#if defined(__GNUC__)
+__attribute__((flatten))
+#endif
+inline bool qo_hex_lanes(const double q[8][3], double qexp, double c, double M0, double& E, double gq[8][3]) {
+  using A8 = Eigen::Array<double, 8, 1>;
+  const auto& F = hex_corner_frames();
+  A8 a[3], b[3], cc[3];
+  for (int k = 0; k < 8; ++k) {
+    const int o = F[k][0];
+    for (int i = 0; i < 3; ++i) {
+      a[i][k] = q[F[k][1]][i] - q[o][i];
+      b[i][k] = q[F[k][2]][i] - q[o][i];
+      cc[i][k] = q[F[k][3]][i] - q[o][i];
+    }
+  }
+  // qo_frame() on the 8 lanes
+  const A8 bc[3] = {b[1] * cc[2] - b[2] * cc[1], b[2] * cc[0] - b[0] * cc[2], b[0] * cc[1] - b[1] * cc[0]};
+  const A8 ca[3] = {cc[1] * a[2] - cc[2] * a[1], cc[2] * a[0] - cc[0] * a[2], cc[0] * a[1] - cc[1] * a[0]};
+  const A8 ab[3] = {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
+  const A8 D = a[0] * bc[0] + a[1] * bc[1] + a[2] * bc[2];
+  const A8 la2 = a[0] * a[0] + a[1] * a[1] + a[2] * a[2];
+  const A8 lb2 = b[0] * b[0] + b[1] * b[1] + b[2] * b[2];
+  const A8 lc2 = cc[0] * cc[0] + cc[1] * cc[1] + cc[2] * cc[2];
+  const A8 L = (la2 * lb2 * lc2).sqrt();
+  if (!((L > 0.0) && (D > 1e-12 * L)).all()) return false;  // also when L or D is NaN
+  const A8 ndc = D / L;
+  A8 Ga[3], Gb[3], Gc[3];
+  for (int i = 0; i < 3; ++i) {
+    Ga[i] = bc[i] / L - ndc * a[i] / la2;
+    Gb[i] = ca[i] / L - ndc * b[i] / lb2;
+    Gc[i] = ab[i] / L - ndc * cc[i] / lc2;
+  }
+  // centre frame (principal axes), as in Verdict
+  static constexpr int P[3][4] = {{1, 2, 5, 6}, {2, 3, 6, 7}, {4, 5, 6, 7}};
+  static constexpr int Mi[3][4] = {{0, 3, 4, 7}, {0, 1, 4, 5}, {0, 1, 2, 3}};
+  double x[3][3];
+  for (int j = 0; j < 3; ++j)
+    for (int i = 0; i < 3; ++i) {
+      x[j][i] = 0;
+      for (int l = 0; l < 4; ++l) x[j][i] += q[P[j][l]][i] - q[Mi[j][l]][i];
+    }
+  double nd[9], G8[3][3];
+  if (!qo_frame(x[0], x[1], x[2], nd[8], G8[0], G8[1], G8[2])) return false;
+  for (int k = 0; k < 8; ++k) nd[k] = ndc[k];
+  double mn = nd[0];
+  for (int k = 1; k < 9; ++k) mn = (std::min)(mn, nd[k]);
+  double S = 0, t[9];
+  for (int k = 0; k < 9; ++k) {
+    t[k] = std::pow(mn / nd[k], qexp);
+    S += t[k];
+  }
+  const double M = std::pow(S, 1.0 / qexp) / mn;
+  const double ex = M - M0;
+  const bool pen = c > 0 && ex > 0;
+  E = M + (pen ? c * ex * ex * ex : 0.0);
+  const double dE = 1.0 + (pen ? 3.0 * c * ex * ex : 0.0);
+  double w[9];
+  for (int k = 0; k < 9; ++k) w[k] = -dE * M * t[k] / (S * nd[k]);  // dE/dn_k
+  for (int k = 0; k < 8; ++k) {
+    const int o = F[k][0];
+    for (int i = 0; i < 3; ++i) {
+      const double g1 = w[k] * Ga[i][k], g2 = w[k] * Gb[i][k], g3 = w[k] * Gc[i][k];
+      gq[F[k][1]][i] += g1;
+      gq[F[k][2]][i] += g2;
+      gq[F[k][3]][i] += g3;
+      gq[o][i] -= g1 + g2 + g3;
+    }
+  }
+  for (int j = 0; j < 3; ++j)
+    for (int i = 0; i < 3; ++i) {
+      const double g = w[8] * G8[j][i];
+      for (int l = 0; l < 4; ++l) {
+        gq[P[j][l]][i] += g;
+        gq[Mi[j][l]][i] -= g;
+      }
+    }
+  return true;
+}
+
 /// The global energy over the hexes with a free node; +infinity as soon as
 /// a determinant is not positive (a barrier: the line search backs off).
 class Quality_energy : public Free_node_hexes {
@@ -170,7 +256,7 @@ class Quality_energy : public Free_node_hexes {
     const bool valid = sum_over_hexes(
         [&](const double q[8][3], double gq[8][3], double& sum) {
           double Eh = 0;
-          if (!qo_hex(q, qexp, penalty, penalty_from, Eh, gq)) return false;
+          if (!qo_hex_lanes(q, qexp, penalty, penalty_from, Eh, gq)) return false;
           sum += Eh;
           return true;
         },

@@ -21,6 +21,9 @@
 
 #include <sys/resource.h>
 #include <unistd.h>
+#if defined(__GLIBC__)
+#include <malloc.h>
+#endif
 
 #include <chrono>
 #include <cstdio>
@@ -153,6 +156,14 @@ struct Progress : WW::Weave_visitor_base {
 }  // namespace
 
 int main(int argc, char** argv) {
+#if defined(__GLIBC__)
+  // Blocks of 1 MB and more (the per-node and per-hex arrays of smoothing,
+  // untangling and L-BFGS) are mapped and given back to the system when
+  // freed. glibc's default raises that threshold after the first such free,
+  // and the later arrays then stay in the heap: the 24.6k-quad sphere peaked
+  // at 539 MB that way, 421 MB with this (benchmark/Whisker_weaving/weave.md).
+  mallopt(M_MMAP_THRESHOLD, 1 << 20);
+#endif
   Options opt;
   std::vector<std::string> args(argv + 1, argv + argc);
   auto usage_error = [&](const std::string& m) {

@@ -477,3 +477,25 @@ TEST_CASE("untangle + quality optimisation beats untangle alone on the mean", "[
   CHECK(rb.sj_mean_after > ra.sj_mean_after);
   CHECK(surface_bit_identical(m, b));
 }
+
+TEST_CASE("untangle reports its progress when asked, and the same result as without", "[untangle]") {
+  WW::Hex_mesh a = WW::make_block_mesh(6, 6, 6, shell_sector);
+  WW::scramble_interior_nodes(a, 1.0, 5);
+  WW::Hex_mesh b = a;
+  REQUIRE(!WW::inverted_hexes(a).empty());
+  std::vector<std::string> lines;
+  WW::Untangle_options o;
+  o.progress = [&](const std::string& l) { lines.push_back(l); };
+  o.progress_interval_seconds = 0;  // a line after every pass
+  const WW::Untangle_report ra = WW::untangle(a, o);
+  const WW::Untangle_report rb = WW::untangle(b);
+  CHECK(ra.inverted_after == 0);
+  REQUIRE(lines.size() >= 2);
+  CHECK(lines.front().find("untangling: pass 1, ") != std::string::npos);
+  CHECK(lines.front().find(" of " + std::to_string(a.hexes.size()) + " hexes inverted") != std::string::npos);
+  CHECK(lines.back().find("no hex inverted; optimising the scaled Jacobians") != std::string::npos);
+  CHECK(int(lines.size()) == ra.outer_iterations + 1);
+  // the progress only reads: the positions are the same
+  CHECK(a.points == b.points);
+  CHECK(rb.outer_iterations == ra.outer_iterations);
+}

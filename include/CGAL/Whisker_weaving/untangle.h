@@ -22,9 +22,11 @@
 #include <chrono>
 #include <cmath>
 #include <cstddef>
+#include <cstdio>
 #include <cstdint>
 #include <cstring>
 #include <exception>
+#include <functional>
 #include <limits>
 #include <string>
 #include <vector>
@@ -77,6 +79,14 @@ struct Untangle_options {
   /// keep the input positions when the result is lexicographically worse
   /// (more inverted hexes, or as many and a lower minimum scaled Jacobian)
   bool never_worse = true;
+  /// receives progress lines while the call runs (empty: silent): after an
+  /// untangling pass, the number of hexes still inverted; then, when none
+  /// is, the start of the quality optimisation. At most one line per
+  /// `progress_interval_seconds`, and the quality line only when the
+  /// untangling took at least that long
+  std::function<void(const std::string&)> progress;
+  /// see `progress`
+  double progress_interval_seconds = 1.0;
 };
 
 /// \ingroup PkgWhiskerWeavingRef
@@ -429,6 +439,7 @@ inline Untangle_report untangle(Hex_mesh& mesh, const Untangle_options& opt = {}
   // ---- foldover-free energy, decreasing epsilon
   // (in a block: the energy's per-hex data and the L-BFGS vectors are freed
   // before optimize_quality() builds its own, which lowers the peak memory)
+  bool untangled = false;  // every corner determinant positive at the end
   {
     const auto t1 = Clock::now();
     internal::hex_geometry::Untangle_energy energy(work, var_of_node, node_of_var, opt.theta, T);
@@ -439,6 +450,7 @@ inline Untangle_report untangle(Hex_mesh& mesh, const Untangle_options& opt = {}
     energy.set_x(x);
     double dmin = energy.min_det();
     energy.eps = dmin > 0 ? 1e-10 : std::sqrt(1e-12 + 0.04 * dmin * dmin);
+    double last_progress = 0;  // seconds since t1 of the last progress line
     {
       const LBFGSpp::LBFGSParam<double> param =
           internal::hex_geometry::lbfgs_param(opt.lbfgs_memory, opt.lbfgs_delta, opt.max_lbfgs_iterations);
@@ -470,6 +482,17 @@ inline Untangle_report untangle(Hex_mesh& mesh, const Untangle_options& opt = {}
           energy.eps = 1e-10;
         if (dmin <= 0 && opt.eps_restart_period > 0 && (outer + 1) % opt.eps_restart_period == 0)
           energy.eps = std::sqrt(1e-12 + 0.04 * dmin * dmin);  // the initial rule, from where we are now
+        const double elapsed = std::chrono::duration<double>(Clock::now() - t1).count();
+        if (opt.progress && elapsed - last_progress >= opt.progress_interval_seconds) {
+          last_progress = elapsed;
+          for (std::size_t k = 0; k < node_of_var.size(); ++k)
+            for (int a = 0; a < 3; ++a)
+              work.points[static_cast<std::size_t>(node_of_var[k])][a] = x[static_cast<Eigen::Index>(3 * k + a)];
+          char line[160];
+          std::snprintf(line, sizeof line, "  untangling: pass %d, %zu of %zu hexes inverted, %.0f s\n", outer + 1,
+                        internal::hex_geometry::sj_stats(work, T).inverted, work.hexes.size(), elapsed);
+          opt.progress(line);
+        }
         if (dmin > 0 && std::abs(E_prev - E) <= opt.energy_tolerance * std::abs(E)) break;
       }
       for (std::size_t k = 0; k < node_of_var.size(); ++k)
@@ -478,12 +501,15 @@ inline Untangle_report untangle(Hex_mesh& mesh, const Untangle_options& opt = {}
     }
     rep.evaluations = energy.evaluations;
     rep.seconds_lbfgs = std::chrono::duration<double>(Clock::now() - t1).count();
+    untangled = dmin > 0;
   }
 
   // ---- global quality optimisation, when nothing is inverted
   double worst_threshold = opt.worst_threshold;
   if (opt.optimize_quality) {
     const auto tq = Clock::now();
+    if (opt.progress && untangled && rep.seconds_lbfgs >= opt.progress_interval_seconds)
+      opt.progress("  untangling: no hex inverted; optimising the scaled Jacobians\n");
     Quality_optimize_options qo = opt.quality;
     qo.threads = T;
     const Quality_optimize_report qr = optimize_quality(work, qo);

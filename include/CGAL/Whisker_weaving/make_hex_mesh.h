@@ -239,8 +239,9 @@ inline Finish_report finish_hex_mesh(Hex_mesh& mesh, const Quad_surface& surface
       hard.worst_passes = 30;
       hard.worst_threshold = 0.5;
       hard.progress = options.progress;
-      Untangle_options first;
-      first.progress = options.progress;
+      // the default untangling, with the progress lines
+      Untangle_options usual;
+      usual.progress = options.progress;
       // true while the last repair was a local one (the global quality
       // optimisation of untangle() has then not run on the result)
       bool fixed_locally = false;
@@ -266,7 +267,7 @@ inline Finish_report finish_hex_mesh(Hex_mesh& mesh, const Quad_surface& surface
         }
         return ur;
       };
-      Untangle_report ur = untangle(mesh, first);
+      Untangle_report ur = untangle(mesh, usual);
       // Hexes still inverted on an interior edge shared by many hexes: no
       // motion of the nodes may find a position for them (the hexes share the
       // edge's 360 degrees). Split such edges (a pillow through each) and
@@ -293,7 +294,7 @@ inline Finish_report finish_hex_mesh(Hex_mesh& mesh, const Quad_surface& surface
         say("  %zu inverted hexes: split %zu interior edges of valence up to %zu, untangling again\n",
             eo.near_hexes.size(), es.splits, es.max_valence_before);
         smooth(mesh);
-        ur = untangle_hard_if_needed(untangle(mesh, first));
+        ur = untangle_hard_if_needed(untangle(mesh, usual));
       }
       split_seconds += mhm_now() - t;  // the second round's untangling included
       if (split_seconds > 0 && rep.edge_splits) rep.seconds["edge_split"] += split_seconds;
@@ -330,7 +331,7 @@ inline Finish_report finish_hex_mesh(Hex_mesh& mesh, const Quad_surface& surface
           ur.inverted_after = 0;
           fixed_locally = true;
         } else {
-          ur = untangle_hard_if_needed(untangle(mesh, first));
+          ur = untangle_hard_if_needed(untangle(mesh, usual));
         }
       }
       if (rep.inverted_pillowed) rep.seconds["inverted_pillows"] += mhm_now() - t;

@@ -88,6 +88,68 @@ inline bool qo_frame(const double* a, const double* b, const double* c, double& 
   return true;
 }
 
+/// The centre frame of a hex (its principal axes, as in Verdict): axis j is
+/// the sum of the 4 edges from the nodes `qo_centre_minus[j]` to the nodes
+/// `qo_centre_plus[j]`.
+inline constexpr int qo_centre_plus[3][4] = {{1, 2, 5, 6}, {2, 3, 6, 7}, {4, 5, 6, 7}};
+/// see `qo_centre_plus`
+inline constexpr int qo_centre_minus[3][4] = {{0, 3, 4, 7}, {0, 1, 4, 5}, {0, 1, 2, 3}};
+
+/// the 3 centre-frame axes of the hex q
+inline void qo_centre_axes(const double q[8][3], double x[3][3]) {
+  for (int j = 0; j < 3; ++j)
+    for (int a = 0; a < 3; ++a) {
+      x[j][a] = 0;
+      for (int i = 0; i < 4; ++i) x[j][a] += q[qo_centre_plus[j][i]][a] - q[qo_centre_minus[j][i]][a];
+    }
+}
+
+/// The energy of a hex from its 9 normalised determinants `nd` (8 corners,
+/// then the centre), \f$M + c\,(M - M_0)_+^3\f$ with the soft minimum
+/// \f$M = (\sum_k n_k^{-q})^{1/q}\f$, and its derivatives `w[k]` = dE/dn_k;
+/// then adds the gradient to gq, with `corner_grad(k, j, a)` the derivative of
+/// corner k's determinant with respect to its edge j (component a) and
+/// `centre_grad[j][a]` that of the centre one with respect to axis j.
+template <class CornerGrad>
+inline double qo_soft_min_energy(const double nd[9], double qexp, double c, double M0, const CornerGrad& corner_grad,
+                                 const double centre_grad[3][3], double gq[8][3]) {
+  const auto& F = hex_corner_frames();
+  double mn = nd[0];
+  for (int k = 1; k < 9; ++k) mn = (std::min)(mn, nd[k]);
+  double S = 0, t[9];
+  for (int k = 0; k < 9; ++k) {
+    t[k] = std::pow(mn / nd[k], qexp);
+    S += t[k];
+  }
+  const double M = std::pow(S, 1.0 / qexp) / mn;
+  const double ex = M - M0;
+  const bool pen = c > 0 && ex > 0;
+  const double E = M + (pen ? c * ex * ex * ex : 0.0);
+  const double dE = 1.0 + (pen ? 3.0 * c * ex * ex : 0.0);
+  double w[9];
+  for (int k = 0; k < 9; ++k) w[k] = -dE * M * t[k] / (S * nd[k]);  // dE/dn_k
+  for (int k = 0; k < 8; ++k) {
+    const int o = F[k][0];
+    for (int a = 0; a < 3; ++a) {
+      const double g1 = w[k] * corner_grad(k, 0, a), g2 = w[k] * corner_grad(k, 1, a),
+                   g3 = w[k] * corner_grad(k, 2, a);
+      gq[F[k][1]][a] += g1;
+      gq[F[k][2]][a] += g2;
+      gq[F[k][3]][a] += g3;
+      gq[o][a] -= g1 + g2 + g3;
+    }
+  }
+  for (int j = 0; j < 3; ++j)
+    for (int a = 0; a < 3; ++a) {
+      const double g = w[8] * centre_grad[j][a];
+      for (int i = 0; i < 4; ++i) {
+        gq[qo_centre_plus[j][i]][a] += g;
+        gq[qo_centre_minus[j][i]][a] -= g;
+      }
+    }
+  return E;
+}
+
 /// Energy of one hex, \f$M + c\,(M - M_0)_+^3\f$ with the soft minimum
 /// \f$M = (\sum_k n_k^{-q})^{1/q}\f$ over the 9 normalised determinants;
 /// adds its gradient to gq. Returns false when a determinant is not positive.
@@ -106,48 +168,11 @@ inline bool qo_hex(const double q[8][3], double qexp, double c, double M0, doubl
     }
     if (!qo_frame(e1, e2, e3, nd[k], G[k][0], G[k][1], G[k][2])) return false;
   }
-  // centre frame (principal axes), as in Verdict
-  static constexpr int P[3][4] = {{1, 2, 5, 6}, {2, 3, 6, 7}, {4, 5, 6, 7}};
-  static constexpr int Mi[3][4] = {{0, 3, 4, 7}, {0, 1, 4, 5}, {0, 1, 2, 3}};
   double x[3][3];
-  for (int j = 0; j < 3; ++j)
-    for (int a = 0; a < 3; ++a) {
-      x[j][a] = 0;
-      for (int i = 0; i < 4; ++i) x[j][a] += q[P[j][i]][a] - q[Mi[j][i]][a];
-    }
+  qo_centre_axes(q, x);
   if (!qo_frame(x[0], x[1], x[2], nd[8], G[8][0], G[8][1], G[8][2])) return false;
-  double mn = nd[0];
-  for (int k = 1; k < 9; ++k) mn = (std::min)(mn, nd[k]);
-  double S = 0, t[9];
-  for (int k = 0; k < 9; ++k) {
-    t[k] = std::pow(mn / nd[k], qexp);
-    S += t[k];
-  }
-  const double M = std::pow(S, 1.0 / qexp) / mn;
-  const double ex = M - M0;
-  const bool pen = c > 0 && ex > 0;
-  E = M + (pen ? c * ex * ex * ex : 0.0);
-  const double dE = 1.0 + (pen ? 3.0 * c * ex * ex : 0.0);
-  double w[9];
-  for (int k = 0; k < 9; ++k) w[k] = -dE * M * t[k] / (S * nd[k]);  // dE/dn_k
-  for (int k = 0; k < 8; ++k) {
-    const int o = F[k][0];
-    for (int a = 0; a < 3; ++a) {
-      const double g1 = w[k] * G[k][0][a], g2 = w[k] * G[k][1][a], g3 = w[k] * G[k][2][a];
-      gq[F[k][1]][a] += g1;
-      gq[F[k][2]][a] += g2;
-      gq[F[k][3]][a] += g3;
-      gq[o][a] -= g1 + g2 + g3;
-    }
-  }
-  for (int j = 0; j < 3; ++j)
-    for (int a = 0; a < 3; ++a) {
-      const double g = w[8] * G[8][j][a];
-      for (int i = 0; i < 4; ++i) {
-        gq[P[j][i]][a] += g;
-        gq[Mi[j][i]][a] -= g;
-      }
-    }
+  E = qo_soft_min_energy(
+      nd, qexp, c, M0, [&](int k, int j, int a) { return G[k][j][a]; }, G[8], gq);
   return true;
 }
 
@@ -182,56 +207,19 @@ inline bool qo_hex_lanes(const double q[8][3], double qexp, double c, double M0,
   const A8 L = (la2 * lb2 * lc2).sqrt();
   if (!((L > 0.0) && (D > 1e-12 * L)).all()) return false;  // also when L or D is NaN
   const A8 ndc = D / L;
-  A8 Ga[3], Gb[3], Gc[3];
+  A8 Ga[3][3];  // Ga[j][i][k]: derivative of corner k's determinant w.r.t. its edge j, component i
   for (int i = 0; i < 3; ++i) {
-    Ga[i] = bc[i] / L - ndc * a[i] / la2;
-    Gb[i] = ca[i] / L - ndc * b[i] / lb2;
-    Gc[i] = ab[i] / L - ndc * cc[i] / lc2;
+    Ga[0][i] = bc[i] / L - ndc * a[i] / la2;
+    Ga[1][i] = ca[i] / L - ndc * b[i] / lb2;
+    Ga[2][i] = ab[i] / L - ndc * cc[i] / lc2;
   }
-  // centre frame (principal axes), as in Verdict
-  static constexpr int P[3][4] = {{1, 2, 5, 6}, {2, 3, 6, 7}, {4, 5, 6, 7}};
-  static constexpr int Mi[3][4] = {{0, 3, 4, 7}, {0, 1, 4, 5}, {0, 1, 2, 3}};
   double x[3][3];
-  for (int j = 0; j < 3; ++j)
-    for (int i = 0; i < 3; ++i) {
-      x[j][i] = 0;
-      for (int l = 0; l < 4; ++l) x[j][i] += q[P[j][l]][i] - q[Mi[j][l]][i];
-    }
+  qo_centre_axes(q, x);
   double nd[9], G8[3][3];
   if (!qo_frame(x[0], x[1], x[2], nd[8], G8[0], G8[1], G8[2])) return false;
   for (int k = 0; k < 8; ++k) nd[k] = ndc[k];
-  double mn = nd[0];
-  for (int k = 1; k < 9; ++k) mn = (std::min)(mn, nd[k]);
-  double S = 0, t[9];
-  for (int k = 0; k < 9; ++k) {
-    t[k] = std::pow(mn / nd[k], qexp);
-    S += t[k];
-  }
-  const double M = std::pow(S, 1.0 / qexp) / mn;
-  const double ex = M - M0;
-  const bool pen = c > 0 && ex > 0;
-  E = M + (pen ? c * ex * ex * ex : 0.0);
-  const double dE = 1.0 + (pen ? 3.0 * c * ex * ex : 0.0);
-  double w[9];
-  for (int k = 0; k < 9; ++k) w[k] = -dE * M * t[k] / (S * nd[k]);  // dE/dn_k
-  for (int k = 0; k < 8; ++k) {
-    const int o = F[k][0];
-    for (int i = 0; i < 3; ++i) {
-      const double g1 = w[k] * Ga[i][k], g2 = w[k] * Gb[i][k], g3 = w[k] * Gc[i][k];
-      gq[F[k][1]][i] += g1;
-      gq[F[k][2]][i] += g2;
-      gq[F[k][3]][i] += g3;
-      gq[o][i] -= g1 + g2 + g3;
-    }
-  }
-  for (int j = 0; j < 3; ++j)
-    for (int i = 0; i < 3; ++i) {
-      const double g = w[8] * G8[j][i];
-      for (int l = 0; l < 4; ++l) {
-        gq[P[j][l]][i] += g;
-        gq[Mi[j][l]][i] -= g;
-      }
-    }
+  E = qo_soft_min_energy(
+      nd, qexp, c, M0, [&](int k, int j, int i) { return Ga[j][i][k]; }, G8, gq);
   return true;
 }
 

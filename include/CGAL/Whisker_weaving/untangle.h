@@ -451,6 +451,12 @@ inline Untangle_report untangle(Hex_mesh& mesh, const Untangle_options& opt = {}
     double dmin = energy.min_det();
     energy.eps = dmin > 0 ? 1e-10 : std::sqrt(1e-12 + 0.04 * dmin * dmin);
     double last_progress = 0;  // seconds since t1 of the last progress line
+    // the free nodes of `work` from x (at the end, and for a progress line)
+    auto write_work = [&](const Eigen::VectorXd& y) {
+      for (std::size_t k = 0; k < node_of_var.size(); ++k)
+        for (int a = 0; a < 3; ++a)
+          work.points[static_cast<std::size_t>(node_of_var[k])][a] = y[static_cast<Eigen::Index>(3 * k + a)];
+    };
     {
       const LBFGSpp::LBFGSParam<double> param =
           internal::hex_geometry::lbfgs_param(opt.lbfgs_memory, opt.lbfgs_delta, opt.max_lbfgs_iterations);
@@ -485,9 +491,7 @@ inline Untangle_report untangle(Hex_mesh& mesh, const Untangle_options& opt = {}
         const double elapsed = std::chrono::duration<double>(Clock::now() - t1).count();
         if (opt.progress && elapsed - last_progress >= opt.progress_interval_seconds) {
           last_progress = elapsed;
-          for (std::size_t k = 0; k < node_of_var.size(); ++k)
-            for (int a = 0; a < 3; ++a)
-              work.points[static_cast<std::size_t>(node_of_var[k])][a] = x[static_cast<Eigen::Index>(3 * k + a)];
+          write_work(x);
           char line[160];
           std::snprintf(line, sizeof line, "  untangling: pass %d, %zu of %zu hexes inverted, %.0f s\n", outer + 1,
                         internal::hex_geometry::sj_stats(work, T).inverted, work.hexes.size(), elapsed);
@@ -495,9 +499,7 @@ inline Untangle_report untangle(Hex_mesh& mesh, const Untangle_options& opt = {}
         }
         if (dmin > 0 && std::abs(E_prev - E) <= opt.energy_tolerance * std::abs(E)) break;
       }
-      for (std::size_t k = 0; k < node_of_var.size(); ++k)
-        for (int a = 0; a < 3; ++a)
-          work.points[static_cast<std::size_t>(node_of_var[k])][a] = x[static_cast<Eigen::Index>(3 * k + a)];
+      write_work(x);
     }
     rep.evaluations = energy.evaluations;
     rep.seconds_lbfgs = std::chrono::duration<double>(Clock::now() - t1).count();

@@ -303,6 +303,67 @@ TEST_CASE("a face of 4 hexes: un-identifying its nodes restores a column whose f
   CHECK(find_non_simplicial_meets(m).empty());
 }
 
+// ====================================================================== local defect count
+
+namespace {
+// topology_defects_after(before, ...) against the whole count of `after`, field by field
+void check_local_count(const Hex_mesh& before, const Hex_mesh& after) {
+  const internal::Topology_defects d0 = internal::topology_defects(before);
+  const internal::Topology_defects whole = internal::topology_defects(after);
+  const internal::Topology_defects local =
+      internal::topology_defects_after(before, d0, internal::rd_node_hexes(before), after);
+  CHECK(local.meets == whole.meets);
+  CHECK(local.repeated == whole.repeated);
+  CHECK(local.overfull_faces == whole.overfull_faces);
+  CHECK(local.bad_edges == whole.bad_edges);
+  CHECK(local.bad_boundary_edges == whole.bad_boundary_edges);
+  CHECK(local.duplicates == whole.duplicates);
+  CHECK(local.euler == whole.euler);
+}
+}  // namespace
+
+TEST_CASE("the local defect count of a changed mesh equals the whole count") {
+  SECTION("nodes identified in place (a face of 4 hexes), and back") {
+    const Hex_mesh column = make_block(1, 1, 6);
+    Hex_mesh m = column;
+    for (auto& h : m.hexes)
+      for (int& v : h)
+        if (v >= 4 * 4 && v < 5 * 4) v -= 3 * 4;
+    REQUIRE(internal::topology_defects(m).overfull_faces == 1);
+    check_local_count(column, m);
+    check_local_count(m, column);
+  }
+  SECTION("pillows of woven complexes with degeneracies: single hexes and separating sets") {
+    std::size_t trials = 0, changed = 0;
+    for (std::uint32_t seed : {3u, 17u, 103u, 194u}) {
+      INFO("seed " << seed);
+      const Quad_surface s = make_random_simple_surface(seed);
+      Weave_result w = weave(s, Default_weaving_policy());
+      REQUIRE(w.report.complete);
+      const Hex_mesh& m = w.mesh;
+      const auto fh = internal::rd_face_hexes(m);
+      std::vector<std::vector<int>> sets;
+      for (const auto& d : find_non_simplicial_meets(m)) {
+        sets.push_back(internal::separating_set(m, fh, d.hexes[0], d.hexes[1], 64));
+        sets.push_back({d.hexes[0]});
+      }
+      for (std::size_t h = 0; h < m.hexes.size(); h += 7) sets.push_back({static_cast<int>(h)});
+      for (auto& set : sets) {
+        if (set.empty()) continue;
+        std::sort(set.begin(), set.end());
+        Hex_mesh trial = m;
+        if (!pillow_hexes(trial, set).ok()) continue;
+        ++trials;
+        const internal::Topology_defects before = internal::topology_defects(m);
+        if (internal::topology_defects(trial).total() != before.total()) ++changed;
+        check_local_count(m, trial);
+      }
+    }
+    CHECK(trials > 20);
+    CHECK(changed > 0);  // some pillows do change the count the local one must follow
+  }
+}
+
 // ====================================================================== detectors
 
 TEST_CASE("detectors find nothing on structured blocks") {

@@ -21,6 +21,10 @@
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
+#ifdef CGAL_WHISKER_WEAVING_CHECK_DEFECTS
+#include <cstdio>
+#include <cstdlib>
+#endif
 #include <map>
 #include <set>
 #include <string>
@@ -355,6 +359,42 @@ inline std::vector<Degeneracy_detail> find_through_cells(const Hex_mesh& mesh, c
   return out;
 }
 
+namespace internal {
+
+// Calls f(h, g, common nodes) for every pair of hexes h < g that is a
+// non-simplicial meet (see `find_non_simplicial_meets()`), in increasing
+// order of h, then g; the common nodes in increasing order.
+template <class F>
+void for_each_non_simplicial_meet(const Hex_mesh& mesh, F&& f) {
+  const auto nh = rd_node_hexes(mesh);
+  const auto fc = rd_face_counts(mesh);
+  std::vector<std::pair<int, int>> shared;  // (other hex, common node), grouped by hex below
+  std::vector<int> common;
+  for (std::size_t h = 0; h < mesh.hexes.size(); ++h) {
+    shared.clear();
+    for (int v : rd_distinct(mesh.hexes[h]))
+      for (int g : nh[static_cast<std::size_t>(v)])
+        if (g > static_cast<int>(h)) shared.push_back({g, v});
+    // by hex, each hex's nodes kept in increasing order (they were pushed so)
+    std::stable_sort(shared.begin(), shared.end(),
+                     [](const std::pair<int, int>& a, const std::pair<int, int>& b) { return a.first < b.first; });
+    for (std::size_t i = 0; i < shared.size();) {
+      const int g = shared[i].first;
+      common.clear();
+      for (; i < shared.size() && shared[i].first == g; ++i) common.push_back(shared[i].second);
+      if (rd_meet_ok(mesh.hexes[h], mesh.hexes[static_cast<std::size_t>(g)], common)) {
+        // a common face that more than two hexes have is not one face either
+        if (common.size() != 4) continue;
+        auto it = fc.find({{common[0], common[1], common[2], common[3]}});
+        if (it == fc.end() || it->second <= 2) continue;
+      }
+      f(static_cast<int>(h), g, common);
+    }
+  }
+}
+
+}  // namespace internal
+
 /// \ingroup PkgWhiskerWeavingRef
 /// Non-simplicial meets: pairs of hexes whose common nodes are not a common
 /// vertex, edge or face of both (3 common nodes, 2 that are not an edge of
@@ -363,30 +403,15 @@ inline std::vector<Degeneracy_detail> find_through_cells(const Hex_mesh& mesh, c
 /// common nodes).
 inline std::vector<Degeneracy_detail> find_non_simplicial_meets(const Hex_mesh& mesh) {
   std::vector<Degeneracy_detail> out;
-  const auto nh = internal::rd_node_hexes(mesh);
-  const auto fc = internal::rd_face_counts(mesh);
-  std::map<int, std::vector<int>> shared;
-  for (std::size_t h = 0; h < mesh.hexes.size(); ++h) {
-    shared.clear();
-    for (int v : internal::rd_distinct(mesh.hexes[h]))
-      for (int g : nh[static_cast<std::size_t>(v)])
-        if (g > static_cast<int>(h)) shared[g].push_back(v);
-    for (const auto& gs : shared) {
-      if (internal::rd_meet_ok(mesh.hexes[h], mesh.hexes[static_cast<std::size_t>(gs.first)], gs.second)) {
-        // a common face that more than two hexes have is not one face either
-        if (gs.second.size() != 4) continue;
-        auto it = fc.find({{gs.second[0], gs.second[1], gs.second[2], gs.second[3]}});
-        if (it == fc.end() || it->second <= 2) continue;
-      }
-      Degeneracy_detail d;
-      d.kind = Degeneracy_kind::non_simplicial_meet;
-      d.hexes = {static_cast<int>(h), gs.first};
-      d.nodes = gs.second;
-      d.message = "hexes " + std::to_string(h) + " and " + std::to_string(gs.first) + " share " +
-                  std::to_string(gs.second.size()) + " nodes that are not a common vertex, edge or face";
-      out.push_back(std::move(d));
-    }
-  }
+  internal::for_each_non_simplicial_meet(mesh, [&](int h, int g, const std::vector<int>& nodes) {
+    Degeneracy_detail d;
+    d.kind = Degeneracy_kind::non_simplicial_meet;
+    d.hexes = {h, g};
+    d.nodes = nodes;
+    d.message = "hexes " + std::to_string(h) + " and " + std::to_string(g) + " share " +
+                std::to_string(nodes.size()) + " nodes that are not a common vertex, edge or face";
+    out.push_back(std::move(d));
+  });
   return out;
 }
 
@@ -465,7 +490,7 @@ struct Topology_defects {
 
 inline Topology_defects topology_defects(const Hex_mesh& mesh) {
   Topology_defects d;
-  d.meets = find_non_simplicial_meets(mesh).size();
+  internal::for_each_non_simplicial_meet(mesh, [&](int, int, const std::vector<int>&) { ++d.meets; });
   d.repeated = find_non_distinct_sup_cells(mesh).size();
   const std::size_t H = mesh.hexes.size();
   {
@@ -526,6 +551,85 @@ inline Topology_defects topology_defects(const Hex_mesh& mesh) {
     for (int v : h) used[static_cast<std::size_t>(v)] = 1;
   const long V = static_cast<long>(std::count(used.begin(), used.end(), 1));
   d.euler = V - static_cast<long>(ehex.size()) + static_cast<long>(fcount.size()) - static_cast<long>(H);
+  return d;
+}
+
+// The hexes `region` of `mesh` as a mesh of their own, nodes renumbered
+// (the topology of those hexes, without positions).
+inline Hex_mesh rd_sub_mesh(const Hex_mesh& mesh, const std::vector<int>& region) {
+  Hex_mesh sub;
+  sub.hexes.reserve(region.size());
+  std::unordered_map<int, int> id;
+  id.reserve(8 * region.size() + 16);
+  for (int h : region) {
+    std::array<int, 8> c = mesh.hexes[static_cast<std::size_t>(h)];
+    for (int& v : c) v = id.emplace(v, static_cast<int>(id.size())).first->second;
+    sub.hexes.push_back(c);
+  }
+  sub.points.assign(id.size(), Point_3d{{0, 0, 0}});
+  return sub;
+}
+
+// The topological defects of `after`, a copy of `before` in which some
+// hexes were changed in place and some appended (none removed), from
+// `d_before` = topology_defects(before) and `nh_before` =
+// rd_node_hexes(before), counting only around the change; the same numbers
+// as topology_defects(after). Every defect (and every cell of the Euler
+// characteristic) belongs to an entity (hex, pair of hexes, face, edge,
+// node) and is decided by the hexes containing it. Let K be the nodes of
+// the changed and appended hexes (before and after the change). An entity
+// with no node in K is contained by unchanged hexes only, the same in both
+// meshes; one with a node in K only by hexes having a node in K. So each
+// count changes by as much as it changes between the two sub-meshes made of
+// the hexes with a node in K, before and after.
+inline Topology_defects topology_defects_after(const Hex_mesh& before, const Topology_defects& d_before,
+                                               const std::vector<std::vector<int>>& nh_before,
+                                               const Hex_mesh& after) {
+  const std::size_t Hb = before.hexes.size(), Ha = after.hexes.size();
+  if (Ha < Hb || after.points.size() < before.points.size() || nh_before.size() != before.points.size())
+    return topology_defects(after);
+  std::vector<int> key;
+  for (std::size_t h = 0; h < Ha; ++h) {
+    if (h < Hb && after.hexes[h] == before.hexes[h]) continue;
+    if (h < Hb) key.insert(key.end(), before.hexes[h].begin(), before.hexes[h].end());
+    key.insert(key.end(), after.hexes[h].begin(), after.hexes[h].end());
+  }
+  if (key.empty()) return d_before;
+  std::sort(key.begin(), key.end());
+  key.erase(std::unique(key.begin(), key.end()), key.end());
+  // the hexes with a node in K: the same indices in both meshes (a changed
+  // hex had only nodes of K), plus the appended ones after
+  std::vector<int> region;
+  for (int v : key)
+    if (v >= 0 && static_cast<std::size_t>(v) < nh_before.size())
+      region.insert(region.end(), nh_before[static_cast<std::size_t>(v)].begin(),
+                    nh_before[static_cast<std::size_t>(v)].end());
+  std::sort(region.begin(), region.end());
+  region.erase(std::unique(region.begin(), region.end()), region.end());
+  const Topology_defects b = topology_defects(rd_sub_mesh(before, region));
+  for (std::size_t h = Hb; h < Ha; ++h) region.push_back(static_cast<int>(h));
+  const Topology_defects a = topology_defects(rd_sub_mesh(after, region));
+  auto shift = [](std::size_t whole, std::size_t old_part, std::size_t new_part) {
+    return whole - old_part + new_part;  // old_part is a part of whole
+  };
+  Topology_defects d;
+  d.meets = shift(d_before.meets, b.meets, a.meets);
+  d.repeated = shift(d_before.repeated, b.repeated, a.repeated);
+  d.overfull_faces = shift(d_before.overfull_faces, b.overfull_faces, a.overfull_faces);
+  d.bad_edges = shift(d_before.bad_edges, b.bad_edges, a.bad_edges);
+  d.bad_boundary_edges = shift(d_before.bad_boundary_edges, b.bad_boundary_edges, a.bad_boundary_edges);
+  d.duplicates = shift(d_before.duplicates, b.duplicates, a.duplicates);
+  d.euler = d_before.euler - b.euler + a.euler;
+#ifdef CGAL_WHISKER_WEAVING_CHECK_DEFECTS
+  const Topology_defects full = topology_defects(after);
+  // a debugging check of the local count against the whole one
+  if (!(full.meets == d.meets && full.repeated == d.repeated && full.overfull_faces == d.overfull_faces &&
+        full.bad_edges == d.bad_edges && full.bad_boundary_edges == d.bad_boundary_edges &&
+        full.duplicates == d.duplicates && full.euler == d.euler)) {
+    std::fprintf(stderr, "topology_defects_after: local count differs from the whole one\n");
+    std::abort();
+  }
+#endif
   return d;
 }
 
@@ -652,12 +756,14 @@ struct Resolve_report {
 
 namespace internal {
 
-// Pillows `set` into a copy of `mesh`; returns the defects of the copy.
-inline Topology_defects rd_try(const Hex_mesh& mesh, const std::vector<int>& set, const Pillow_options& po,
-                               Hex_mesh& out) {
+// Pillows `set` into a copy of `mesh`, whose defects are `d_mesh` and node
+// adjacency `nh` (rd_node_hexes); returns the defects of the copy.
+inline Topology_defects rd_try(const Hex_mesh& mesh, const Topology_defects& d_mesh,
+                               const std::vector<std::vector<int>>& nh, const std::vector<int>& set,
+                               const Pillow_options& po, Hex_mesh& out) {
   out = mesh;
   pillow_hexes(out, set, po);
-  return topology_defects(out);
+  return topology_defects_after(mesh, d_mesh, nh, out);
 }
 
 // One pass of pillows for the degeneracy list `bad` (pairs or single hexes):
@@ -669,10 +775,11 @@ inline std::size_t rd_one_by_one(Hex_mesh& mesh, bool meets, const Resolve_optio
   Topology_defects cur = topology_defects(mesh);
   while (budget > 0) {
     auto bad = meets ? find_non_simplicial_meets(mesh) : find_non_distinct_sup_cells(mesh);
+    const auto fh = rd_face_hexes(mesh);
+    const auto nh = rd_node_hexes(mesh);
     bool done = false;
     for (const auto& d : bad) {
       if (hopeless.count(d.hexes)) continue;
-      const auto fh = rd_face_hexes(mesh);
       std::vector<std::vector<int>> cands;
       auto add = [&](std::vector<int> s) {
         if (s.empty()) return;
@@ -690,7 +797,6 @@ inline std::size_t rd_one_by_one(Hex_mesh& mesh, bool meets, const Resolve_optio
         add({h});
         // the hexes around the repeated nodes, and h with its face neighbours
         std::vector<int> around, nbrs{h};
-        const auto nh = rd_node_hexes(mesh);
         for (int v : d.nodes)
           for (int k : nh[static_cast<std::size_t>(v)]) around.push_back(k);
         std::sort(around.begin(), around.end());
@@ -704,12 +810,14 @@ inline std::size_t rd_one_by_one(Hex_mesh& mesh, bool meets, const Resolve_optio
       }
       std::size_t best = cur.total();
       Hex_mesh best_mesh, trial;
+      Topology_defects best_defects;
       bool found = false;
       for (const auto& s : cands) {
-        const auto t = rd_try(mesh, s, opt.pillow, trial);
+        const auto t = rd_try(mesh, cur, nh, s, opt.pillow, trial);
         if (t.total() < best) {
           best = t.total();
           best_mesh = trial;
+          best_defects = t;
           found = true;
         }
       }
@@ -718,7 +826,7 @@ inline std::size_t rd_one_by_one(Hex_mesh& mesh, bool meets, const Resolve_optio
         continue;
       }
       mesh = std::move(best_mesh);
-      cur = topology_defects(mesh);
+      cur = best_defects;
       ++inserted;
       --budget;
       done = true;
@@ -732,7 +840,11 @@ inline std::size_t rd_one_by_one(Hex_mesh& mesh, bool meets, const Resolve_optio
 // The grouped pass for meets: one separating set per bad pair; the sets are
 // pillowed together when they are node-disjoint and none holds the partner of
 // another; kept when the defect count drops. Returns the number of pillows.
-inline std::size_t rd_grouped_meets(Hex_mesh& mesh, const Resolve_options& opt, std::size_t& budget) {
+// `known`, when not null, is topology_defects(mesh); `after` receives the
+// defects of the mesh on return (kept or not).
+inline std::size_t rd_grouped_meets(Hex_mesh& mesh, const Resolve_options& opt, std::size_t& budget,
+                                    const Topology_defects* known, Topology_defects& after) {
+  after = known ? *known : topology_defects(mesh);
   const auto bad = find_non_simplicial_meets(mesh);
   if (bad.empty()) return 0;
   const auto fh = rd_face_hexes(mesh);
@@ -763,11 +875,13 @@ inline std::size_t rd_grouped_meets(Hex_mesh& mesh, const Resolve_options& opt, 
     members.insert(s.begin(), s.end());
   }
   if (chosen.size() < 2 || chosen.size() > budget) return 0;
-  const Topology_defects before = topology_defects(mesh);
+  const Topology_defects before = after;
   Hex_mesh trial = mesh;
   for (const auto& s : chosen) pillow_hexes(trial, s, opt.pillow);
-  if (topology_defects(trial).total() >= before.total()) return 0;
+  const Topology_defects t = topology_defects_after(mesh, before, rd_node_hexes(mesh), trial);
+  if (t.total() >= before.total()) return 0;
   mesh = std::move(trial);
+  after = t;
   budget -= chosen.size();
   return chosen.size();
 }
@@ -865,6 +979,7 @@ inline std::size_t rd_separate_overfull_faces(Hex_mesh& mesh) {
   std::set<std::array<int, 4>> hopeless;
   Topology_defects cur = topology_defects(mesh);
   while (cur.overfull_faces > 0) {
+    const auto nh = rd_node_hexes(mesh);
     std::map<std::array<int, 4>, std::vector<std::pair<int, int>>> occurrences;
     for (std::size_t h = 0; h < mesh.hexes.size(); ++h)
       for (int lf = 0; lf < 6; ++lf)
@@ -884,6 +999,7 @@ inline std::size_t rd_separate_overfull_faces(Hex_mesh& mesh) {
       std::vector<std::size_t> perm(side[1].size());
       for (std::size_t i = 0; i < perm.size(); ++i) perm[i] = i;
       Hex_mesh best_mesh;
+      Topology_defects best_defects;
       std::size_t best = cur.total();
       do {
         std::map<std::array<int, 4>, std::vector<std::pair<int, int>>> pairing;
@@ -894,15 +1010,16 @@ inline std::size_t rd_separate_overfull_faces(Hex_mesh& mesh) {
         }
         Hex_mesh trial = mesh;
         if (rd_split_nodes_by_gluing(trial, occurrences, pairing) == 0) continue;
-        const std::size_t t = topology_defects(trial).total();
-        if (t < best) {
-          best = t;
+        const Topology_defects t = topology_defects_after(mesh, cur, nh, trial);
+        if (t.total() < best) {
+          best = t.total();
           best_mesh = std::move(trial);
+          best_defects = t;
         }
       } while (std::next_permutation(perm.begin(), perm.end()));
       if (best >= cur.total()) continue;
       mesh = std::move(best_mesh);
-      cur = topology_defects(mesh);
+      cur = best_defects;
       ++separated;
       done = true;
       break;  // detect again
@@ -1004,7 +1121,8 @@ inline Result<Resolve_report> resolve_degeneracies(Hex_mesh& mesh, const Quad_su
       std::size_t n = 0;
       if (options.group_meets) {
         std::size_t g;
-        while ((g = internal::rd_grouped_meets(mesh, options, budget)) > 0) {
+        internal::Topology_defects cur = internal::topology_defects(mesh);
+        while ((g = internal::rd_grouped_meets(mesh, options, budget, &cur, cur)) > 0) {
           n += g;
           rep.grouped_pillows += g;
         }

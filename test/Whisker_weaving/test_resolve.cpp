@@ -16,6 +16,7 @@
 #include <catch2/catch.hpp>
 
 #include <algorithm>
+#include <cstdio>
 #include <string>
 #include <vector>
 
@@ -362,6 +363,38 @@ TEST_CASE("the local defect count of a changed mesh equals the whole count") {
     CHECK(trials > 20);
     CHECK(changed > 0);  // some pillows do change the count the local one must follow
   }
+}
+
+TEST_CASE("resolve_degeneracies reports its progress when asked, and the same mesh as without") {
+  const Quad_surface s = read_corpus("good/l_bracket.off");
+  Weave_result w = weave(s, Default_weaving_policy());
+  REQUIRE(w.report.complete);
+  Hex_mesh a = w.mesh, b = w.mesh;
+  std::vector<std::string> lines;
+  Resolve_options o;
+  o.surface_node_map = &w.surface_node_map;
+  o.progress = [&](const std::string& l) { lines.push_back(l); };
+  o.progress_interval_seconds = 0;  // a line after every pillow
+  auto ra = resolve_degeneracies(a, s, o);
+  Resolve_options quiet;
+  quiet.surface_node_map = &w.surface_node_map;
+  auto rb = resolve_degeneracies(b, s, quiet);
+  REQUIRE(ra.ok());
+  REQUIRE(rb.ok());
+  REQUIRE(!lines.empty());
+  // one line per accepted pillow batch, the count going up, ending with no meet left
+  std::size_t last = 0;
+  for (const auto& l : lines) {
+    std::size_t pillows = 0, meets = 0, repeated = 0;
+    REQUIRE(std::sscanf(l.c_str(), "  resolving: %zu pillows, %zu non-simplicial meets and %zu hexes", &pillows,
+                        &meets, &repeated) == 3);
+    CHECK(pillows > last);
+    last = pillows;
+  }
+  CHECK(lines.back().find(" 0 non-simplicial meets and 0 hexes with repeated nodes left") != std::string::npos);
+  CHECK(last + ra.value().boundary_layers == ra.value().pillows);
+  CHECK(a.hexes == b.hexes);
+  CHECK(a.points == b.points);
 }
 
 // ====================================================================== detectors

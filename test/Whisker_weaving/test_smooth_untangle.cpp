@@ -493,9 +493,52 @@ TEST_CASE("untangle reports its progress when asked, and the same result as with
   REQUIRE(lines.size() >= 2);
   CHECK(lines.front().find("untangling: pass 1, ") != std::string::npos);
   CHECK(lines.front().find(" of " + std::to_string(a.hexes.size()) + " hexes inverted") != std::string::npos);
-  CHECK(lines.back().find("no hex inverted; optimising the scaled Jacobians") != std::string::npos);
-  CHECK(int(lines.size()) == ra.outer_iterations + 1);
+  // a line per pass, then the start of the quality optimisation, then a line per stage of it
+  int passes = 0, quality_start = -1, stages = 0;
+  for (std::size_t i = 0; i < lines.size(); ++i) {
+    if (lines[i].find("untangling: pass ") != std::string::npos) {
+      CHECK(quality_start < 0);
+      ++passes;
+    } else if (lines[i].find("no hex inverted; optimising the scaled Jacobians") != std::string::npos) {
+      quality_start = int(i);
+    } else if (lines[i].find("quality: stage " + std::to_string(stages + 1) + " of 4, scaled Jacobian min ") !=
+               std::string::npos) {
+      CHECK(quality_start >= 0);
+      ++stages;
+    } else {
+      FAIL_CHECK("unexpected line: " << lines[i]);
+    }
+  }
+  CHECK(passes == ra.outer_iterations);
+  CHECK(quality_start == passes);
+  CHECK(stages == 4);
   // the progress only reads: the positions are the same
   CHECK(a.points == b.points);
   CHECK(rb.outer_iterations == ra.outer_iterations);
+}
+
+TEST_CASE("smooth reports its progress when asked, and the same result as without", "[smooth]") {
+  WW::Hex_mesh a = WW::make_block_mesh(6, 6, 6, shell_sector);
+  WW::scramble_interior_nodes(a, 0.3, 7);
+  WW::Hex_mesh b = a;
+  std::vector<std::string> lines;
+  WW::Smooth_options o;
+  o.progress = [&](const std::string& l) { lines.push_back(l); };
+  o.progress_interval_seconds = 0;  // a line after every sweep and pass
+  const WW::Smooth_report ra = WW::smooth(a, o);
+  WW::smooth(b);
+  int sweeps = 0, passes = 0;
+  for (const auto& l : lines) {
+    if (l.find("smoothing: sweep " + std::to_string(sweeps + 1) + " of at most 50, largest move ") !=
+        std::string::npos)
+      ++sweeps;
+    else if (l.find("smoothing: local optimisation pass " + std::to_string(passes + 1) + " of 2, ") !=
+             std::string::npos)
+      ++passes;
+    else
+      FAIL_CHECK("unexpected line: " << l);
+  }
+  CHECK(sweeps == ra.iterations);
+  CHECK(passes >= 1);
+  CHECK(a.points == b.points);
 }

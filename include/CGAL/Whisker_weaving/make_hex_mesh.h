@@ -132,6 +132,7 @@ inline Finish_report finish_hex_mesh(Hex_mesh& mesh, const Quad_surface& surface
     Resolve_options ro;
     ro.surface_node_map = &surface_node_map;
     ro.max_pillows = options.max_pillows;
+    ro.progress = options.progress;
     Result<Resolve_report> res = resolve_degeneracies(mesh, surface, ro);
     if (res) {
       rep.resolve = res.value();
@@ -227,7 +228,10 @@ inline Finish_report finish_hex_mesh(Hex_mesh& mesh, const Quad_surface& surface
         t = mhm_now();
       }
       say("smoothing and untangling\n");
-      smooth(mesh);
+      // the smoothing before each untangling, with the progress lines
+      Smooth_options plain;
+      plain.progress = options.progress;
+      smooth(mesh, plain);
       rep.seconds["smooth"] += mhm_now() - t;
       t = mhm_now();
       // a harder untangling pass: tighter L-BFGS convergence and more
@@ -293,7 +297,7 @@ inline Finish_report finish_hex_mesh(Hex_mesh& mesh, const Quad_surface& surface
         rep.edge_splits += es.splits;
         say("  %zu inverted hexes: split %zu interior edges of valence up to %zu, untangling again\n",
             eo.near_hexes.size(), es.splits, es.max_valence_before);
-        smooth(mesh);
+        smooth(mesh, plain);
         ur = untangle_hard_if_needed(untangle(mesh, usual));
       }
       split_seconds += mhm_now() - t;  // the second round's untangling included
@@ -339,7 +343,9 @@ inline Finish_report finish_hex_mesh(Hex_mesh& mesh, const Quad_surface& surface
       // runs on a mesh it leaves valid
       if (fixed_locally && inverted_hexes(mesh).empty()) {
         t = mhm_now();
-        optimize_quality(mesh);
+        Quality_optimize_options qo;
+        qo.progress = options.progress;
+        optimize_quality(mesh, qo);
         rep.seconds["untangle"] += mhm_now() - t;
       }
       // polish: guarded smoothing (never inverts a hex, never lowers the minimum)
@@ -348,6 +354,8 @@ inline Finish_report finish_hex_mesh(Hex_mesh& mesh, const Quad_surface& surface
       polish.iterations = 200;
       polish.optimize_passes = 6;
       polish.optimize_threshold = 0.9;
+      polish.progress = options.progress;
+      say("polishing\n");
       smooth(mesh, polish);
       rep.seconds["polish"] += mhm_now() - t;
     }

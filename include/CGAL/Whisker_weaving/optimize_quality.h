@@ -12,6 +12,7 @@
 
 #include <CGAL/Whisker_weaving/Hex_mesh.h>
 #include <CGAL/Whisker_weaving/internal/hex_geometry.h>
+#include <CGAL/Whisker_weaving/internal/progress.h>
 #include <CGAL/Whisker_weaving/quality.h>
 
 #include <Eigen/Core>
@@ -22,6 +23,7 @@
 #include <cmath>
 #include <cstddef>
 #include <exception>
+#include <functional>
 #include <limits>
 #include <string>
 #include <vector>
@@ -49,6 +51,12 @@ struct Quality_optimize_options {
   double delta = 1e-7;
   /// worker threads for the energy/gradient (<= 0: all hardware threads)
   int threads = 0;
+  /// receives progress lines while the call runs (empty: silent): after a
+  /// stage, the minimum and mean scaled Jacobian it reached. At most one
+  /// line per `progress_interval_seconds`, none in the first interval
+  std::function<void(const std::string&)> progress;
+  /// see `progress`
+  double progress_interval_seconds = 1.0;
 };
 
 /// \ingroup PkgWhiskerWeavingRef
@@ -345,6 +353,7 @@ inline Quality_optimize_report optimize_quality(Hex_mesh& mesh, const Quality_op
   const LBFGSpp::LBFGSParam<double> param = HG::lbfgs_param(8, opt.delta, opt.max_iterations);
   LBFGSpp::LBFGSSolver<double> solver(param);
   const int stages = 1 + static_cast<int>(opt.penalty_weights.size());
+  internal::Progress_lines progress(opt.progress, opt.progress_interval_seconds);
   for (int s = 0; s < stages; ++s) {
     energy.penalty = s == 0 ? 0.0 : opt.penalty_weights[static_cast<std::size_t>(s - 1)];
     HG::Best_point_tracker<HG::Quality_energy> tr{&energy, x};
@@ -361,6 +370,9 @@ inline Quality_optimize_report optimize_quality(Hex_mesh& mesh, const Quality_op
     x = tr.best;
     write(x);
     const HG::Sj_stats st = HG::sj_stats(mesh, T);
+    if (progress.due())
+      progress.say("  quality: stage %d of %d, scaled Jacobian min %.3f mean %.3f, %.0f s\n", s + 1, stages, st.min,
+                   st.mean, progress.elapsed());
     if (st.inverted == 0 && st.min >= before.min && key(st) > key(best)) {
       best = st;
       best_x = x;

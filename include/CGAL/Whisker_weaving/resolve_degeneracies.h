@@ -12,6 +12,7 @@
 #include <CGAL/Whisker_weaving/Hex_mesh.h>
 #include <CGAL/Whisker_weaving/Quad_surface.h>
 #include <CGAL/Whisker_weaving/hex_mesh_validity.h>
+#include <CGAL/Whisker_weaving/internal/progress.h>
 #include <CGAL/Whisker_weaving/pillow.h>
 
 #include <algorithm>
@@ -21,6 +22,7 @@
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <functional>
 #ifdef CGAL_WHISKER_WEAVING_CHECK_DEFECTS
 #include <cstdio>
 #include <cstdlib>
@@ -721,6 +723,13 @@ struct Resolve_options {
   const std::vector<int>* surface_node_map = nullptr;
   /// where the copies go
   Pillow_options pillow;
+  /// receives progress lines while the call runs (empty: silent): after a
+  /// pillow for meets or sup-cells, the pillows so far and the meets and
+  /// hexes with repeated nodes left. At most one line per
+  /// `progress_interval_seconds`, none in the first interval
+  std::function<void(const std::string&)> progress;
+  /// see `progress`
+  double progress_interval_seconds = 1.0;
 };
 
 /// \ingroup PkgWhiskerWeavingRef
@@ -769,7 +778,16 @@ inline Topology_defects rd_try(const Hex_mesh& mesh, const Topology_defects& d_m
 // One pass of pillows for the degeneracy list `bad` (pairs or single hexes):
 // for each, the candidate shrink sets; the best one is kept when it lowers
 // the defect count. Returns the number of pillows inserted.
-inline std::size_t rd_one_by_one(Hex_mesh& mesh, bool meets, const Resolve_options& opt, std::size_t& budget) {
+// A progress line after a pillow (`budget` counts down from `max_pillows`).
+inline void rd_say(Progress_lines& progress, const Resolve_options& opt, std::size_t budget,
+                   const Topology_defects& d) {
+  if (progress.due())
+    progress.say("  resolving: %zu pillows, %zu non-simplicial meets and %zu hexes with repeated nodes left, %.0f s\n",
+                 opt.max_pillows - budget, d.meets, d.repeated, progress.elapsed());
+}
+
+inline std::size_t rd_one_by_one(Hex_mesh& mesh, bool meets, const Resolve_options& opt, std::size_t& budget,
+                                 Progress_lines& progress) {
   std::size_t inserted = 0;
   std::set<std::vector<int>> hopeless;
   Topology_defects cur = topology_defects(mesh);
@@ -829,6 +847,7 @@ inline std::size_t rd_one_by_one(Hex_mesh& mesh, bool meets, const Resolve_optio
       cur = best_defects;
       ++inserted;
       --budget;
+      rd_say(progress, opt, budget, cur);
       done = true;
       break;  // detect again
     }
@@ -843,7 +862,8 @@ inline std::size_t rd_one_by_one(Hex_mesh& mesh, bool meets, const Resolve_optio
 // `known`, when not null, is topology_defects(mesh); `after` receives the
 // defects of the mesh on return (kept or not).
 inline std::size_t rd_grouped_meets(Hex_mesh& mesh, const Resolve_options& opt, std::size_t& budget,
-                                    const Topology_defects* known, Topology_defects& after) {
+                                    const Topology_defects* known, Topology_defects& after,
+                                    Progress_lines& progress) {
   after = known ? *known : topology_defects(mesh);
   const auto bad = find_non_simplicial_meets(mesh);
   if (bad.empty()) return 0;
@@ -883,6 +903,7 @@ inline std::size_t rd_grouped_meets(Hex_mesh& mesh, const Resolve_options& opt, 
   mesh = std::move(trial);
   after = t;
   budget -= chosen.size();
+  rd_say(progress, opt, budget, after);
   return chosen.size();
 }
 
@@ -1092,6 +1113,7 @@ inline Result<Resolve_report> resolve_degeneracies(Hex_mesh& mesh, const Quad_su
   rep.non_simplicial_meets.found = find_non_simplicial_meets(mesh).size();
   rep.non_distinct_sup_cells.found = find_non_distinct_sup_cells(mesh).size();
   std::size_t budget = options.max_pillows;
+  internal::Progress_lines progress(options.progress, options.progress_interval_seconds);
   std::vector<int> identity(surface.points.size());
   for (std::size_t i = 0; i < identity.size(); ++i) identity[i] = static_cast<int>(i);
   for (int round = 0; round < options.max_rounds; ++round) {
@@ -1122,18 +1144,18 @@ inline Result<Resolve_report> resolve_degeneracies(Hex_mesh& mesh, const Quad_su
       if (options.group_meets) {
         std::size_t g;
         internal::Topology_defects cur = internal::topology_defects(mesh);
-        while ((g = internal::rd_grouped_meets(mesh, options, budget, &cur, cur)) > 0) {
+        while ((g = internal::rd_grouped_meets(mesh, options, budget, &cur, cur, progress)) > 0) {
           n += g;
           rep.grouped_pillows += g;
         }
       }
-      n += internal::rd_one_by_one(mesh, true, options, budget);
+      n += internal::rd_one_by_one(mesh, true, options, budget, progress);
       rep.pillows += n;
       if (n) changed = true;
     }
     // (4) non-distinct sup-cells
     if (!find_non_distinct_sup_cells(mesh).empty()) {
-      const std::size_t n = internal::rd_one_by_one(mesh, false, options, budget);
+      const std::size_t n = internal::rd_one_by_one(mesh, false, options, budget, progress);
       rep.pillows += n;
       if (n) changed = true;
     }

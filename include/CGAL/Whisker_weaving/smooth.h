@@ -11,11 +11,13 @@
 
 #include <CGAL/Whisker_weaving/Hex_mesh.h>
 #include <CGAL/Whisker_weaving/internal/hex_geometry.h>
+#include <CGAL/Whisker_weaving/internal/progress.h>
 #include <CGAL/Whisker_weaving/quality.h>
 
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
+#include <functional>
 #include <limits>
 #include <string>
 #include <vector>
@@ -52,6 +54,13 @@ struct Smooth_options {
   /// the local optimisation only visits the nodes of hexes whose scaled
   /// Jacobian is below this value
   double optimize_threshold = 0.6;
+  /// receives progress lines while the call runs (empty: silent): after a
+  /// sweep, its number and the largest move; after a pass of the local
+  /// optimisation, the nodes it moved. At most one line per
+  /// `progress_interval_seconds`, none in the first interval
+  std::function<void(const std::string&)> progress;
+  /// see `progress`
+  double progress_interval_seconds = 1.0;
 };
 
 /// \ingroup PkgWhiskerWeavingRef
@@ -215,6 +224,7 @@ inline Smooth_report smooth(Hex_mesh& mesh, const Smooth_options& opt = {}) {
     }
   }
   const int T = internal::hex_geometry::thread_count(opt.threads);
+  internal::Progress_lines progress(opt.progress, opt.progress_interval_seconds);
 
   for (int it = 0; it < opt.iterations; ++it) {
     double maxmove = 0;
@@ -261,6 +271,9 @@ inline Smooth_report smooth(Hex_mesh& mesh, const Smooth_options& opt = {}) {
       }
     }
     ++rep.iterations;
+    if (progress.due())
+      progress.say("  smoothing: sweep %d of at most %d, largest move %.2g edge lengths, %.0f s\n", it + 1,
+                   opt.iterations, L > 0 ? maxmove / L : 0.0, progress.elapsed());
     if (maxmove <= opt.tolerance * L) break;
   }
 
@@ -318,6 +331,9 @@ inline Smooth_report smooth(Hex_mesh& mesh, const Smooth_options& opt = {}) {
         update_flags(v);
       }
       rep.optimize_moves += moved;
+      if (progress.due())
+        progress.say("  smoothing: local optimisation pass %d of %d, %zu moves, %.0f s\n", pass + 1,
+                     opt.optimize_passes, moved, progress.elapsed());
       if (moved == 0) break;
     }
   }

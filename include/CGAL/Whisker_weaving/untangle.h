@@ -12,6 +12,7 @@
 
 #include <CGAL/Whisker_weaving/Hex_mesh.h>
 #include <CGAL/Whisker_weaving/internal/hex_geometry.h>
+#include <CGAL/Whisker_weaving/internal/progress.h>
 #include <CGAL/Whisker_weaving/quality.h>
 #include <CGAL/Whisker_weaving/optimize_quality.h>
 
@@ -81,7 +82,8 @@ struct Untangle_options {
   bool never_worse = true;
   /// receives progress lines while the call runs (empty: silent): after an
   /// untangling pass, the number of hexes still inverted; then, when none
-  /// is, the start of the quality optimisation. At most one line per
+  /// is, the start of the quality optimisation, and its stages (when
+  /// `quality.progress` is empty, it gets this one). At most one line per
   /// `progress_interval_seconds`, and the quality line only when the
   /// untangling took at least that long
   std::function<void(const std::string&)> progress;
@@ -442,6 +444,7 @@ inline Untangle_report untangle(Hex_mesh& mesh, const Untangle_options& opt = {}
   bool untangled = false;  // every corner determinant positive at the end
   {
     const auto t1 = Clock::now();
+    internal::Progress_lines progress(opt.progress, opt.progress_interval_seconds);
     internal::hex_geometry::Untangle_energy energy(work, var_of_node, node_of_var, opt.theta, T);
     const Eigen::Index n = static_cast<Eigen::Index>(3 * node_of_var.size());
     Eigen::VectorXd x(n), g(n);
@@ -450,7 +453,6 @@ inline Untangle_report untangle(Hex_mesh& mesh, const Untangle_options& opt = {}
     energy.set_x(x);
     double dmin = energy.min_det();
     energy.eps = dmin > 0 ? 1e-10 : std::sqrt(1e-12 + 0.04 * dmin * dmin);
-    double last_progress = 0;  // seconds since t1 of the last progress line
     // the free nodes of `work` from x (at the end, and for a progress line)
     auto write_work = [&](const Eigen::VectorXd& y) {
       for (std::size_t k = 0; k < node_of_var.size(); ++k)
@@ -488,14 +490,10 @@ inline Untangle_report untangle(Hex_mesh& mesh, const Untangle_options& opt = {}
           energy.eps = 1e-10;
         if (dmin <= 0 && opt.eps_restart_period > 0 && (outer + 1) % opt.eps_restart_period == 0)
           energy.eps = std::sqrt(1e-12 + 0.04 * dmin * dmin);  // the initial rule, from where we are now
-        const double elapsed = std::chrono::duration<double>(Clock::now() - t1).count();
-        if (opt.progress && elapsed - last_progress >= opt.progress_interval_seconds) {
-          last_progress = elapsed;
+        if (progress.due()) {
           write_work(x);
-          char line[160];
-          std::snprintf(line, sizeof line, "  untangling: pass %d, %zu of %zu hexes inverted, %.0f s\n", outer + 1,
-                        internal::hex_geometry::sj_stats(work, T).inverted, work.hexes.size(), elapsed);
-          opt.progress(line);
+          progress.say("  untangling: pass %d, %zu of %zu hexes inverted, %.0f s\n", outer + 1,
+                       internal::hex_geometry::sj_stats(work, T).inverted, work.hexes.size(), progress.elapsed());
         }
         if (dmin > 0 && std::abs(E_prev - E) <= opt.energy_tolerance * std::abs(E)) break;
       }
@@ -514,6 +512,10 @@ inline Untangle_report untangle(Hex_mesh& mesh, const Untangle_options& opt = {}
       opt.progress("  untangling: no hex inverted; optimising the scaled Jacobians\n");
     Quality_optimize_options qo = opt.quality;
     qo.threads = T;
+    if (!qo.progress) {
+      qo.progress = opt.progress;
+      qo.progress_interval_seconds = opt.progress_interval_seconds;
+    }
     const Quality_optimize_report qr = optimize_quality(work, qo);
     rep.quality_improved = qr.chosen_stage >= 0;
     if (rep.quality_improved) worst_threshold = (std::min)(worst_threshold, qo.target_min);
@@ -625,7 +627,16 @@ inline Untangle_report untangle_near(Hex_mesh& mesh, const std::vector<int>& hex
       fixed = !in[static_cast<std::size_t>(adj.hexes[k])];
     sub.on_surface[i] = fixed ? 1 : 0;
   }
-  Untangle_report rep = untangle(sub, options);
+  // progress lines of the region say so
+  Untangle_options region_options = options;
+  if (options.progress) {
+    const std::string tag = "  [region of " + std::to_string(sub.hexes.size()) + " hexes] ";
+    region_options.progress = [&options, tag](const std::string& line) {
+      const std::size_t text = line.find_first_not_of(' ');
+      options.progress(tag + (text == std::string::npos ? line : line.substr(text)));
+    };
+  }
+  Untangle_report rep = untangle(sub, region_options);
   for (std::size_t i = 0; i < global.size(); ++i)
     if (!sub.on_surface[i]) mesh.points[static_cast<std::size_t>(global[i])] = sub.points[i];
   return rep;

@@ -505,6 +505,9 @@ TEST_CASE("untangle reports its progress when asked, and the same result as with
                std::string::npos) {
       CHECK(quality_start >= 0);
       ++stages;
+    } else if (lines[i].find("quality: stage " + std::to_string(stages + 1) + " of 4, ") != std::string::npos &&
+               lines[i].find(" evaluations, ") != std::string::npos) {
+      CHECK(quality_start >= 0);  // during the stage
     } else {
       FAIL_CHECK("unexpected line: " << lines[i]);
     }

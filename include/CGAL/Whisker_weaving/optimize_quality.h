@@ -51,9 +51,10 @@ struct Quality_optimize_options {
   double delta = 1e-7;
   /// worker threads for the energy/gradient (<= 0: all hardware threads)
   int threads = 0;
-  /// receives progress lines while the call runs (empty: silent): after a
-  /// stage, the minimum and mean scaled Jacobian it reached. At most one
-  /// line per `progress_interval_seconds`, none in the first interval
+  /// receives progress lines while the call runs (empty: silent): during a
+  /// stage, the energy evaluations so far; after it, the minimum and mean
+  /// scaled Jacobian it reached. At most one line per
+  /// `progress_interval_seconds`, none in the first interval
   std::function<void(const std::string&)> progress;
   /// see `progress`
   double progress_interval_seconds = 1.0;
@@ -357,6 +358,12 @@ inline Quality_optimize_report optimize_quality(Hex_mesh& mesh, const Quality_op
   for (int s = 0; s < stages; ++s) {
     energy.penalty = s == 0 ? 0.0 : opt.penalty_weights[static_cast<std::size_t>(s - 1)];
     HG::Best_point_tracker<HG::Quality_energy> tr{&energy, x};
+    if (opt.progress)
+      tr.after_evaluation = [&] {
+        if (progress.due())
+          progress.say("  quality: stage %d of %d, %zu evaluations, %.0f s\n", s + 1, stages, energy.evaluations,
+                       progress.elapsed());
+      };
     tr.best_f = energy(x, g);
     if (!std::isfinite(tr.best_f)) break;
     double fx = tr.best_f;

@@ -21,6 +21,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstddef>
+#include <functional>
 #include <limits>
 #include <thread>
 #include <utility>
@@ -539,9 +540,12 @@ struct Best_point_tracker {
   Energy* E;             ///< the energy
   Eigen::VectorXd best;  ///< best point seen
   double best_f = std::numeric_limits<double>::infinity();  ///< its energy
+  /// called after each evaluation when set (progress lines)
+  std::function<void()> after_evaluation = {};
   /// energy and gradient at x, remembering the best point
   double operator()(const Eigen::VectorXd& x, Eigen::VectorXd& g) {
     const double f = (*E)(x, g);
+    if (after_evaluation) after_evaluation();
     if (f < best_f) {
       best_f = f;
       best = x;

@@ -65,6 +65,10 @@ const char* usage_text =
     "                         the structured grid), and once more with one more\n"
     "                         layer, then with one fewer, if hexes are still\n"
     "                         inverted at the end\n"
+    "  --plain-sweeps N       unguarded Laplacian sweeps (0-10000) before the first\n"
+    "                         smoothing, when the weave's placement leaves hexes\n"
+    "                         inverted: for large parts (a 48k-quad sphere needs\n"
+    "                         them to untangle). Default 0\n"
     "  --write-invalid        debugging: write the mesh even when it is not a valid\n"
     "                         hex mesh yet (the exit status is still 3)\n"
     "  --quiet                no progress output\n"
@@ -120,6 +124,7 @@ struct Options {
   bool force_progress = false;  // --progress: also when stderr is not a terminal
   std::string policy = "default";
   int padding = -1;  // auto
+  int plain_sweeps = 0;
 };
 
 double now() {
@@ -198,6 +203,14 @@ int main(int argc, char** argv) {
       if (v != "auto" && (v.empty() || *end != '\0' || n < 0 || n > 10))
         return usage_error("option --padding needs auto or a number of layers from 0 to 10, not '" + v + "'");
       opt.padding = int(n);
+    } else if (a == "--plain-sweeps") {
+      std::string v;
+      if (!value(v)) return usage_error("option --plain-sweeps needs a number of sweeps");
+      char* end = nullptr;
+      const long n = std::strtol(v.c_str(), &end, 10);
+      if (v.empty() || *end != '\0' || n < 0 || n > 10000)
+        return usage_error("option --plain-sweeps needs a number of sweeps from 0 to 10000, not '" + v + "'");
+      opt.plain_sweeps = int(n);
     } else if (a == "--fixed-surface") {
       opt.fixed_surface = true;
     } else if (a == "--quiet") {
@@ -433,6 +446,7 @@ int main(int argc, char** argv) {
     const std::size_t woven_hexes = mesh.hexes.size();
     WW::Finish_options fo;
     fo.padding = opt.padding;
+    fo.plain_sweeps = opt.plain_sweeps;
     if (progress) fo.progress = [](const std::string& line) { std::fputs(line.c_str(), stderr); };
     const WW::Finish_report fr = WW::finish_hex_mesh(mesh, surface, D, wr.surface_node_map, fo);
     for (const auto& n : fr.notes) std::fprintf(stderr, "whisker_weave: note: %s\n", n.c_str());

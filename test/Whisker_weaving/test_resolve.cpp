@@ -382,15 +382,18 @@ TEST_CASE("resolve_degeneracies reports its progress when asked, and the same me
   REQUIRE(ra.ok());
   REQUIRE(rb.ok());
   REQUIRE(!lines.empty());
-  // one line per accepted pillow batch, the count going up, ending with no meet left
-  std::size_t last = 0;
+  // a line per meet tried and per accepted pillow batch: the count never
+  // goes down, and ends with no meet left
+  std::size_t last = 0, rises = 0;
   for (const auto& l : lines) {
     std::size_t pillows = 0, meets = 0, repeated = 0;
     REQUIRE(std::sscanf(l.c_str(), "  resolving: %zu pillows, %zu non-simplicial meets and %zu hexes", &pillows,
                         &meets, &repeated) == 3);
-    CHECK(pillows > last);
+    CHECK(pillows >= last);
+    if (pillows > last) ++rises;
     last = pillows;
   }
+  CHECK(rises >= 2);
   CHECK(lines.back().find(" 0 non-simplicial meets and 0 hexes with repeated nodes left") != std::string::npos);
   CHECK(last + ra.value().boundary_layers == ra.value().pillows);
   CHECK(a.hexes == b.hexes);

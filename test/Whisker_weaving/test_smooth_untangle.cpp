@@ -520,6 +520,23 @@ TEST_CASE("untangle reports its progress when asked, and the same result as with
   CHECK(rb.outer_iterations == ra.outer_iterations);
 }
 
+TEST_CASE("smooth's plain sweeps bring a scrambled block back near its grid", "[smooth]") {
+  // a box block is harmonic: unguarded Jacobi sweeps converge to the grid
+  WW::Hex_mesh a = WW::make_block_mesh(8, 8, 8, [](double x, double y, double z) { return WW::Point_3d{{x, y, z}}; });
+  WW::scramble_interior_nodes(a, 1.0, 3);
+  WW::Hex_mesh b = a;
+  REQUIRE(WW::inverted_hexes(a).size() > 50);
+  WW::Smooth_options plain;
+  plain.plain_sweeps = 300;
+  const WW::Smooth_report ra = WW::smooth(a, plain);
+  const WW::Smooth_report rb = WW::smooth(b);
+  CHECK(ra.plain_sweeps == 300);
+  CHECK(rb.plain_sweeps == 0);
+  CHECK(ra.inverted_after == 0);
+  CHECK(ra.inverted_after < rb.inverted_after);
+  CHECK(ra.sj_min_after > 0.9);
+}
+
 TEST_CASE("smooth reports its progress when asked, and the same result as without", "[smooth]") {
   WW::Hex_mesh a = WW::make_block_mesh(6, 6, 6, shell_sector);
   WW::scramble_interior_nodes(a, 0.3, 7);

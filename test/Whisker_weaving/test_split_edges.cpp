@@ -151,6 +151,19 @@ TEST_CASE("split_high_valence_edges splits what is above the bar, near the given
     CHECK(ring_size(m, 0, 29) == 14);  // layer 0 axis edge untouched
     CHECK(check_hex_mesh(m, nullptr, true).valid);
   }
+  SECTION("with progress lines: one per split, the same mesh") {
+    Hex_mesh quiet = m;
+    std::vector<std::string> lines;
+    o.progress = [&](const std::string& l) { lines.push_back(l); };
+    o.progress_interval_seconds = 0;
+    const Edge_split_report r = split_high_valence_edges(m, o);
+    split_high_valence_edges(quiet, Edge_split_options{10});
+    CHECK(lines.size() == r.splits + r.refused);
+    REQUIRE(!lines.empty());
+    CHECK(lines.front().find("  splitting edges: 1 split, 0 refused, the last split (valence 14)") == 0);
+    CHECK(m.hexes == quiet.hexes);
+    CHECK(m.points == quiet.points);
+  }
   SECTION("nothing above the bar: nothing changes") {
     o.max_valence = 14;
     const std::size_t h = m.hexes.size();

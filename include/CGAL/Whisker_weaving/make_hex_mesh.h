@@ -55,6 +55,13 @@ struct Finish_options {
   std::size_t max_pillows = 200;
   /// interior edges shared by more hexes than this are split before smoothing
   std::size_t max_edge_valence = 10;
+  /// unguarded Jacobi sweeps (`Smooth_options::plain_sweeps`) of the first
+  /// smoothing, when hexes are inverted after the weave's placement; 0: none
+  /// (the default, which all the tables of benchmark/ were made with). On a
+  /// 48k-quad sphere 200 let untangle() converge where it made no headway
+  /// without (benchmark/Whisker_weaving/untangle.md); on the corpus and
+  /// held-out parts they change the quality by a few hundredths either way
+  int plain_sweeps = 0;
   /// receives one line per stage (progress); empty: silent
   std::function<void(const std::string&)> progress;
 };
@@ -221,6 +228,7 @@ inline Finish_report finish_hex_mesh(Hex_mesh& mesh, const Quad_surface& surface
         Edge_split_options eo;
         eo.max_valence = options.max_edge_valence;
         eo.max_splits = 200;
+        eo.progress = options.progress;
         const Edge_split_report es = split_high_valence_edges(mesh, eo);
         rep.edge_splits += es.splits;
         if (es.splits) say("split %zu interior edges of valence up to %zu\n", es.splits, es.max_valence_before);
@@ -231,7 +239,19 @@ inline Finish_report finish_hex_mesh(Hex_mesh& mesh, const Quad_surface& surface
       // the smoothing before each untangling, with the progress lines
       Smooth_options plain;
       plain.progress = options.progress;
-      smooth(mesh, plain);
+      {
+        // The first one starts from the weave's placement, which on a large
+        // part leaves nodes many edge lengths from their neighbours and a
+        // third of the hexes inverted or more (a 48k-quad sphere: 168k of
+        // 738k hexes still inverted after the guarded sweeps, and untangle()
+        // made no headway on them). Unguarded sweeps first (when asked for)
+        // bring the nodes near a harmonic placement (24.6k-quad sphere:
+        // 42,577 inverted hexes after the guarded sweeps alone, 636 with 200
+        // unguarded ones first).
+        Smooth_options first = plain;
+        if (!inverted_hexes(mesh).empty()) first.plain_sweeps = options.plain_sweeps;
+        smooth(mesh, first);
+      }
       rep.seconds["smooth"] += mhm_now() - t;
       t = mhm_now();
       // a harder untangling pass: tighter L-BFGS convergence and more
@@ -287,6 +307,7 @@ inline Finish_report finish_hex_mesh(Hex_mesh& mesh, const Quad_surface& surface
         // edges above valence 10 first; lower the bar when that was not enough
         eo.max_valence = std::max<std::size_t>(eo.max_valence - std::size_t(2 * round), 6);
         eo.near_hexes = inverted_hexes(mesh);
+        eo.progress = options.progress;
         Edge_split_report es = split_high_valence_edges(mesh, eo);
         if (es.splits == 0) {
           // every split was refused (it would have broken the mesh): the

@@ -724,8 +724,9 @@ struct Resolve_options {
   /// where the copies go
   Pillow_options pillow;
   /// receives progress lines while the call runs (empty: silent): after a
-  /// pillow for meets or sup-cells, the pillows so far and the meets and
-  /// hexes with repeated nodes left. At most one line per
+  /// pillow for meets or sup-cells, and while their candidates are tried,
+  /// the pillows so far and the meets and hexes with repeated nodes left.
+  /// At most one line per
   /// `progress_interval_seconds`, none in the first interval
   std::function<void(const std::string&)> progress;
   /// see `progress`
@@ -798,6 +799,7 @@ inline std::size_t rd_one_by_one(Hex_mesh& mesh, bool meets, const Resolve_optio
     bool done = false;
     for (const auto& d : bad) {
       if (hopeless.count(d.hexes)) continue;
+      rd_say(progress, opt, budget, cur);  // also while the candidates of many meets are refused
       std::vector<std::vector<int>> cands;
       auto add = [&](std::vector<int> s) {
         if (s.empty()) return;

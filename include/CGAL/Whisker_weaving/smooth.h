@@ -28,6 +28,12 @@ namespace Whisker_weaving {
 /// \ingroup PkgWhiskerWeavingRef
 /// Parameters of `smooth()`.
 struct Smooth_options {
+  /// unguarded Jacobi sweeps run first: every free node moves, all at once,
+  /// to the average of its edge neighbours (a harmonic placement in the
+  /// limit). They ignore the quality and may invert hexes: meant for a
+  /// placement far from smooth, such as the weave's on a large part, where
+  /// the guarded sweeps below are refused most of their moves. 0: none
+  int plain_sweeps = 0;
   /// maximal number of Laplacian sweeps
   int iterations = 50;
   /// fraction of the way to the average of the edge neighbours moved per sweep
@@ -67,6 +73,8 @@ struct Smooth_options {
 /// What `smooth()` did (scaled Jacobian: Verdict's definition; inverted:
 /// scaled Jacobian not positive).
 struct Smooth_report : Quality_change {
+  /// unguarded sweeps done (`Smooth_options::plain_sweeps`)
+  int plain_sweeps = 0;
   /// Laplacian sweeps done
   int iterations = 0;
   /// accepted Laplacian moves
@@ -115,6 +123,9 @@ inline double node_condition_energy(const Hex_mesh& mesh, const Node_hex_adjacen
 /// Smooths the interior nodes of `mesh` (`on_surface[i] == 0`); surface
 /// nodes never move.
 ///
+/// With `plain_sweeps`, unguarded Jacobi sweeps come first (they may invert
+/// hexes; the guarded sweeps and `untangle()` then work from there).
+///
 /// Gauss-Seidel Laplacian sweeps (nodes visited colour by colour, the nodes
 /// of one colour sharing no hex, in parallel) move each free node towards the average of
 /// its edge neighbours by `relaxation`; a move (tried at full, half and a
@@ -156,6 +167,31 @@ inline Smooth_report smooth(Hex_mesh& mesh, const Smooth_options& opt = {}) {
   std::vector<int> enb;
   internal::hex_geometry::make_edge_neighbours(mesh, eoff, enb);
   const double L = internal::hex_geometry::average_edge_length(mesh);
+  const int T = internal::hex_geometry::thread_count(opt.threads);
+  internal::Progress_lines progress(opt.progress, opt.progress_interval_seconds);
+
+  if (opt.plain_sweeps > 0) {
+    std::vector<Point_3d> next(free_nodes.size());
+    for (int it = 0; it < opt.plain_sweeps; ++it) {
+      internal::hex_geometry::parallel_chunks(free_nodes.size(), T, [&](std::size_t b, std::size_t e, int) {
+        for (std::size_t k = b; k < e; ++k) {
+          const std::size_t v = free_nodes[k];
+          if (eoff[v] == eoff[v + 1]) {
+            next[k] = mesh.points[v];
+            continue;
+          }
+          internal::hex_geometry::Vec3 avg{{0, 0, 0}};
+          for (std::size_t j = eoff[v]; j < eoff[v + 1]; ++j)
+            avg = internal::hex_geometry::add(avg, mesh.points[static_cast<std::size_t>(enb[j])]);
+          next[k] = internal::hex_geometry::scale(avg, 1.0 / static_cast<double>(eoff[v + 1] - eoff[v]));
+        }
+      });
+      for (std::size_t k = 0; k < free_nodes.size(); ++k) mesh.points[free_nodes[k]] = next[k];
+      if (progress.due())
+        progress.say("  smoothing: plain sweep %d of %d, %.0f s\n", it + 1, opt.plain_sweeps, progress.elapsed());
+    }
+    rep.plain_sweeps = opt.plain_sweeps;
+  }
 
   // scaled Jacobian per hex, kept up to date
   std::vector<double> sj(mesh.hexes.size());
@@ -170,7 +206,8 @@ inline Smooth_report smooth(Hex_mesh& mesh, const Smooth_options& opt = {}) {
     }
     return q;
   };
-  const bool keep_mean = opt.smart && opt.keep_mean && rep.inverted_before == 0;
+  const bool keep_mean = opt.smart && opt.keep_mean && rep.inverted_before == 0 &&
+                         (opt.plain_sweeps <= 0 || internal::hex_geometry::sj_stats(mesh, 1).inverted == 0);
   auto cached_sum = [&](std::size_t v) {
     double s = 0;
     for (std::size_t j = adj.begin(v); j < adj.end(v); ++j) s += sj[static_cast<std::size_t>(adj.hexes[j])];
@@ -223,9 +260,6 @@ inline Smooth_report smooth(Hex_mesh& mesh, const Smooth_options& opt = {}) {
       colour[v] = static_cast<int>(c);
     }
   }
-  const int T = internal::hex_geometry::thread_count(opt.threads);
-  internal::Progress_lines progress(opt.progress, opt.progress_interval_seconds);
-
   for (int it = 0; it < opt.iterations; ++it) {
     double maxmove = 0;
     for (const auto& cls : colours) {

@@ -19,6 +19,7 @@
 #include <CGAL/Whisker_weaving/Error.h>
 #include <CGAL/Whisker_weaving/Hex_mesh.h>
 #include <CGAL/Whisker_weaving/hex_mesh_validity.h>
+#include <CGAL/Whisker_weaving/internal/progress.h>
 #include <CGAL/Whisker_weaving/pillow.h>
 
 #include <algorithm>
@@ -26,6 +27,7 @@
 #include <array>
 #include <cstddef>
 #include <cstdint>
+#include <functional>
 #include <map>
 #include <set>
 #include <string>
@@ -49,6 +51,13 @@ struct Edge_split_options {
   std::size_t max_splits = 20;
   /// where the node copies go (see `Pillow_options`)
   Pillow_options pillow;
+  /// receives progress lines while the call runs (empty: silent): after a
+  /// split or a refused one, the splits so far and the valence of the edge.
+  /// At most one line per `progress_interval_seconds`, none in the first
+  /// interval
+  std::function<void(const std::string&)> progress;
+  /// see `progress`
+  double progress_interval_seconds = 1.0;
 };
 
 /// \ingroup PkgWhiskerWeavingRef
@@ -379,6 +388,12 @@ inline Edge_split_report split_high_valence_edges(Hex_mesh& mesh, const Edge_spl
   // undone when it made a valid mesh invalid.
   const bool valid_before =
       valence > options.max_valence && options.max_splits > 0 && check_hex_mesh(mesh, nullptr, true).valid;
+  internal::Progress_lines progress(options.progress, options.progress_interval_seconds);
+  auto say = [&](const char* what) {
+    if (progress.due())
+      progress.say("  splitting edges: %zu split, %zu refused, the last %s (valence %zu), %.0f s\n", rep.splits,
+                   rep.refused, what, valence, progress.elapsed());
+  };
   while (valence > options.max_valence && rep.splits < options.max_splits) {
     const int a = int(e >> 32), b = int(e & 0xffffffffu);
     const std::size_t nodes_before = mesh.points.size();
@@ -389,10 +404,12 @@ inline Edge_split_report split_high_valence_edges(Hex_mesh& mesh, const Edge_spl
       if (valid_before) mesh = std::move(before);
       refused.insert(e);
       ++rep.refused;
+      say("refused");
       e = worst_edge(valence);
       continue;
     }
     ++rep.splits;
+    say("split");
     if (mesh.on_surface.size() == nodes_before) mesh.on_surface.resize(mesh.points.size(), 0);
     if (!near_node.empty()) near_node.resize(mesh.points.size(), 1);  // copies are near
     e = worst_edge(valence);

@@ -74,6 +74,8 @@ with tempfile.TemporaryDirectory() as d:
                  [os.path.join(DATA, "good", "box_1x1x1.off"), "--padding", "x"],
                  [os.path.join(DATA, "good", "box_1x1x1.off"), "--padding", "11"],
                  [os.path.join(DATA, "good", "box_1x1x1.off"), "--padding", "-1"],
+                 [os.path.join(DATA, "good", "box_1x1x1.off"), "--plain-sweeps", "x"],
+                 [os.path.join(DATA, "good", "box_1x1x1.off"), "--plain-sweeps", "10001"],
                  [os.path.join(DATA, "good", "box_1x1x1.off"), "-o", "out.xyz"],
                  [os.path.join(DATA, "good", "box_1x1x1.off"), "-o"]):
         rc, out, err = run(args, d)
@@ -140,6 +142,18 @@ for rel in MUST_MODIFIED:
         check(n == rep["mesh"]["hexes"], f"{rel}: hex count as reported")
         print(f"{rel}: {n} hexes, sj min {rep['quality']['sj_min']:.3f} mean {rep['quality']['sj_mean']:.3f}")
 
+# --plain-sweeps N: a valid mesh of a part that needs untangling, the same
+# boundary; different interior positions than without
+with tempfile.TemporaryDirectory() as d:
+    src = os.path.join(DATA, "small", "fig10.off")
+    rc0, _, err0 = run([src, "-o", "a.vtk", "--surface-out", "s.off"], d)
+    rc1, _, err1 = run([src, "-o", "b.vtk", "--plain-sweeps", "200"], d)
+    check(rc0 == 0 and rc1 == 0, f"--plain-sweeps 200 on fig10: exit 0 (got {rc0}, {rc1}: {err1.strip()[:300]})")
+    if rc0 == 0 and rc1 == 0:
+        hexes_ok, n, conform, _ = check_mesh(os.path.join(d, "b.vtk"), os.path.join(d, "s.off"))
+        check(hexes_ok and conform, "--plain-sweeps 200 on fig10: valid, boundary = the surface")
+        check(open(os.path.join(d, "a.vtk"), "rb").read() != open(os.path.join(d, "b.vtk"), "rb").read(),
+              "--plain-sweeps 200 on fig10: the sweeps act (other interior positions)")
 # padding: --padding N adds N sheets parallel to the surface (one hex per
 # surface quad each) and keeps the boundary; auto pads a box (no degeneracy
 # left by the weave) with nothing, and a part that needed resolution with two

@@ -166,7 +166,7 @@ int main(int argc, char** argv) {
   // untangling and L-BFGS) are mapped and given back to the system when
   // freed. glibc's default raises that threshold after the first such free,
   // and the later arrays then stay in the heap: the 24.6k-quad sphere peaked
-  // at 539 MB that way, 421 MB with this (benchmark/Whisker_weaving/weave.md).
+  // at 539 MB that way, 421-469 MB with this (benchmark/Whisker_weaving/weave.md).
   mallopt(M_MMAP_THRESHOLD, 1 << 20);
 #endif
   Options opt;
@@ -174,6 +174,12 @@ int main(int argc, char** argv) {
   auto usage_error = [&](const std::string& m) {
     std::fprintf(stderr, "whisker_weave: %s\n(run whisker_weave --help for the options)\n", m.c_str());
     return 2;
+  };
+  // true when v is a whole number in [lo, hi], stored in n
+  auto whole_number = [](const std::string& v, long lo, long hi, long& n) {
+    char* end = nullptr;
+    n = std::strtol(v.c_str(), &end, 10);
+    return !v.empty() && *end == '\0' && n >= lo && n <= hi;
   };
   for (std::size_t i = 0; i < args.size(); ++i) {
     const std::string& a = args[i];
@@ -198,17 +204,15 @@ int main(int argc, char** argv) {
     } else if (a == "--padding") {
       std::string v;
       if (!value(v)) return usage_error("option --padding needs a number of layers or auto");
-      char* end = nullptr;
-      const long n = v == "auto" ? -1 : std::strtol(v.c_str(), &end, 10);
-      if (v != "auto" && (v.empty() || *end != '\0' || n < 0 || n > 10))
+      long n = -1;
+      if (v != "auto" && !whole_number(v, 0, 10, n))
         return usage_error("option --padding needs auto or a number of layers from 0 to 10, not '" + v + "'");
       opt.padding = int(n);
     } else if (a == "--plain-sweeps") {
       std::string v;
       if (!value(v)) return usage_error("option --plain-sweeps needs a number of sweeps");
-      char* end = nullptr;
-      const long n = std::strtol(v.c_str(), &end, 10);
-      if (v.empty() || *end != '\0' || n < 0 || n > 10000)
+      long n = 0;
+      if (!whole_number(v, 0, 10000, n))
         return usage_error("option --plain-sweeps needs a number of sweeps from 0 to 10000, not '" + v + "'");
       opt.plain_sweeps = int(n);
     } else if (a == "--fixed-surface") {

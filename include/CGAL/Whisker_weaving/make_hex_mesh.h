@@ -249,7 +249,7 @@ inline Finish_report finish_hex_mesh(Hex_mesh& mesh, const Quad_surface& surface
         // 42,577 inverted hexes after the guarded sweeps alone, 636 with 200
         // unguarded ones first).
         Smooth_options first = plain;
-        if (!inverted_hexes(mesh).empty()) first.plain_sweeps = options.plain_sweeps;
+        if (options.plain_sweeps > 0 && !inverted_hexes(mesh).empty()) first.plain_sweeps = options.plain_sweeps;
         smooth(mesh, first);
       }
       rep.seconds["smooth"] += mhm_now() - t;

@@ -861,12 +861,9 @@ inline std::size_t rd_one_by_one(Hex_mesh& mesh, bool meets, const Resolve_optio
 // The grouped pass for meets: one separating set per bad pair; the sets are
 // pillowed together when they are node-disjoint and none holds the partner of
 // another; kept when the defect count drops. Returns the number of pillows.
-// `known`, when not null, is topology_defects(mesh); `after` receives the
-// defects of the mesh on return (kept or not).
+// `cur` is topology_defects(mesh), on entry and on return.
 inline std::size_t rd_grouped_meets(Hex_mesh& mesh, const Resolve_options& opt, std::size_t& budget,
-                                    const Topology_defects* known, Topology_defects& after,
-                                    Progress_lines& progress) {
-  after = known ? *known : topology_defects(mesh);
+                                    Topology_defects& cur, Progress_lines& progress) {
   const auto bad = find_non_simplicial_meets(mesh);
   if (bad.empty()) return 0;
   const auto fh = rd_face_hexes(mesh);
@@ -897,15 +894,14 @@ inline std::size_t rd_grouped_meets(Hex_mesh& mesh, const Resolve_options& opt, 
     members.insert(s.begin(), s.end());
   }
   if (chosen.size() < 2 || chosen.size() > budget) return 0;
-  const Topology_defects before = after;
   Hex_mesh trial = mesh;
   for (const auto& s : chosen) pillow_hexes(trial, s, opt.pillow);
-  const Topology_defects t = topology_defects_after(mesh, before, rd_node_hexes(mesh), trial);
-  if (t.total() >= before.total()) return 0;
+  const Topology_defects t = topology_defects_after(mesh, cur, rd_node_hexes(mesh), trial);
+  if (t.total() >= cur.total()) return 0;
   mesh = std::move(trial);
-  after = t;
+  cur = t;
   budget -= chosen.size();
-  rd_say(progress, opt, budget, after);
+  rd_say(progress, opt, budget, cur);
   return chosen.size();
 }
 
@@ -1146,7 +1142,7 @@ inline Result<Resolve_report> resolve_degeneracies(Hex_mesh& mesh, const Quad_su
       if (options.group_meets) {
         std::size_t g;
         internal::Topology_defects cur = internal::topology_defects(mesh);
-        while ((g = internal::rd_grouped_meets(mesh, options, budget, &cur, cur, progress)) > 0) {
+        while ((g = internal::rd_grouped_meets(mesh, options, budget, cur, progress)) > 0) {
           n += g;
           rep.grouped_pillows += g;
         }

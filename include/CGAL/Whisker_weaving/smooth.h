@@ -169,6 +169,13 @@ inline Smooth_report smooth(Hex_mesh& mesh, const Smooth_options& opt = {}) {
   const double L = internal::hex_geometry::average_edge_length(mesh);
   const int T = internal::hex_geometry::thread_count(opt.threads);
   internal::Progress_lines progress(opt.progress, opt.progress_interval_seconds);
+  // the average of the edge neighbours of v (which has some)
+  auto edge_average = [&](std::size_t v) {
+    internal::hex_geometry::Vec3 avg{{0, 0, 0}};
+    for (std::size_t j = eoff[v]; j < eoff[v + 1]; ++j)
+      avg = internal::hex_geometry::add(avg, mesh.points[static_cast<std::size_t>(enb[j])]);
+    return internal::hex_geometry::scale(avg, 1.0 / static_cast<double>(eoff[v + 1] - eoff[v]));
+  };
 
   if (opt.plain_sweeps > 0) {
     std::vector<Point_3d> next(free_nodes.size());
@@ -176,14 +183,7 @@ inline Smooth_report smooth(Hex_mesh& mesh, const Smooth_options& opt = {}) {
       internal::hex_geometry::parallel_chunks(free_nodes.size(), T, [&](std::size_t b, std::size_t e, int) {
         for (std::size_t k = b; k < e; ++k) {
           const std::size_t v = free_nodes[k];
-          if (eoff[v] == eoff[v + 1]) {
-            next[k] = mesh.points[v];
-            continue;
-          }
-          internal::hex_geometry::Vec3 avg{{0, 0, 0}};
-          for (std::size_t j = eoff[v]; j < eoff[v + 1]; ++j)
-            avg = internal::hex_geometry::add(avg, mesh.points[static_cast<std::size_t>(enb[j])]);
-          next[k] = internal::hex_geometry::scale(avg, 1.0 / static_cast<double>(eoff[v + 1] - eoff[v]));
+          next[k] = eoff[v] == eoff[v + 1] ? mesh.points[v] : edge_average(v);
         }
       });
       for (std::size_t k = 0; k < free_nodes.size(); ++k) mesh.points[free_nodes[k]] = next[k];
@@ -206,8 +206,9 @@ inline Smooth_report smooth(Hex_mesh& mesh, const Smooth_options& opt = {}) {
     }
     return q;
   };
+  // no hex inverted at the call, nor after the plain sweeps
   const bool keep_mean = opt.smart && opt.keep_mean && rep.inverted_before == 0 &&
-                         (opt.plain_sweeps <= 0 || internal::hex_geometry::sj_stats(mesh, 1).inverted == 0);
+                         std::none_of(sj.begin(), sj.end(), [](double x) { return !(x > 0); });
   auto cached_sum = [&](std::size_t v) {
     double s = 0;
     for (std::size_t j = adj.begin(v); j < adj.end(v); ++j) s += sj[static_cast<std::size_t>(adj.hexes[j])];
@@ -269,10 +270,7 @@ inline Smooth_report smooth(Hex_mesh& mesh, const Smooth_options& opt = {}) {
         for (std::size_t idx = b; idx < e; ++idx) {
           const std::size_t v = cls[idx];
           if (eoff[v] == eoff[v + 1]) continue;
-          internal::hex_geometry::Vec3 avg{{0, 0, 0}};
-          for (std::size_t k = eoff[v]; k < eoff[v + 1]; ++k)
-            avg = internal::hex_geometry::add(avg, mesh.points[static_cast<std::size_t>(enb[k])]);
-          avg = internal::hex_geometry::scale(avg, 1.0 / static_cast<double>(eoff[v + 1] - eoff[v]));
+          const internal::hex_geometry::Vec3 avg = edge_average(v);
           const internal::hex_geometry::Vec3 p0 = mesh.points[v];
           const internal::hex_geometry::Vec3 d =
               internal::hex_geometry::scale(internal::hex_geometry::sub(avg, p0), opt.relaxation);

@@ -203,3 +203,49 @@ TEST_CASE("split_high_valence_edges never makes a valid mesh invalid (woven rand
   CHECK(refused > 0);   // ...and the undoing of splits that would break the mesh
   WARN("splits " << splits << ", refused " << refused << " over " << meshes << " meshes");
 }
+
+TEST_CASE("split_high_valence_edges' local bookkeeping matches whole-mesh recounts (woven random surfaces)",
+          "[random]") {
+  // split_high_valence_edges() checks each split by counting the defects of
+  // check_hex_mesh() around it (internal/topology_defects.h) and keeps the
+  // edges above the bar up to date from the changed hexes only. Both are
+  // compared here with the whole-mesh computations on every split tried,
+  // including splits that break the mesh (the bar is low enough for cuts
+  // that are not clean discs).
+  std::size_t tried = 0, valid_after = 0, invalid_after = 0;
+  for (std::uint32_t seed = 0; seed < 24; ++seed) {
+    const Quad_surface s = make_random_simple_surface(seed);
+    Weave_result w = weave(s, Default_weaving_policy());
+    REQUIRE(w.report.complete);
+    Resolve_options ro;
+    ro.surface_node_map = &w.surface_node_map;
+    if (!resolve_degeneracies(w.mesh, s, ro).ok()) continue;
+    Hex_mesh m = w.mesh;
+    if (!check_hex_mesh(m, nullptr, true).valid) continue;
+    INFO("seed " << seed);
+    const std::size_t bar = 4;
+    internal::High_valence_edges tracked(m, bar);
+    for (int step = 0; step < 12 && !tracked.edges().empty(); ++step) {
+      // the edges the tracker gives are those of a recount
+      REQUIRE(tracked.edges() == internal::High_valence_edges(m, bar).edges());
+      const std::uint64_t e = std::next(tracked.edges().begin(), step % tracked.edges().size())->first;
+      Hex_mesh t = m;
+      if (!split_edge(t, int(e >> 32), int(e & 0xffffffffu)).ok()) continue;
+      ++tried;
+      const bool local = internal::no_defects(
+          internal::topology_defects_after(m, internal::Topology_defects{}, internal::rd_node_hexes(m), t));
+      const bool whole = check_hex_mesh(t, nullptr, true).valid;
+      CHECK(local == whole);
+      if (!whole) {
+        ++invalid_after;
+        continue;
+      }
+      ++valid_after;
+      tracked.update(m.hexes, t);
+      m = std::move(t);
+    }
+  }
+  CHECK(valid_after > 50);
+  CHECK(invalid_after > 0);  // the broken splits are seen as broken
+  WARN("splits tried " << tried << ": " << valid_after << " valid, " << invalid_after << " invalid");
+}

@@ -13,6 +13,7 @@
 #include <CGAL/Whisker_weaving/Quad_surface.h>
 #include <CGAL/Whisker_weaving/hex_mesh_validity.h>
 #include <CGAL/Whisker_weaving/internal/progress.h>
+#include <CGAL/Whisker_weaving/internal/topology_defects.h>
 #include <CGAL/Whisker_weaving/pillow.h>
 
 #include <algorithm>
@@ -23,10 +24,6 @@
 #include <cstddef>
 #include <cstdint>
 #include <functional>
-#ifdef CGAL_WHISKER_WEAVING_CHECK_DEFECTS
-#include <cstdio>
-#include <cstdlib>
-#endif
 #include <map>
 #include <set>
 #include <string>
@@ -97,52 +94,10 @@ namespace internal {
 inline std::uint64_t rd_directed_key(int a, int b) {
   return (static_cast<std::uint64_t>(static_cast<std::uint32_t>(a)) << 32) | static_cast<std::uint32_t>(b);
 }
-inline std::vector<int> rd_distinct(const std::array<int, 8>& h) {
-  std::vector<int> s(h.begin(), h.end());
-  std::sort(s.begin(), s.end());
-  s.erase(std::unique(s.begin(), s.end()), s.end());
-  return s;
-}
-inline bool rd_has_edge(const std::array<int, 8>& h, int a, int b) {
-  for (const auto& E : hex_edges())
-    if (edge_key(h[E[0]], h[E[1]]) == edge_key(a, b)) return true;
-  return false;
-}
-inline bool rd_has_face(const std::array<int, 8>& h, const std::array<int, 4>& key) {
-  for (int lf = 0; lf < 6; ++lf)
-    if (sorted_quad(hex_face_nodes(h, lf)) == key) return true;
-  return false;
-}
-// true when hexes a and b with common nodes c (sorted, distinct) meet properly
-inline bool rd_meet_ok(const std::array<int, 8>& a, const std::array<int, 8>& b, const std::vector<int>& c) {
-  if (c.size() <= 1) return true;
-  if (c.size() == 2) return rd_has_edge(a, c[0], c[1]) && rd_has_edge(b, c[0], c[1]);
-  if (c.size() == 4) {
-    const std::array<int, 4> key = {{c[0], c[1], c[2], c[3]}};
-    return rd_has_face(a, key) && rd_has_face(b, key);
-  }
-  return false;
-}
-
-// node -> hexes using it (each hex once)
-inline std::vector<std::vector<int>> rd_node_hexes(const Hex_mesh& m) {
-  std::vector<std::vector<int>> nh(m.points.size());
-  for (std::size_t h = 0; h < m.hexes.size(); ++h)
-    for (int v : rd_distinct(m.hexes[h])) nh[static_cast<std::size_t>(v)].push_back(static_cast<int>(h));
-  return nh;
-}
 
 // face key (sorted_quad) -> the hexes having that face, once per occurrence
 using Face_hexes = std::unordered_map<std::array<int, 4>, std::vector<int>, Index_array_hash>;
 
-// number of times each face key occurs
-inline std::unordered_map<std::array<int, 4>, int, Index_array_hash> rd_face_counts(const Hex_mesh& m) {
-  std::unordered_map<std::array<int, 4>, int, Index_array_hash> c;
-  c.reserve(3 * m.hexes.size() + 16);
-  for (const auto& h : m.hexes)
-    for (int lf = 0; lf < 6; ++lf) c[sorted_quad(hex_face_nodes(h, lf))]++;
-  return c;
-}
 
 inline Point_3d rd_face_normal(const std::vector<Point_3d>& P, const std::array<int, 4>& f) {
   const auto& p0 = P[static_cast<std::size_t>(f[0])];
@@ -361,42 +316,6 @@ inline std::vector<Degeneracy_detail> find_through_cells(const Hex_mesh& mesh, c
   return out;
 }
 
-namespace internal {
-
-// Calls f(h, g, common nodes) for every pair of hexes h < g that is a
-// non-simplicial meet (see `find_non_simplicial_meets()`), in increasing
-// order of h, then g; the common nodes in increasing order.
-template <class F>
-void for_each_non_simplicial_meet(const Hex_mesh& mesh, F&& f) {
-  const auto nh = rd_node_hexes(mesh);
-  const auto fc = rd_face_counts(mesh);
-  std::vector<std::pair<int, int>> shared;  // (other hex, common node), grouped by hex below
-  std::vector<int> common;
-  for (std::size_t h = 0; h < mesh.hexes.size(); ++h) {
-    shared.clear();
-    for (int v : rd_distinct(mesh.hexes[h]))
-      for (int g : nh[static_cast<std::size_t>(v)])
-        if (g > static_cast<int>(h)) shared.push_back({g, v});
-    // by hex, each hex's nodes kept in increasing order (they were pushed so)
-    std::stable_sort(shared.begin(), shared.end(),
-                     [](const std::pair<int, int>& a, const std::pair<int, int>& b) { return a.first < b.first; });
-    for (std::size_t i = 0; i < shared.size();) {
-      const int g = shared[i].first;
-      common.clear();
-      for (; i < shared.size() && shared[i].first == g; ++i) common.push_back(shared[i].second);
-      if (rd_meet_ok(mesh.hexes[h], mesh.hexes[static_cast<std::size_t>(g)], common)) {
-        // a common face that more than two hexes have is not one face either
-        if (common.size() != 4) continue;
-        auto it = fc.find({{common[0], common[1], common[2], common[3]}});
-        if (it == fc.end() || it->second <= 2) continue;
-      }
-      f(static_cast<int>(h), g, common);
-    }
-  }
-}
-
-}  // namespace internal
-
 /// \ingroup PkgWhiskerWeavingRef
 /// Non-simplicial meets: pairs of hexes whose common nodes are not a common
 /// vertex, edge or face of both (3 common nodes, 2 that are not an edge of
@@ -474,166 +393,9 @@ inline std::vector<Degeneracy_detail> find_boundary_dihedral(const Hex_mesh& mes
   return out;
 }
 
-// ===================================================================== topology score
+// ===================================================================== shrink sets
 
 namespace internal {
-
-// Number of topological defects (the checks of check_hex_mesh, counted):
-// used to judge a candidate pillow. 0 for a valid mesh (Euler aside).
-struct Topology_defects {
-  std::size_t meets = 0, repeated = 0, overfull_faces = 0, bad_edges = 0, bad_boundary_edges = 0, duplicates = 0;
-  long euler = 1;
-  // the defects no pillow should trade a meet for weigh more
-  std::size_t total() const {
-    return meets + repeated + 3 * (overfull_faces + bad_edges + bad_boundary_edges + duplicates +
-                                   static_cast<std::size_t>(std::labs(euler - 1)));
-  }
-};
-
-inline Topology_defects topology_defects(const Hex_mesh& mesh) {
-  Topology_defects d;
-  internal::for_each_non_simplicial_meet(mesh, [&](int, int, const std::vector<int>&) { ++d.meets; });
-  d.repeated = find_non_distinct_sup_cells(mesh).size();
-  const std::size_t H = mesh.hexes.size();
-  {
-    std::unordered_set<std::array<int, 8>, Index_array_hash> seen;
-    seen.reserve(H + 16);
-    for (const auto& h : mesh.hexes) {
-      auto s = h;
-      std::sort(s.begin(), s.end());
-      if (!seen.insert(s).second) ++d.duplicates;
-    }
-  }
-  std::unordered_map<std::array<int, 4>, int, Index_array_hash> fid;
-  fid.reserve(3 * H + 16);
-  std::vector<int> fcount;
-  std::vector<std::array<int, 6>> hf(H);
-  for (std::size_t h = 0; h < H; ++h)
-    for (int lf = 0; lf < 6; ++lf) {
-      auto ins = fid.emplace(sorted_quad(hex_face_nodes(mesh.hexes[h], lf)), static_cast<int>(fcount.size()));
-      if (ins.second) fcount.push_back(0);
-      fcount[static_cast<std::size_t>(ins.first->second)]++;
-      hf[h][lf] = ins.first->second;
-    }
-  for (int c : fcount)
-    if (c > 2) ++d.overfull_faces;
-  std::unordered_map<std::uint64_t, int> eid;
-  std::vector<int> ehex;
-  for (std::size_t h = 0; h < H; ++h)
-    for (const auto& E : hex_edges()) {
-      auto ins = eid.emplace(edge_key(mesh.hexes[h][E[0]], mesh.hexes[h][E[1]]), static_cast<int>(ehex.size()));
-      if (ins.second) ehex.push_back(0);
-      ehex[static_cast<std::size_t>(ins.first->second)]++;
-    }
-  std::vector<std::vector<int>> ef(ehex.size());
-  std::unordered_map<std::uint64_t, int> bedge;
-  for (std::size_t h = 0; h < H; ++h)
-    for (int lf = 0; lf < 6; ++lf) {
-      const auto q = hex_face_nodes(mesh.hexes[h], lf);
-      for (int i = 0; i < 4; ++i) {
-        const auto k = edge_key(q[i], q[(i + 1) % 4]);
-        ef[static_cast<std::size_t>(eid[k])].push_back(hf[h][lf]);
-        if (fcount[static_cast<std::size_t>(hf[h][lf])] == 1) bedge[k]++;
-      }
-    }
-  for (std::size_t e = 0; e < ef.size(); ++e) {
-    auto& fl = ef[e];
-    std::sort(fl.begin(), fl.end());
-    fl.erase(std::unique(fl.begin(), fl.end()), fl.end());
-    std::size_t nb = 0;
-    for (int f : fl)
-      if (fcount[static_cast<std::size_t>(f)] == 1) ++nb;
-    const std::size_t ni = fl.size() - nb, nh = static_cast<std::size_t>(ehex[e]);
-    if (!((nb == 0 && ni == nh) || (nb == 2 && ni + 1 == nh))) ++d.bad_edges;
-  }
-  for (const auto& be : bedge)
-    if (be.second != 2) ++d.bad_boundary_edges;
-  std::vector<char> used(mesh.points.size(), 0);
-  for (const auto& h : mesh.hexes)
-    for (int v : h) used[static_cast<std::size_t>(v)] = 1;
-  const long V = static_cast<long>(std::count(used.begin(), used.end(), 1));
-  d.euler = V - static_cast<long>(ehex.size()) + static_cast<long>(fcount.size()) - static_cast<long>(H);
-  return d;
-}
-
-// The hexes `region` of `mesh` as a mesh of their own, nodes renumbered
-// (the topology of those hexes, without positions).
-inline Hex_mesh rd_sub_mesh(const Hex_mesh& mesh, const std::vector<int>& region) {
-  Hex_mesh sub;
-  sub.hexes.reserve(region.size());
-  std::unordered_map<int, int> id;
-  id.reserve(8 * region.size() + 16);
-  for (int h : region) {
-    std::array<int, 8> c = mesh.hexes[static_cast<std::size_t>(h)];
-    for (int& v : c) v = id.emplace(v, static_cast<int>(id.size())).first->second;
-    sub.hexes.push_back(c);
-  }
-  sub.points.assign(id.size(), Point_3d{{0, 0, 0}});
-  return sub;
-}
-
-// The topological defects of `after`, a copy of `before` in which some
-// hexes were changed in place and some appended (none removed), from
-// `d_before` = topology_defects(before) and `nh_before` =
-// rd_node_hexes(before), counting only around the change; the same numbers
-// as topology_defects(after). Every defect (and every cell of the Euler
-// characteristic) belongs to an entity (hex, pair of hexes, face, edge,
-// node) and is decided by the hexes containing it. Let K be the nodes of
-// the changed and appended hexes (before and after the change). An entity
-// with no node in K is contained by unchanged hexes only, the same in both
-// meshes; one with a node in K only by hexes having a node in K. So each
-// count changes by as much as it changes between the two sub-meshes made of
-// the hexes with a node in K, before and after.
-inline Topology_defects topology_defects_after(const Hex_mesh& before, const Topology_defects& d_before,
-                                               const std::vector<std::vector<int>>& nh_before,
-                                               const Hex_mesh& after) {
-  const std::size_t Hb = before.hexes.size(), Ha = after.hexes.size();
-  if (Ha < Hb || after.points.size() < before.points.size() || nh_before.size() != before.points.size())
-    return topology_defects(after);
-  std::vector<int> key;
-  for (std::size_t h = 0; h < Ha; ++h) {
-    if (h < Hb && after.hexes[h] == before.hexes[h]) continue;
-    if (h < Hb) key.insert(key.end(), before.hexes[h].begin(), before.hexes[h].end());
-    key.insert(key.end(), after.hexes[h].begin(), after.hexes[h].end());
-  }
-  if (key.empty()) return d_before;
-  std::sort(key.begin(), key.end());
-  key.erase(std::unique(key.begin(), key.end()), key.end());
-  // the hexes with a node in K: the same indices in both meshes (a changed
-  // hex had only nodes of K), plus the appended ones after
-  std::vector<int> region;
-  for (int v : key)
-    if (v >= 0 && static_cast<std::size_t>(v) < nh_before.size())
-      region.insert(region.end(), nh_before[static_cast<std::size_t>(v)].begin(),
-                    nh_before[static_cast<std::size_t>(v)].end());
-  std::sort(region.begin(), region.end());
-  region.erase(std::unique(region.begin(), region.end()), region.end());
-  const Topology_defects b = topology_defects(rd_sub_mesh(before, region));
-  for (std::size_t h = Hb; h < Ha; ++h) region.push_back(static_cast<int>(h));
-  const Topology_defects a = topology_defects(rd_sub_mesh(after, region));
-  auto shift = [](std::size_t whole, std::size_t old_part, std::size_t new_part) {
-    return whole - old_part + new_part;  // old_part is a part of whole
-  };
-  Topology_defects d;
-  d.meets = shift(d_before.meets, b.meets, a.meets);
-  d.repeated = shift(d_before.repeated, b.repeated, a.repeated);
-  d.overfull_faces = shift(d_before.overfull_faces, b.overfull_faces, a.overfull_faces);
-  d.bad_edges = shift(d_before.bad_edges, b.bad_edges, a.bad_edges);
-  d.bad_boundary_edges = shift(d_before.bad_boundary_edges, b.bad_boundary_edges, a.bad_boundary_edges);
-  d.duplicates = shift(d_before.duplicates, b.duplicates, a.duplicates);
-  d.euler = d_before.euler - b.euler + a.euler;
-#ifdef CGAL_WHISKER_WEAVING_CHECK_DEFECTS
-  const Topology_defects full = topology_defects(after);
-  // a debugging check of the local count against the whole one
-  if (!(full.meets == d.meets && full.repeated == d.repeated && full.overfull_faces == d.overfull_faces &&
-        full.bad_edges == d.bad_edges && full.bad_boundary_edges == d.bad_boundary_edges &&
-        full.duplicates == d.duplicates && full.euler == d.euler)) {
-    std::fprintf(stderr, "topology_defects_after: local count differs from the whole one\n");
-    std::abort();
-  }
-#endif
-  return d;
-}
 
 // The hexes of a shrink set around hex h that separates h from hex g: h,
 // then the neighbours across every face f of a set hex whose nodes meet g in

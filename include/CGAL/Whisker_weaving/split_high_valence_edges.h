@@ -20,6 +20,7 @@
 #include <CGAL/Whisker_weaving/Hex_mesh.h>
 #include <CGAL/Whisker_weaving/hex_mesh_validity.h>
 #include <CGAL/Whisker_weaving/internal/progress.h>
+#include <CGAL/Whisker_weaving/internal/topology_defects.h>
 #include <CGAL/Whisker_weaving/pillow.h>
 
 #include <algorithm>
@@ -82,35 +83,6 @@ struct Edge_split_report {
 
 namespace internal {
 
-
-/// edge key -> the hexes having that edge; boundary edges (edges of a face
-/// that only one hex has) are marked in `on_boundary`
-struct Edge_rings {
-  std::unordered_map<std::uint64_t, std::vector<int>> hexes;
-  std::unordered_map<std::uint64_t, char> on_boundary;
-};
-
-inline Edge_rings make_edge_rings(const Hex_mesh& mesh) {
-  Edge_rings r;
-  // sorted face -> (number of hexes having it, the face as a node cycle)
-  std::map<std::array<int, 4>, std::pair<int, std::array<int, 4>>> faces;
-  for (std::size_t h = 0; h < mesh.hexes.size(); ++h) {
-    const auto& c = mesh.hexes[h];
-    for (const auto& e : hex_edges()) r.hexes[edge_key(c[e[0]], c[e[1]])].push_back(int(h));
-    for (const auto& f : hex_faces()) {
-      const std::array<int, 4> cycle{{c[f[0]], c[f[1]], c[f[2]], c[f[3]]}};
-      std::array<int, 4> k = cycle;
-      std::sort(k.begin(), k.end());
-      auto& slot = faces[k];
-      slot.first++;
-      slot.second = cycle;
-    }
-  }
-  for (const auto& kv : faces)
-    if (kv.second.first == 1)  // a face of the mesh boundary: its 4 edges are boundary edges
-      for (int i = 0; i < 4; ++i) r.on_boundary[edge_key(kv.second.second[i], kv.second.second[(i + 1) % 4])] = 1;
-  return r;
-}
 
 /// the faces of hex `h` that contain both `a` and `b`, as sorted keys
 inline std::vector<std::array<int, 4>> faces_with_edge(const Hex_mesh& mesh, int h, int a, int b) {
@@ -330,26 +302,167 @@ inline std::vector<char> nodes_of(const Hex_mesh& mesh, const std::vector<int>& 
   return in;
 }
 
+/// the edges of the faces of `mesh` that only one hex has (the mesh
+/// boundary), sorted
+inline std::vector<std::uint64_t> boundary_edges(const Hex_mesh& mesh) {
+  // (sorted face, hex * 6 + local face), grouped by face by a sort: flat
+  // arrays, not a map of all faces (a fraction of the memory and time)
+  std::vector<std::pair<std::array<int, 4>, int>> faces;
+  faces.reserve(6 * mesh.hexes.size());
+  for (std::size_t h = 0; h < mesh.hexes.size(); ++h) {
+    const auto& c = mesh.hexes[h];
+    for (int lf = 0; lf < 6; ++lf) {
+      const auto& f = hex_faces()[std::size_t(lf)];
+      std::array<int, 4> k{{c[f[0]], c[f[1]], c[f[2]], c[f[3]]}};
+      std::sort(k.begin(), k.end());
+      faces.push_back({k, int(6 * h) + lf});
+    }
+  }
+  std::sort(faces.begin(), faces.end());
+  std::vector<std::uint64_t> out;
+  for (std::size_t i = 0; i < faces.size();) {
+    std::size_t j = i;
+    while (j < faces.size() && faces[j].first == faces[i].first) ++j;
+    if (j - i == 1) {
+      const auto& c = mesh.hexes[std::size_t(faces[i].second / 6)];
+      const auto& f = hex_faces()[std::size_t(faces[i].second % 6)];
+      for (int k = 0; k < 4; ++k) out.push_back(edge_key(c[f[std::size_t(k)]], c[f[std::size_t((k + 1) % 4)]]));
+    }
+    i = j;
+  }
+  std::sort(out.begin(), out.end());
+  out.erase(std::unique(out.begin(), out.end()), out.end());
+  return out;
+}
+
 /// the interior edge (both ends in `near_node` unless it is empty, not in
 /// `refused`) shared by the most hexes: its key, its valence in `valence`
-/// (0 when there is none); ties go to the smaller key, so the result does
-/// not depend on hash order
+/// (0 when there is none); ties go to the smaller key
 inline std::uint64_t worst_interior_edge(const Hex_mesh& mesh, const std::vector<char>& near_node,
                                          const std::set<std::uint64_t>& refused, std::size_t& valence) {
-  Edge_rings rings = make_edge_rings(mesh);
+  std::vector<std::uint64_t> keys;
+  keys.reserve(12 * mesh.hexes.size());
+  for (const auto& c : mesh.hexes)
+    for (const auto& e : hex_edges()) keys.push_back(edge_key(c[e[0]], c[e[1]]));
+  std::sort(keys.begin(), keys.end());
+  const std::vector<std::uint64_t> boundary = boundary_edges(mesh);
   std::uint64_t best = 0;
   valence = 0;
-  for (const auto& kv : rings.hexes) {
-    if (rings.on_boundary.count(kv.first) || refused.count(kv.first)) continue;
-    const int a = int(kv.first >> 32), b = int(kv.first & 0xffffffffu);
+  for (std::size_t i = 0; i < keys.size();) {
+    std::size_t j = i;
+    while (j < keys.size() && keys[j] == keys[i]) ++j;
+    const std::uint64_t k = keys[i];
+    const std::size_t n = j - i;
+    i = j;
+    if (n <= valence) continue;  // keys ascend: an equal valence later has a larger key
+    if (std::binary_search(boundary.begin(), boundary.end(), k) || refused.count(k)) continue;
+    const int a = int(k >> 32), b = int(k & 0xffffffffu);
     if (!near_node.empty() && !(near_node[std::size_t(a)] && near_node[std::size_t(b)])) continue;
-    if (kv.second.size() > valence || (kv.second.size() == valence && kv.first < best)) {
-      valence = kv.second.size();
-      best = kv.first;
-    }
+    valence = n;
+    best = k;
   }
   return best;
 }
+
+/// The interior edges shared by more than `threshold` hexes, with their
+/// valence, kept up to date across splits. A split (a pillow) changes some
+/// hexes in place and appends others; only the edges at a node of those
+/// hexes (before or after) can change, and every hex around such an edge has
+/// that node, so they are recounted from the hexes with a node there alone
+/// (the whole-mesh recount cost 3.6 s per split at 270k hexes).
+class High_valence_edges {
+ public:
+  High_valence_edges(const Hex_mesh& mesh, std::size_t threshold) : threshold_(threshold) {
+    std::vector<std::uint64_t> keys;
+    keys.reserve(12 * mesh.hexes.size());
+    for (const auto& c : mesh.hexes)
+      for (const auto& e : hex_edges()) keys.push_back(edge_key(c[e[0]], c[e[1]]));
+    std::vector<int> all(mesh.hexes.size());
+    for (std::size_t h = 0; h < all.size(); ++h) all[h] = int(h);
+    add(mesh, all, std::move(keys));
+  }
+
+  /// edge -> valence, interior edges above the threshold only, by key
+  const std::map<std::uint64_t, std::size_t>& edges() const { return valence_; }
+
+  /// after a change of `before` into `mesh` (hexes changed in place,
+  /// appended, none removed)
+  void update(const std::vector<std::array<int, 8>>& before, const Hex_mesh& mesh) {
+    std::vector<char> changed_node(mesh.points.size(), 0);
+    bool any = false;
+    for (std::size_t h = 0; h < mesh.hexes.size(); ++h) {
+      if (h < before.size() && mesh.hexes[h] == before[h]) continue;
+      any = true;
+      for (int v : mesh.hexes[h]) changed_node[std::size_t(v)] = 1;
+      if (h < before.size())
+        for (int v : before[h]) changed_node[std::size_t(v)] = 1;
+    }
+    if (!any) return;
+    auto at_changed = [&](std::uint64_t k) {
+      return changed_node[std::size_t(k >> 32)] || changed_node[std::size_t(k & 0xffffffffu)];
+    };
+    for (auto it = valence_.begin(); it != valence_.end();)
+      it = at_changed(it->first) ? valence_.erase(it) : std::next(it);
+    std::vector<int> region;
+    std::vector<std::uint64_t> keys;
+    for (std::size_t h = 0; h < mesh.hexes.size(); ++h) {
+      const auto& c = mesh.hexes[h];
+      bool in = false;
+      for (int v : c) in = in || changed_node[std::size_t(v)];
+      if (!in) continue;
+      region.push_back(int(h));
+      for (const auto& e : hex_edges()) {
+        const std::uint64_t k = edge_key(c[e[0]], c[e[1]]);
+        if (at_changed(k)) keys.push_back(k);
+      }
+    }
+    add(mesh, region, std::move(keys));
+  }
+
+ private:
+  // counts `keys` (one per hex edge of `hexes`, which hold every hex around
+  // each of them) and keeps those above the threshold that are interior
+  void add(const Hex_mesh& mesh, const std::vector<int>& hexes, std::vector<std::uint64_t> keys) {
+    std::sort(keys.begin(), keys.end());
+    std::unordered_map<std::uint64_t, std::vector<int>> ring;  // candidate -> its hexes
+    for (std::size_t i = 0; i < keys.size();) {
+      std::size_t j = i;
+      while (j < keys.size() && keys[j] == keys[i]) ++j;
+      if (j - i > threshold_) ring[keys[i]];
+      i = j;
+    }
+    if (ring.empty()) return;
+    for (int h : hexes) {
+      const auto& c = mesh.hexes[std::size_t(h)];
+      for (const auto& e : hex_edges()) {
+        auto it = ring.find(edge_key(c[e[0]], c[e[1]]));
+        if (it != ring.end()) it->second.push_back(h);
+      }
+    }
+    // an edge of a face that one hex only has is on the mesh boundary; every
+    // hex with such a face has the edge, so its ring holds them all
+    std::map<std::array<int, 4>, int> faces;
+    for (const auto& kv : ring) {
+      faces.clear();
+      for (int h : kv.second) {
+        const auto& c = mesh.hexes[std::size_t(h)];
+        for (const auto& f : hex_faces())
+          for (int i = 0; i < 4; ++i)
+            if (edge_key(c[f[std::size_t(i)]], c[f[std::size_t((i + 1) % 4)]]) == kv.first) {
+              std::array<int, 4> k{{c[f[0]], c[f[1]], c[f[2]], c[f[3]]}};
+              std::sort(k.begin(), k.end());
+              ++faces[k];
+            }
+      }
+      bool boundary = false;
+      for (const auto& fk : faces) boundary = boundary || fk.second == 1;
+      if (!boundary) valence_[kv.first] = kv.second.size();
+    }
+  }
+
+  std::size_t threshold_;
+  std::map<std::uint64_t, std::size_t> valence_;
+};
 
 }  // namespace internal
 
@@ -378,16 +491,40 @@ inline Edge_split_report split_high_valence_edges(Hex_mesh& mesh, const Edge_spl
   std::vector<char> near_node = internal::nodes_of(mesh, options.near_hexes);
   // edges whose split was undone (or impossible): not tried again
   std::set<std::uint64_t> refused;
-  auto worst_edge = [&](std::size_t& valence) { return internal::worst_interior_edge(mesh, near_node, refused, valence); };
   std::size_t valence = 0;
-  std::uint64_t e = worst_edge(valence);
+  internal::worst_interior_edge(mesh, near_node, refused, valence);
   rep.max_valence_before = valence;
+  if (valence <= options.max_valence || options.max_splits == 0) {
+    rep.max_valence_after = valence;
+    rep.hexes_after = mesh.hexes.size();
+    return rep;
+  }
+  // the same choice as worst_interior_edge() among the edges above the
+  // threshold: the highest valence, then the smallest key
+  internal::High_valence_edges high(mesh, options.max_valence);
+  auto worst_edge = [&](std::size_t& v) {
+    std::uint64_t best = 0;
+    v = 0;
+    for (const auto& kv : high.edges()) {
+      if (refused.count(kv.first)) continue;
+      const int a = int(kv.first >> 32), b = int(kv.first & 0xffffffffu);
+      if (!near_node.empty() && !(near_node[std::size_t(a)] && near_node[std::size_t(b)])) continue;
+      if (kv.second > v) {
+        v = kv.second;
+        best = kv.first;
+      }
+    }
+    return best;
+  };
+  std::uint64_t e = worst_edge(valence);
   // A split keeps a valid mesh valid in the cases we could analyse, but a
   // half star whose cut is not a clean disc (a node link that is not a
   // sphere near the cut) can glue faces wrongly: each split is checked, and
-  // undone when it made a valid mesh invalid.
-  const bool valid_before =
-      valence > options.max_valence && options.max_splits > 0 && check_hex_mesh(mesh, nullptr, true).valid;
+  // undone when it made a valid mesh invalid. The check counts the defects
+  // of check_hex_mesh() around the split only (internal/topology_defects.h:
+  // the same verdict; the whole check cost 6 s per split at 270k hexes).
+  const bool valid_before = check_hex_mesh(mesh, nullptr, true).valid;
+  internal::Topology_defects none;  // the counts of a valid mesh
   internal::Progress_lines progress(options.progress, options.progress_interval_seconds);
   auto say = [&](const char* what) {
     if (progress.due())
@@ -397,11 +534,11 @@ inline Edge_split_report split_high_valence_edges(Hex_mesh& mesh, const Edge_spl
   while (valence > options.max_valence && rep.splits < options.max_splits) {
     const int a = int(e >> 32), b = int(e & 0xffffffffu);
     const std::size_t nodes_before = mesh.points.size();
-    Hex_mesh before;
-    if (valid_before) before = mesh;
+    Hex_mesh before = mesh;
     const bool ok = split_edge(mesh, a, b, options.pillow).ok();
-    if (!ok || (valid_before && !check_hex_mesh(mesh, nullptr, true).valid)) {
-      if (valid_before) mesh = std::move(before);
+    if (!ok || (valid_before && !internal::no_defects(internal::topology_defects_after(
+                                     before, none, internal::rd_node_hexes(before), mesh)))) {
+      mesh = std::move(before);
       refused.insert(e);
       ++rep.refused;
       say("refused");
@@ -412,8 +549,10 @@ inline Edge_split_report split_high_valence_edges(Hex_mesh& mesh, const Edge_spl
     say("split");
     if (mesh.on_surface.size() == nodes_before) mesh.on_surface.resize(mesh.points.size(), 0);
     if (!near_node.empty()) near_node.resize(mesh.points.size(), 1);  // copies are near
+    high.update(before.hexes, mesh);
     e = worst_edge(valence);
   }
+  internal::worst_interior_edge(mesh, near_node, refused, valence);
   rep.max_valence_after = valence;
   rep.hexes_after = mesh.hexes.size();
   return rep;

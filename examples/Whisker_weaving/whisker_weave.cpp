@@ -65,10 +65,13 @@ const char* usage_text =
     "                         the structured grid), and once more with one more\n"
     "                         layer, then with one fewer, if hexes are still\n"
     "                         inverted at the end\n"
-    "  --plain-sweeps N       unguarded Laplacian sweeps (0-10000) before the first\n"
+    "  --plain-sweeps N|auto  unguarded Laplacian sweeps (0-10000) before the first\n"
     "                         smoothing, when the weave's placement leaves hexes\n"
-    "                         inverted: for large parts (a 48k-quad sphere needs\n"
-    "                         them to untangle). Default 0\n"
+    "                         inverted (a 48k-quad sphere needs them to untangle).\n"
+    "                         auto (default): when the guarded smoothing alone\n"
+    "                         leaves hexes inverted, smooth again with 200 sweeps\n"
+    "                         first and keep the placement with fewer inverted\n"
+    "                         hexes; 0: never\n"
     "  --write-invalid        debugging: write the mesh even when it is not a valid\n"
     "                         hex mesh yet (the exit status is still 3)\n"
     "  --quiet                no progress output\n"
@@ -124,7 +127,7 @@ struct Options {
   bool force_progress = false;  // --progress: also when stderr is not a terminal
   std::string policy = "default";
   int padding = -1;  // auto
-  int plain_sweeps = 0;
+  int plain_sweeps = -1;  // auto
 };
 
 double now() {
@@ -210,10 +213,10 @@ int main(int argc, char** argv) {
       opt.padding = int(n);
     } else if (a == "--plain-sweeps") {
       std::string v;
-      if (!value(v)) return usage_error("option --plain-sweeps needs a number of sweeps");
-      long n = 0;
-      if (!whole_number(v, 0, 10000, n))
-        return usage_error("option --plain-sweeps needs a number of sweeps from 0 to 10000, not '" + v + "'");
+      if (!value(v)) return usage_error("option --plain-sweeps needs a number of sweeps or auto");
+      long n = -1;
+      if (v != "auto" && !whole_number(v, 0, 10000, n))
+        return usage_error("option --plain-sweeps needs auto or a number of sweeps from 0 to 10000, not '" + v + "'");
       opt.plain_sweeps = int(n);
     } else if (a == "--fixed-surface") {
       opt.fixed_surface = true;
@@ -464,6 +467,11 @@ int main(int argc, char** argv) {
     js.open("padding");
     js.integer("layers", padding_layers);
     js.integer("hexes_added", long(padding_hexes));
+    js.close();
+    js.open("first_smoothing");
+    js.integer("plain_sweeps", fr.plain_sweeps);
+    js.integer("inverted_after_guarded", long(fr.inverted_after_guarded));
+    js.integer("inverted_after_plain", long(fr.inverted_after_plain));
     js.close();
     WW::Quality_report q = WW::compute_quality(mesh);
     WW::Validity_report valid = WW::check_hex_mesh(mesh, &surface, false);

@@ -142,3 +142,36 @@ TEST_CASE("make_hex_mesh keeps the padding attempt with the fewest inverted hexe
       said = true;
   CHECK(said);
 }
+
+TEST_CASE("make_hex_mesh smooths both ways from the weave's placement and keeps the less tangled one",
+          "[make_hex_mesh]") {
+  // Finish_options::plain_sweeps = -1 (the default): when the guarded
+  // smoothing leaves hexes inverted, the first smoothing is redone with
+  // unguarded sweeps first and the placement with fewer inverted hexes is
+  // untangled. fig10 (measured: 31 inverted without, 11 with) takes the
+  // sweeps; octagonal_spindle (3 without, 6 with) the guarded placement. In
+  // both cases the mesh is exactly the one the explicit setting gives.
+  for (const char* name : {"fig10", "octagonal_spindle"}) {
+    INFO(name);
+    auto run = [&](int sweeps) {
+      Quad_surface s = load(data + "/corpus/small/" + name + ".off");
+      Make_hex_mesh_options o;
+      o.finish.plain_sweeps = sweeps;
+      Result<Make_hex_mesh_result> r = make_hex_mesh(s, o);
+      REQUIRE(r);
+      CHECK(r.value().validity.valid);
+      return r.value();
+    };
+    const Make_hex_mesh_result a = run(-1);
+    const Finish_report& f = a.finish;
+    CHECK(f.inverted_after_guarded > 0);
+    CHECK(f.plain_sweeps == (f.inverted_after_plain < f.inverted_after_guarded ? 200 : 0));
+    const Make_hex_mesh_result e = run(f.plain_sweeps);
+    CHECK(e.finish.plain_sweeps == f.plain_sweeps);
+    CHECK(e.finish.inverted_after_guarded == 0);  // no comparison when the setting is explicit
+    CHECK(a.mesh.hexes == e.mesh.hexes);
+    CHECK(a.mesh.points == e.mesh.points);
+    if (std::string(name) == "fig10") CHECK(f.plain_sweeps == 200);
+    if (std::string(name) == "octagonal_spindle") CHECK(f.plain_sweeps == 0);
+  }
+}

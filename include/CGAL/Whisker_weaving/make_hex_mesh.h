@@ -56,12 +56,18 @@ struct Finish_options {
   /// interior edges shared by more hexes than this are split before smoothing
   std::size_t max_edge_valence = 10;
   /// unguarded Jacobi sweeps (`Smooth_options::plain_sweeps`) of the first
-  /// smoothing, when hexes are inverted after the weave's placement; 0: none
-  /// (the default, which all the tables of benchmark/ were made with). On a
-  /// 48k-quad sphere 200 let untangle() converge where it made no headway
-  /// without (benchmark/Whisker_weaving/untangle.md); on the corpus and
-  /// held-out parts they change the quality by a few hundredths either way
-  int plain_sweeps = 0;
+  /// smoothing, which starts from the weave's placement. -1 (auto, the
+  /// default): when the guarded smoothing alone leaves hexes inverted, the
+  /// smoothing is done again from the weave's placement with
+  /// `auto_plain_sweeps` unguarded sweeps first, and the placement with fewer
+  /// inverted hexes is untangled (the guarded one on a tie); 0: never;
+  /// N > 0: always N sweeps first (when hexes are inverted after the weave's
+  /// placement). On a 48k-quad sphere the guarded smoothing alone left 23 %
+  /// of the hexes inverted and untangle() made no headway on them; with 200
+  /// sweeps first it converges (benchmark/Whisker_weaving/untangle.md)
+  int plain_sweeps = -1;
+  /// the sweeps of the automatic choice (`plain_sweeps` = -1)
+  int auto_plain_sweeps = 200;
   /// receives one line per stage (progress); empty: silent
   std::function<void(const std::string&)> progress;
 };
@@ -79,6 +85,15 @@ struct Finish_report {
   std::size_t padding_hexes = 0;
   /// interior edges split (`split_high_valence_edges()`)
   std::size_t edge_splits = 0;
+  /// unguarded sweeps of the first smoothing whose placement was kept (0:
+  /// the guarded smoothing alone; of the attempt returned, as the padding)
+  int plain_sweeps = 0;
+  /// with `Finish_options::plain_sweeps` = -1: hexes left inverted by the
+  /// first smoothing without unguarded sweeps (0 when there was no
+  /// comparison: an explicit setting, or the guarded smoothing left none)
+  std::size_t inverted_after_guarded = 0;
+  /// the same with `Finish_options::auto_plain_sweeps` unguarded sweeps first
+  std::size_t inverted_after_plain = 0;
   /// hexes in the sets pillowed around inverted hexes (`pillow_inverted_hexes()`)
   std::size_t inverted_pillowed = 0;
   /// the topology after padding was valid, so smoothing and untangling ran
@@ -104,7 +119,10 @@ inline double mhm_now() {
 ///  1. `resolve_degeneracies()` (paper §5) when the weave left degeneracies;
 ///  2. padding (`boundary_layer()`, `Finish_options::padding` layers);
 ///  3. interior edges shared by more than 10 hexes are split
-///     (`split_high_valence_edges()`), then `smooth()` and `untangle()`;
+///     (`split_high_valence_edges()`), then `smooth()` (by default twice
+///     from the weave's placement, with and without unguarded sweeps first,
+///     when the guarded one leaves hexes inverted: see
+///     `Finish_options::plain_sweeps`) and `untangle()`;
 ///  4. while hexes stay inverted: more edge splits near them (valence 10,
 ///     8, 6), a harder untangling pass (only around them, `untangle_near()`,
 ///     when they are at most 50), then up to two pillows around the
@@ -186,6 +204,8 @@ inline Finish_report finish_hex_mesh(Hex_mesh& mesh, const Quad_surface& surface
     Hex_mesh mesh;
     int padding_layers;
     std::size_t padding_hexes, edge_splits, inverted_pillowed, inverted;
+    int plain_sweeps;
+    std::size_t inverted_after_guarded, inverted_after_plain;
   };
   std::unique_ptr<Attempt> best;
   int last_attempt = 0;
@@ -244,13 +264,37 @@ inline Finish_report finish_hex_mesh(Hex_mesh& mesh, const Quad_surface& surface
         // part leaves nodes many edge lengths from their neighbours and a
         // third of the hexes inverted or more (a 48k-quad sphere: 168k of
         // 738k hexes still inverted after the guarded sweeps, and untangle()
-        // made no headway on them). Unguarded sweeps first (when asked for)
-        // bring the nodes near a harmonic placement (24.6k-quad sphere:
-        // 42,577 inverted hexes after the guarded sweeps alone, 636 with 200
-        // unguarded ones first).
+        // made no headway on them). Unguarded sweeps first bring the nodes
+        // near a harmonic placement (24.6k-quad sphere: 42,577 inverted hexes
+        // after the guarded sweeps alone, 636 with 200 unguarded ones first);
+        // on small parts either placement may be the less tangled one, so
+        // the automatic mode smooths both ways and keeps the better.
+        rep.plain_sweeps = 0;
+        rep.inverted_after_guarded = rep.inverted_after_plain = 0;
         Smooth_options first = plain;
-        if (options.plain_sweeps > 0 && !inverted_hexes(mesh).empty()) first.plain_sweeps = options.plain_sweeps;
-        smooth(mesh, first);
+        if (options.plain_sweeps > 0) {
+          if (!inverted_hexes(mesh).empty()) first.plain_sweeps = options.plain_sweeps;
+          rep.plain_sweeps = smooth(mesh, first).plain_sweeps;
+        } else if (options.plain_sweeps == 0 || options.auto_plain_sweeps <= 0) {
+          smooth(mesh, first);
+        } else {
+          std::vector<Point_3d> placement = mesh.points;  // smooth() moves only points
+          const std::size_t guarded = smooth(mesh, first).inverted_after;
+          if (guarded > 0) {
+            std::vector<Point_3d> guarded_points = std::move(mesh.points);
+            mesh.points = std::move(placement);
+            first.plain_sweeps = options.auto_plain_sweeps;
+            const std::size_t swept = smooth(mesh, first).inverted_after;
+            rep.inverted_after_guarded = guarded;
+            rep.inverted_after_plain = swept;
+            if (swept < guarded)
+              rep.plain_sweeps = options.auto_plain_sweeps;
+            else
+              mesh.points = std::move(guarded_points);
+            say("first smoothing: %zu hexes inverted without unguarded sweeps, %zu with %d: keeping %s\n",
+                guarded, swept, options.auto_plain_sweeps, swept < guarded ? "the sweeps" : "the guarded smoothing");
+          }
+        }
       }
       rep.seconds["smooth"] += mhm_now() - t;
       t = mhm_now();
@@ -385,7 +429,8 @@ inline Finish_report finish_hex_mesh(Hex_mesh& mesh, const Quad_surface& surface
     if (left == 0 || attempts == 1) break;
     if (!best || left < best->inverted)
       best.reset(new Attempt{attempt, mesh, rep.padding_layers, rep.padding_hexes, rep.edge_splits,
-                             rep.inverted_pillowed, left});
+                             rep.inverted_pillowed, left, rep.plain_sweeps, rep.inverted_after_guarded,
+                             rep.inverted_after_plain});
     if (attempt + 1 >= attempts) break;
     say("  %zu hexes still inverted with %d padding layer%s: again from the resolved mesh with %d\n", left, wanted,
         wanted == 1 ? "" : "s", schedule[std::size_t(attempt) + 1]);
@@ -398,6 +443,9 @@ inline Finish_report finish_hex_mesh(Hex_mesh& mesh, const Quad_surface& surface
     rep.padding_hexes = best->padding_hexes;
     rep.edge_splits = best->edge_splits;
     rep.inverted_pillowed = best->inverted_pillowed;
+    rep.plain_sweeps = best->plain_sweeps;
+    rep.inverted_after_guarded = best->inverted_after_guarded;
+    rep.inverted_after_plain = best->inverted_after_plain;
     rep.notes.push_back("no padding count left every hex valid; kept the mesh with " +
                         std::to_string(best->padding_layers) + " layer(s), which has the fewest inverted hexes (" +
                         std::to_string(best->inverted) + ")");

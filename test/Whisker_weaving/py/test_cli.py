@@ -143,17 +143,37 @@ for rel in MUST_MODIFIED:
         print(f"{rel}: {n} hexes, sj min {rep['quality']['sj_min']:.3f} mean {rep['quality']['sj_mean']:.3f}")
 
 # --plain-sweeps N: a valid mesh of a part that needs untangling, the same
-# boundary; different interior positions than without
+# boundary; different interior positions than with 0 (never). The default
+# (auto) smooths both ways when the guarded smoothing leaves hexes inverted
+# and keeps the placement with fewer: on fig10 the sweeps (31 vs 11 inverted
+# when measured), on octagonal_spindle the guarded one (3 vs 6); either way
+# the mesh is the one the chosen explicit setting gives, and the report says
+# which was kept with both counts.
 with tempfile.TemporaryDirectory() as d:
     src = os.path.join(DATA, "small", "fig10.off")
-    rc0, _, err0 = run([src, "-o", "a.vtk", "--surface-out", "s.off"], d)
+    rc0, _, err0 = run([src, "-o", "a.vtk", "--surface-out", "s.off", "--plain-sweeps", "0"], d)
     rc1, _, err1 = run([src, "-o", "b.vtk", "--plain-sweeps", "200"], d)
-    check(rc0 == 0 and rc1 == 0, f"--plain-sweeps 200 on fig10: exit 0 (got {rc0}, {rc1}: {err1.strip()[:300]})")
+    check(rc0 == 0 and rc1 == 0, f"--plain-sweeps 0 / 200 on fig10: exit 0 (got {rc0}, {rc1}: {err1.strip()[:300]})")
     if rc0 == 0 and rc1 == 0:
         hexes_ok, n, conform, _ = check_mesh(os.path.join(d, "b.vtk"), os.path.join(d, "s.off"))
         check(hexes_ok and conform, "--plain-sweeps 200 on fig10: valid, boundary = the surface")
         check(open(os.path.join(d, "a.vtk"), "rb").read() != open(os.path.join(d, "b.vtk"), "rb").read(),
-              "--plain-sweeps 200 on fig10: the sweeps act (other interior positions)")
+              "--plain-sweeps 200 on fig10: the sweeps act (other interior positions than 0)")
+for name, sweeps_kept in (("fig10", 200), ("octagonal_spindle", 0)):
+    with tempfile.TemporaryDirectory() as d:
+        src = os.path.join(DATA, "small", name + ".off")
+        rca, _, erra = run([src, "-o", "auto.vtk", "--report", "r.json"], d)
+        rce, _, erre = run([src, "-o", "explicit.vtk", "--plain-sweeps", str(sweeps_kept)], d)
+        check(rca == 0 and rce == 0, f"{name} default / --plain-sweeps {sweeps_kept}: exit 0 (got {rca}, {rce})")
+        if rca != 0 or rce != 0:
+            continue
+        fs = json.load(open(os.path.join(d, "r.json"))).get("first_smoothing", {})
+        g, p = fs.get("inverted_after_guarded", 0), fs.get("inverted_after_plain", 0)
+        check(g > 0 and fs.get("plain_sweeps") == (200 if p < g else 0),
+              f"{name}: the default keeps the placement with fewer inverted hexes (report: {fs})")
+        check(fs.get("plain_sweeps") == sweeps_kept, f"{name}: the default keeps {sweeps_kept} sweeps (report: {fs})")
+        check(open(os.path.join(d, "auto.vtk"), "rb").read() == open(os.path.join(d, "explicit.vtk"), "rb").read(),
+              f"{name}: the default mesh is the one --plain-sweeps {sweeps_kept} gives")
 # padding: --padding N adds N sheets parallel to the surface (one hex per
 # surface quad each) and keeps the boundary; auto pads a box (no degeneracy
 # left by the weave) with nothing, and a part that needed resolution with two

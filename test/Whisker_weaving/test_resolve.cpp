@@ -288,6 +288,15 @@ TEST_CASE("a face of 4 hexes: un-identifying its nodes restores a column whose f
       if (v >= 4 * 4 && v < 5 * 4) v -= 3 * 4;  // the nodes of z = 4 are those of z = 1
   REQUIRE(internal::topology_defects(m).overfull_faces == 1);
   REQUIRE(!check_hex_mesh(m, nullptr, true).valid);
+  {
+    // every pair of the four hexes on it is a non-simplicial meet, the two
+    // pairs that were face neighbours in the column included (a face of
+    // more than two hexes is not one face)
+    const std::vector<Degeneracy_detail> meets = find_non_simplicial_meets(m);
+    std::vector<std::vector<int>> pairs;
+    for (const auto& d : meets) pairs.push_back(d.hexes);
+    CHECK(pairs == std::vector<std::vector<int>>{{0, 1}, {0, 3}, {0, 4}, {1, 3}, {1, 4}, {3, 4}});
+  }
   Hex_mesh pillowed = m;
   REQUIRE(pillow_hexes(pillowed, {1}).ok());
   CHECK(internal::topology_defects(pillowed).overfull_faces == 1);  // the pillow's hex takes hex 1's place

@@ -82,26 +82,46 @@ inline std::unordered_map<std::array<int, 4>, int, Index_array_hash> rd_face_cou
 template <class F>
 void for_each_non_simplicial_meet(const Hex_mesh& mesh, F&& f) {
   const auto nh = rd_node_hexes(mesh);
-  const auto fc = rd_face_counts(mesh);
+  // the faces that more than two hexes have (usually none): every face of
+  // every hex as a sorted key, sorted, and the runs longer than two (flat
+  // arrays rather than a hash map of all faces, which cost twice as much at
+  // 270k hexes, and a lookup per pair of face neighbours)
+  std::vector<std::array<int, 4>> overfull;
+  {
+    std::vector<std::array<int, 4>> faces;
+    faces.reserve(6 * mesh.hexes.size());
+    for (const auto& h : mesh.hexes)
+      for (int lf = 0; lf < 6; ++lf) faces.push_back(sorted_quad(hex_face_nodes(h, lf)));
+    std::sort(faces.begin(), faces.end());
+    for (std::size_t i = 0; i < faces.size();) {
+      std::size_t j = i;
+      while (j < faces.size() && faces[j] == faces[i]) ++j;
+      if (j - i > 2) overfull.push_back(faces[i]);
+      i = j;
+    }
+  }
   std::vector<std::pair<int, int>> shared;  // (other hex, common node), grouped by hex below
   std::vector<int> common;
   for (std::size_t h = 0; h < mesh.hexes.size(); ++h) {
     shared.clear();
-    for (int v : rd_distinct(mesh.hexes[h]))
-      for (int g : nh[static_cast<std::size_t>(v)])
-        if (g > static_cast<int>(h)) shared.push_back({g, v});
-    // by hex, each hex's nodes kept in increasing order (they were pushed so)
-    std::stable_sort(shared.begin(), shared.end(),
-                     [](const std::pair<int, int>& a, const std::pair<int, int>& b) { return a.first < b.first; });
+    std::array<int, 8> nodes = mesh.hexes[h];
+    std::sort(nodes.begin(), nodes.end());
+    const auto end = std::unique(nodes.begin(), nodes.end());
+    for (auto it = nodes.begin(); it != end; ++it)
+      for (int g : nh[static_cast<std::size_t>(*it)])
+        if (g > static_cast<int>(h)) shared.push_back({g, *it});
+    // by hex, each hex's nodes in increasing order (a pair is never repeated)
+    std::sort(shared.begin(), shared.end());
     for (std::size_t i = 0; i < shared.size();) {
       const int g = shared[i].first;
       common.clear();
       for (; i < shared.size() && shared[i].first == g; ++i) common.push_back(shared[i].second);
       if (rd_meet_ok(mesh.hexes[h], mesh.hexes[static_cast<std::size_t>(g)], common)) {
         // a common face that more than two hexes have is not one face either
-        if (common.size() != 4) continue;
-        auto it = fc.find({{common[0], common[1], common[2], common[3]}});
-        if (it == fc.end() || it->second <= 2) continue;
+        if (common.size() != 4 || overfull.empty() ||
+            !std::binary_search(overfull.begin(), overfull.end(),
+                                std::array<int, 4>{{common[0], common[1], common[2], common[3]}}))
+          continue;
       }
       f(static_cast<int>(h), g, common);
     }

@@ -178,11 +178,17 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "whisker_weave: %s\n(run whisker_weave --help for the options)\n", m.c_str());
     return 2;
   };
-  // true when v is a whole number in [lo, hi], stored in n
-  auto whole_number = [](const std::string& v, long lo, long hi, long& n) {
+  // true when v is "auto" (n = -1) or a whole number in [0, hi], stored in n
+  auto whole_number_or_auto = [](const std::string& v, long hi, int& n) {
+    if (v == "auto") {
+      n = -1;
+      return true;
+    }
     char* end = nullptr;
-    n = std::strtol(v.c_str(), &end, 10);
-    return !v.empty() && *end == '\0' && n >= lo && n <= hi;
+    const long x = std::strtol(v.c_str(), &end, 10);
+    if (v.empty() || *end != '\0' || x < 0 || x > hi) return false;
+    n = int(x);
+    return true;
   };
   for (std::size_t i = 0; i < args.size(); ++i) {
     const std::string& a = args[i];
@@ -207,17 +213,13 @@ int main(int argc, char** argv) {
     } else if (a == "--padding") {
       std::string v;
       if (!value(v)) return usage_error("option --padding needs a number of layers or auto");
-      long n = -1;
-      if (v != "auto" && !whole_number(v, 0, 10, n))
+      if (!whole_number_or_auto(v, 10, opt.padding))
         return usage_error("option --padding needs auto or a number of layers from 0 to 10, not '" + v + "'");
-      opt.padding = int(n);
     } else if (a == "--plain-sweeps") {
       std::string v;
       if (!value(v)) return usage_error("option --plain-sweeps needs a number of sweeps or auto");
-      long n = -1;
-      if (v != "auto" && !whole_number(v, 0, 10000, n))
+      if (!whole_number_or_auto(v, 10000, opt.plain_sweeps))
         return usage_error("option --plain-sweeps needs auto or a number of sweeps from 0 to 10000, not '" + v + "'");
-      opt.plain_sweeps = int(n);
     } else if (a == "--fixed-surface") {
       opt.fixed_surface = true;
     } else if (a == "--quiet") {

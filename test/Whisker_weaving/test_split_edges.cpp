@@ -72,6 +72,19 @@ std::multiset<std::array<int, 4>> boundary(const Hex_mesh& m) {
   return b;
 }
 
+// The woven and §5-resolved mesh of make_random_simple_surface(seed) in
+// `m` (its surface in `s`); false when the resolution fails
+bool resolved_random_weave(std::uint32_t seed, Quad_surface& s, Hex_mesh& m) {
+  s = make_random_simple_surface(seed);
+  Weave_result w = weave(s, Default_weaving_policy());
+  REQUIRE(w.report.complete);
+  Resolve_options ro;
+  ro.surface_node_map = &w.surface_node_map;
+  if (!resolve_degeneracies(w.mesh, s, ro).ok()) return false;
+  m = std::move(w.mesh);
+  return true;
+}
+
 }  // namespace
 
 TEST_CASE("edge_ring orders the hexes around an interior edge") {
@@ -179,22 +192,19 @@ TEST_CASE("split_high_valence_edges never makes a valid mesh invalid (woven rand
   // cuts are not clean discs: those splits must be undone
   std::size_t splits = 0, refused = 0, meshes = 0;
   for (std::uint32_t seed = 0; seed < 40; ++seed) {
-    const Quad_surface s = make_random_simple_surface(seed);
-    Weave_result w = weave(s, Default_weaving_policy());
-    REQUIRE(w.report.complete);
-    Resolve_options ro;
-    ro.surface_node_map = &w.surface_node_map;
-    if (!resolve_degeneracies(w.mesh, s, ro).ok()) continue;
-    if (!check_hex_mesh(w.mesh, &s, true).valid) continue;
+    Quad_surface s;
+    Hex_mesh m;
+    if (!resolved_random_weave(seed, s, m)) continue;
+    if (!check_hex_mesh(m, &s, true).valid) continue;
     ++meshes;
     Edge_split_options o;
     o.max_valence = 4;
     o.max_splits = 30;
-    const Edge_split_report r = split_high_valence_edges(w.mesh, o);
+    const Edge_split_report r = split_high_valence_edges(m, o);
     splits += r.splits;
     refused += r.refused;
     INFO("seed " << seed);
-    const Validity_report v = check_hex_mesh(w.mesh, &s, true);
+    const Validity_report v = check_hex_mesh(m, &s, true);
     for (const auto& p : v.problems) UNSCOPED_INFO(p);
     REQUIRE(v.valid);
   }
@@ -214,13 +224,9 @@ TEST_CASE("split_high_valence_edges' local bookkeeping matches whole-mesh recoun
   // that are not clean discs).
   std::size_t tried = 0, valid_after = 0, invalid_after = 0;
   for (std::uint32_t seed = 0; seed < 24; ++seed) {
-    const Quad_surface s = make_random_simple_surface(seed);
-    Weave_result w = weave(s, Default_weaving_policy());
-    REQUIRE(w.report.complete);
-    Resolve_options ro;
-    ro.surface_node_map = &w.surface_node_map;
-    if (!resolve_degeneracies(w.mesh, s, ro).ok()) continue;
-    Hex_mesh m = w.mesh;
+    Quad_surface s;
+    Hex_mesh m;
+    if (!resolved_random_weave(seed, s, m)) continue;
     if (!check_hex_mesh(m, nullptr, true).valid) continue;
     INFO("seed " << seed);
     const std::size_t bar = 4;

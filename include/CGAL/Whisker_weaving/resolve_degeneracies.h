@@ -98,6 +98,14 @@ inline std::uint64_t rd_directed_key(int a, int b) {
 // face key (sorted_quad) -> the hexes having that face, once per occurrence
 using Face_hexes = std::unordered_map<std::array<int, 4>, std::vector<int>, Index_array_hash>;
 
+// number of times each face key occurs
+inline std::unordered_map<std::array<int, 4>, int, Index_array_hash> rd_face_counts(const Hex_mesh& m) {
+  std::unordered_map<std::array<int, 4>, int, Index_array_hash> c;
+  c.reserve(3 * m.hexes.size() + 16);
+  for (const auto& h : m.hexes)
+    for (int lf = 0; lf < 6; ++lf) c[sorted_quad(hex_face_nodes(h, lf))]++;
+  return c;
+}
 
 inline Point_3d rd_face_normal(const std::vector<Point_3d>& P, const std::array<int, 4>& f) {
   const auto& p0 = P[static_cast<std::size_t>(f[0])];

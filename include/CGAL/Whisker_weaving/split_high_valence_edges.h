@@ -302,6 +302,11 @@ inline std::vector<char> nodes_of(const Hex_mesh& mesh, const std::vector<int>& 
   return in;
 }
 
+/// true when edge `k` is considered: `near_node` is empty or has both ends
+inline bool edge_is_near(const std::vector<char>& near_node, std::uint64_t k) {
+  return near_node.empty() || (near_node[std::size_t(k >> 32)] && near_node[std::size_t(k & 0xffffffffu)]);
+}
+
 /// the edges of the faces of `mesh` that only one hex has (the mesh
 /// boundary), sorted
 inline std::vector<std::uint64_t> boundary_edges(const Hex_mesh& mesh) {
@@ -356,8 +361,7 @@ inline std::uint64_t worst_interior_edge(const Hex_mesh& mesh, const std::vector
     i = j;
     if (n <= valence) continue;  // keys ascend: an equal valence later has a larger key
     if (std::binary_search(boundary.begin(), boundary.end(), k) || refused.count(k)) continue;
-    const int a = int(k >> 32), b = int(k & 0xffffffffu);
-    if (!near_node.empty() && !(near_node[std::size_t(a)] && near_node[std::size_t(b)])) continue;
+    if (!edge_is_near(near_node, k)) continue;
     valence = n;
     best = k;
   }
@@ -506,9 +510,7 @@ inline Edge_split_report split_high_valence_edges(Hex_mesh& mesh, const Edge_spl
     std::uint64_t best = 0;
     v = 0;
     for (const auto& kv : high.edges()) {
-      if (refused.count(kv.first)) continue;
-      const int a = int(kv.first >> 32), b = int(kv.first & 0xffffffffu);
-      if (!near_node.empty() && !(near_node[std::size_t(a)] && near_node[std::size_t(b)])) continue;
+      if (refused.count(kv.first) || !internal::edge_is_near(near_node, kv.first)) continue;
       if (kv.second > v) {
         v = kv.second;
         best = kv.first;

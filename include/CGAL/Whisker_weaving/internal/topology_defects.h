@@ -67,15 +67,6 @@ inline std::vector<std::vector<int>> rd_node_hexes(const Hex_mesh& m) {
   return nh;
 }
 
-// number of times each face key occurs
-inline std::unordered_map<std::array<int, 4>, int, Index_array_hash> rd_face_counts(const Hex_mesh& m) {
-  std::unordered_map<std::array<int, 4>, int, Index_array_hash> c;
-  c.reserve(3 * m.hexes.size() + 16);
-  for (const auto& h : m.hexes)
-    for (int lf = 0; lf < 6; ++lf) c[sorted_quad(hex_face_nodes(h, lf))]++;
-  return c;
-}
-
 // Calls f(h, g, common nodes) for every pair of hexes h < g that is a
 // non-simplicial meet (see `find_non_simplicial_meets()`), in increasing
 // order of h, then g; the common nodes in increasing order.

@@ -376,6 +376,52 @@ TEST_CASE("smooth gives the same result on 1 and 2 threads", "[smooth]") {
   CHECK(rb.inverted_after <= rb.inverted_before);
 }
 
+TEST_CASE("the local optimisation of smooth gives the same result on 1, 2 and 3 threads", "[smooth]") {
+  // a valid mesh: the condition-number pass visits the nodes of its hexes
+  // below the threshold, colour class by colour class, on the threads
+  WW::Hex_mesh m = WW::make_block_mesh(24, 24, 24, cylinder_sector);
+  WW::scramble_interior_nodes(m, 0.3, 31);
+  REQUIRE(inverted_count(m) == 0);
+  WW::Smooth_options o;
+  o.iterations = 0;
+  o.optimize_passes = 3;
+  o.optimize_threshold = 0.9;
+  std::vector<WW::Hex_mesh> out;
+  std::vector<WW::Smooth_report> reps;
+  for (int t : {1, 2, 3}) {
+    out.push_back(m);
+    o.threads = t;
+    reps.push_back(WW::smooth(out.back(), o));
+  }
+  REQUIRE(reps[0].optimize_moves > 1000);  // enough nodes for every class to run on the threads
+  CHECK(reps[0].sj_min_after >= reps[0].sj_min_before);
+  CHECK(reps[0].sj_mean_after >= reps[0].sj_mean_before);
+  for (int k : {1, 2}) {
+    CHECK(reps[k].optimize_moves == reps[0].optimize_moves);
+    CHECK(std::memcmp(out[0].points.data(), out[k].points.data(), m.points.size() * sizeof(WW::Point_3d)) == 0);
+  }
+}
+
+TEST_CASE("the worst-hex pass of untangle gives the same result on 1, 2 and 3 threads", "[untangle]") {
+  WW::Hex_mesh m = WW::make_block_mesh(20, 20, 20, shell_sector);
+  WW::scramble_interior_nodes(m, 0.3, 32);
+  REQUIRE(inverted_count(m) == 0);
+  const HG::Node_hex_adjacency adj = HG::make_node_hex_adjacency(m);
+  const double min_before = WW::compute_quality(m).sj_min;
+  std::vector<WW::Hex_mesh> out;
+  std::vector<std::size_t> moves;
+  for (int t : {1, 2, 3}) {
+    out.push_back(m);
+    moves.push_back(HG::optimize_worst_hexes(out.back(), adj, 4, 0.7, 2000, 6, t));
+  }
+  REQUIRE(moves[0] > 500);
+  CHECK(WW::compute_quality(out[0]).sj_min > min_before);
+  for (int k : {1, 2}) {
+    CHECK(moves[k] == moves[0]);
+    CHECK(std::memcmp(out[0].points.data(), out[k].points.data(), m.points.size() * sizeof(WW::Point_3d)) == 0);
+  }
+}
+
 TEST_CASE("the quality kernel with corners in lanes agrees bit for bit with qo_hex", "[smooth][optimize_quality]") {
   // qo_hex_lanes() (used by the energy) against qo_hex() (its reference):
   // valid and inverted hexes, with and without the penalty

@@ -140,12 +140,16 @@ inline double node_condition_energy(const Hex_mesh& mesh, const Node_hex_adjacen
 /// Then, if `optimize`, the nodes of the hexes with a scaled Jacobian below
 /// `optimize_threshold` (and no inverted incident hex) descend the sum of
 /// the condition numbers of the corners around them, with the same
-/// acceptance rule.
+/// acceptance rule, also colour by colour in parallel. The result does not
+/// depend on the number of threads.
 inline Smooth_report smooth(Hex_mesh& mesh, const Smooth_options& opt = {}) {
   internal::hex_geometry::Timed_report<Smooth_report> call;
   Smooth_report& rep = call.rep;
+  const int T = internal::hex_geometry::thread_count(opt.threads);
+  // scaled Jacobian per hex (kept up to date by the sweeps below)
+  std::vector<double> sj;
   auto stats = [&](double& mn, double& mean, std::size_t& inv) {
-    const internal::hex_geometry::Sj_stats st = internal::hex_geometry::sj_stats(mesh, 1);
+    const internal::hex_geometry::Sj_stats st = internal::hex_geometry::sj_stats(mesh, T, &sj);
     mn = st.min;
     mean = st.mean;
     inv = st.inverted;
@@ -167,7 +171,6 @@ inline Smooth_report smooth(Hex_mesh& mesh, const Smooth_options& opt = {}) {
   std::vector<int> enb;
   internal::hex_geometry::make_edge_neighbours(mesh, eoff, enb);
   const double L = internal::hex_geometry::average_edge_length(mesh);
-  const int T = internal::hex_geometry::thread_count(opt.threads);
   internal::Progress_lines progress(opt.progress, opt.progress_interval_seconds);
   // the average of the edge neighbours of v (which has some)
   auto edge_average = [&](std::size_t v) {
@@ -193,9 +196,9 @@ inline Smooth_report smooth(Hex_mesh& mesh, const Smooth_options& opt = {}) {
     rep.plain_sweeps = opt.plain_sweeps;
   }
 
-  // scaled Jacobian per hex, kept up to date
-  std::vector<double> sj(mesh.hexes.size());
-  for (std::size_t h = 0; h < mesh.hexes.size(); ++h) sj[h] = internal::hex_geometry::hex_scaled_jacobian(mesh, h);
+  // the cache of the scaled Jacobians, filled by the first stats(): again
+  // when the plain sweeps moved the nodes
+  if (opt.plain_sweeps > 0) internal::hex_geometry::sj_stats(mesh, T, &sj);
   // (number of inverted incident hexes, min incident scaled Jacobian) from the cache
   auto cached_quality = [&](std::size_t v) {
     std::pair<int, double> q{0, 2.0};
@@ -243,39 +246,100 @@ inline Smooth_report smooth(Hex_mesh& mesh, const Smooth_options& opt = {}) {
 
   // colour the free nodes so that two nodes of a colour share no hex: the
   // nodes of one colour can then move concurrently, race-free
-  std::vector<std::vector<std::size_t>> colours;
-  {
-    std::vector<int> colour(N, -1);
-    std::vector<char> used;
-    for (std::size_t v : free_nodes) {
-      used.assign(colours.size() + 1, 0);
-      for (std::size_t j = adj.begin(v); j < adj.end(v); ++j)
-        for (int u : mesh.hexes[static_cast<std::size_t>(adj.hexes[j])]) {
-          int c = colour[static_cast<std::size_t>(u)];
-          if (c >= 0) used[static_cast<std::size_t>(c)] = 1;
+  std::vector<int> colour_scratch(N, -1);
+  const std::vector<std::vector<std::size_t>> colours =
+      internal::hex_geometry::independent_node_classes(mesh, adj, free_nodes, colour_scratch);
+  // a class of nodes runs on the threads from this size on
+  const std::size_t parallel_from = internal::hex_geometry::node_items_per_thread * static_cast<std::size_t>(T);
+  // A node's move is decided from the positions of the nodes of its hexes
+  // alone (and the cached scaled Jacobians of those hexes, which change only
+  // with them): a node refused at some step is refused again until a node of
+  // one of its hexes moves. Such nodes are skipped, with the same outcome (on
+  // a smooth mesh most nodes are refused in every sweep). One step per visit
+  // of a colour class; 0: never.
+  std::size_t step_now = 0;
+  std::vector<std::size_t> moved_at(N, 0), refused_at(N, 0);
+  std::vector<char> refused_counted(N, 0);  // the refusal was a rejected move (not a move too short to try)
+  auto unchanged_since = [&](std::size_t v, std::size_t step) {
+    for (std::size_t j = adj.begin(v); j < adj.end(v); ++j)
+      for (int u : mesh.hexes[static_cast<std::size_t>(adj.hexes[j])])
+        if (moved_at[static_cast<std::size_t>(u)] > step) return false;
+    return true;
+  };
+  // The local optimisation of one node: up to 4 steps down the gradient of
+  // the condition numbers around it, each accepted by the rule of the sweeps;
+  // returns the accepted steps
+  auto optimize_node = [&](std::size_t v) -> std::size_t {
+    const std::pair<int, double> q0 = cached_quality(v);
+    if (q0.first > 0) return 0;  // condition numbers are meaningless there
+    const double s0 = keep_mean ? cached_sum(v) : 0.0;
+    double E0 = internal::hex_geometry::node_condition_energy(mesh, adj, v);
+    if (!std::isfinite(E0)) return 0;
+    const internal::hex_geometry::Vec3 p0 = mesh.points[v];
+    double h = 0;
+    for (std::size_t k = eoff[v]; k < eoff[v + 1]; ++k)
+      h += std::sqrt(internal::hex_geometry::norm2(internal::hex_geometry::sub(mesh.points[static_cast<std::size_t>(enb[k])], p0)));
+    h /= static_cast<double>((std::max)(std::size_t(1), eoff[v + 1] - eoff[v]));
+    std::size_t moved = 0;
+    for (int step = 0; step < 4; ++step) {
+      const internal::hex_geometry::Vec3 pc = mesh.points[v];
+      internal::hex_geometry::Vec3 g{{0, 0, 0}};
+      const double fd = 1e-6 * h;
+      bool finite = true;
+      for (int a = 0; a < 3; ++a) {
+        mesh.points[v][a] = pc[a] + fd;
+        double ep = internal::hex_geometry::node_condition_energy(mesh, adj, v);
+        mesh.points[v][a] = pc[a] - fd;
+        double em = internal::hex_geometry::node_condition_energy(mesh, adj, v);
+        mesh.points[v][a] = pc[a];
+        if (!std::isfinite(ep) || !std::isfinite(em)) finite = false;
+        g[a] = (ep - em) / (2 * fd);
+      }
+      const double gn = std::sqrt(internal::hex_geometry::norm2(g));
+      if (!finite || !(gn > 0)) break;
+      bool ok = false;
+      double s = 0.2 * h;
+      for (int t = 0; t < 8 && !ok; ++t, s *= 0.5) {
+        mesh.points[v] = internal::hex_geometry::sub(pc, internal::hex_geometry::scale(g, s / gn));
+        double E1 = internal::hex_geometry::node_condition_energy(mesh, adj, v);
+        if (E1 < E0 && acceptable(v, q0, s0)) {
+          ok = true;
+          E0 = E1;
         }
-      std::size_t c = 0;
-      while (used[c]) ++c;
-      if (c == colours.size()) colours.emplace_back();
-      colours[c].push_back(v);
-      colour[v] = static_cast<int>(c);
+      }
+      if (!ok) {
+        mesh.points[v] = pc;
+        break;
+      }
+      ++moved;
     }
-  }
+    update_flags(v);
+    return moved;
+  };
   for (int it = 0; it < opt.iterations; ++it) {
     double maxmove = 0;
     for (const auto& cls : colours) {
+      const std::size_t step = ++step_now;
       std::vector<double> tmax(static_cast<std::size_t>(T), 0.0);
       std::vector<std::size_t> tacc(static_cast<std::size_t>(T), 0), trej(static_cast<std::size_t>(T), 0);
       internal::hex_geometry::parallel_chunks(cls.size(), T, [&](std::size_t b, std::size_t e, int t) {
         for (std::size_t idx = b; idx < e; ++idx) {
           const std::size_t v = cls[idx];
           if (eoff[v] == eoff[v + 1]) continue;
+          if (refused_at[v] && unchanged_since(v, refused_at[v])) {
+            if (refused_counted[v]) ++trej[static_cast<std::size_t>(t)];
+            continue;
+          }
           const internal::hex_geometry::Vec3 avg = edge_average(v);
           const internal::hex_geometry::Vec3 p0 = mesh.points[v];
           const internal::hex_geometry::Vec3 d =
               internal::hex_geometry::scale(internal::hex_geometry::sub(avg, p0), opt.relaxation);
           const double len = std::sqrt(internal::hex_geometry::norm2(d));
-          if (len <= 1e-14 * (L > 0 ? L : 1.0)) continue;
+          if (len <= 1e-14 * (L > 0 ? L : 1.0)) {
+            refused_at[v] = step;
+            refused_counted[v] = 0;
+            continue;
+          }
           const std::pair<int, double> q0 = cached_quality(v);
           const double s0 = keep_mean ? cached_sum(v) : 0.0;
           bool ok = false;
@@ -288,14 +352,18 @@ inline Smooth_report smooth(Hex_mesh& mesh, const Smooth_options& opt = {}) {
               tmax[static_cast<std::size_t>(t)] = (std::max)(tmax[static_cast<std::size_t>(t)], f * len);
             }
           }
-          if (ok)
+          if (ok) {
             ++tacc[static_cast<std::size_t>(t)];
-          else {
+            moved_at[v] = step;
+            refused_at[v] = 0;
+          } else {
             mesh.points[v] = p0;
             ++trej[static_cast<std::size_t>(t)];
+            refused_at[v] = step;
+            refused_counted[v] = 1;
           }
         }
-      });
+      }, parallel_from);
       for (int t = 0; t < T; ++t) {
         maxmove = (std::max)(maxmove, tmax[static_cast<std::size_t>(t)]);
         rep.moves_accepted += tacc[static_cast<std::size_t>(t)];
@@ -310,58 +378,40 @@ inline Smooth_report smooth(Hex_mesh& mesh, const Smooth_options& opt = {}) {
   }
 
   if (opt.optimize) {
+    // Node by node as in the sweeps, the nodes of a colour class in parallel
+    // (they share no hex: each reads and writes only its own neighbourhood)
+    std::vector<char> mark(N, 0);
+    std::vector<std::size_t> tmoved(static_cast<std::size_t>(T), 0);
+    std::vector<std::size_t> opt_refused_at(N, 0);  // as refused_at, for the local optimisation
     for (int pass = 0; pass < opt.optimize_passes; ++pass) {
-      std::vector<char> mark(N, 0);
+      std::fill(mark.begin(), mark.end(), 0);
       for (std::size_t h = 0; h < mesh.hexes.size(); ++h)
-        if (internal::hex_geometry::hex_scaled_jacobian(mesh, h) < opt.optimize_threshold)
+        if (sj[h] < opt.optimize_threshold)
           for (int v : mesh.hexes[h]) mark[static_cast<std::size_t>(v)] = 1;
-      std::size_t moved = 0;
-      for (std::size_t v : free_nodes) {
-        if (!mark[v]) continue;
-        const std::pair<int, double> q0 = cached_quality(v);
-        if (q0.first > 0) continue;  // condition numbers are meaningless there
-        const double s0 = keep_mean ? cached_sum(v) : 0.0;
-        double E0 = internal::hex_geometry::node_condition_energy(mesh, adj, v);
-        if (!std::isfinite(E0)) continue;
-        const internal::hex_geometry::Vec3 p0 = mesh.points[v];
-        double h = 0;
-        for (std::size_t k = eoff[v]; k < eoff[v + 1]; ++k)
-          h += std::sqrt(internal::hex_geometry::norm2(internal::hex_geometry::sub(mesh.points[static_cast<std::size_t>(enb[k])], p0)));
-        h /= static_cast<double>((std::max)(std::size_t(1), eoff[v + 1] - eoff[v]));
-        for (int step = 0; step < 4; ++step) {
-          const internal::hex_geometry::Vec3 pc = mesh.points[v];
-          internal::hex_geometry::Vec3 g{{0, 0, 0}};
-          const double fd = 1e-6 * h;
-          bool finite = true;
-          for (int a = 0; a < 3; ++a) {
-            mesh.points[v][a] = pc[a] + fd;
-            double ep = internal::hex_geometry::node_condition_energy(mesh, adj, v);
-            mesh.points[v][a] = pc[a] - fd;
-            double em = internal::hex_geometry::node_condition_energy(mesh, adj, v);
-            mesh.points[v][a] = pc[a];
-            if (!std::isfinite(ep) || !std::isfinite(em)) finite = false;
-            g[a] = (ep - em) / (2 * fd);
-          }
-          const double gn = std::sqrt(internal::hex_geometry::norm2(g));
-          if (!finite || !(gn > 0)) break;
-          bool ok = false;
-          double s = 0.2 * h;
-          for (int t = 0; t < 8 && !ok; ++t, s *= 0.5) {
-            mesh.points[v] = internal::hex_geometry::sub(pc, internal::hex_geometry::scale(g, s / gn));
-            double E1 = internal::hex_geometry::node_condition_energy(mesh, adj, v);
-            if (E1 < E0 && acceptable(v, q0, s0)) {
-              ok = true;
-              E0 = E1;
+      std::fill(tmoved.begin(), tmoved.end(), 0);
+      std::vector<std::size_t> todo;
+      for (const auto& cls : colours) {
+        todo.clear();
+        for (std::size_t v : cls)
+          if (mark[v]) todo.push_back(v);
+        const std::size_t step = ++step_now;
+        internal::hex_geometry::parallel_chunks(todo.size(), T, [&](std::size_t b, std::size_t e, int t) {
+          for (std::size_t idx = b; idx < e; ++idx) {
+            const std::size_t v = todo[idx];
+            if (opt_refused_at[v] && unchanged_since(v, opt_refused_at[v])) continue;  // no step again
+            const std::size_t steps = optimize_node(v);
+            tmoved[static_cast<std::size_t>(t)] += steps;
+            if (steps) {
+              moved_at[v] = step;
+              opt_refused_at[v] = 0;
+            } else {
+              opt_refused_at[v] = step;
             }
           }
-          if (!ok) {
-            mesh.points[v] = pc;
-            break;
-          }
-          ++moved;
-        }
-        update_flags(v);
+        }, parallel_from);
       }
+      std::size_t moved = 0;
+      for (std::size_t m : tmoved) moved += m;
       rep.optimize_moves += moved;
       if (progress.due())
         progress.say("  smoothing: local optimisation pass %d of %d, %zu moves, %.0f s\n", pass + 1,

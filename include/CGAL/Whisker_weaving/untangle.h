@@ -339,6 +339,12 @@ inline double local_edge_length(const Hex_mesh& mesh, const Node_hex_adjacency& 
 
 /// Final pass: local max-min optimisation of the free nodes of the worst hexes.
 /// Returns the number of accepted node moves.
+///
+/// Each pass takes the nodes of the hexes below `threshold` (at most
+/// `max_hexes` of them, the worst), worst hex first, and splits them into
+/// classes of nodes sharing no hex (`independent_node_classes()`); the
+/// classes are visited in turn, the nodes of one class on the threads. The
+/// result does not depend on the number of threads.
 inline std::size_t optimize_worst_hexes(Hex_mesh& mesh, const Node_hex_adjacency& adj, int passes,
                                         double threshold, std::size_t max_hexes, int node_steps,
                                         int nthreads) {
@@ -347,6 +353,8 @@ inline std::size_t optimize_worst_hexes(Hex_mesh& mesh, const Node_hex_adjacency
   // nodes that could not be improved are not retried unless a node of one
   // of their hexes moved since
   std::vector<char> stuck(mesh.points.size(), 0);
+  std::vector<int> colour(mesh.points.size(), -1);
+  const int T = (std::max)(nthreads, 1);
   for (int pass = 0; pass < passes; ++pass) {
     sj_stats(mesh, nthreads, &sj);
     std::vector<std::size_t> worst;
@@ -369,16 +377,24 @@ inline std::size_t optimize_worst_hexes(Hex_mesh& mesh, const Node_hex_adjacency
           nodes.push_back(u);
         }
       }
+    // outcome[v]: 1 moved, 2 could not be improved (one slot per node: race-free)
+    std::vector<char> outcome(mesh.points.size(), 0);
+    for (const auto& cls : independent_node_classes(mesh, adj, nodes, colour))
+      parallel_chunks(cls.size(), T, [&](std::size_t b, std::size_t e, int) {
+        for (std::size_t i = b; i < e; ++i) {
+          const std::size_t v = cls[i];
+          outcome[v] = optimize_node_max_min(mesh, adj, v, local_edge_length(mesh, adj, v), node_steps) ? 1 : 2;
+        }
+      }, node_items_per_thread * static_cast<std::size_t>(T));
     std::size_t moved = 0;
-    for (std::size_t v : nodes) {
-      if (optimize_node_max_min(mesh, adj, v, local_edge_length(mesh, adj, v), node_steps)) {
+    for (std::size_t v : nodes)
+      if (outcome[v] == 2) stuck[v] = 1;
+    for (std::size_t v : nodes)
+      if (outcome[v] == 1) {
         ++moved;
         for (std::size_t j = adj.begin(v); j < adj.end(v); ++j)
           for (int u : mesh.hexes[static_cast<std::size_t>(adj.hexes[j])]) stuck[static_cast<std::size_t>(u)] = 0;
-      } else {
-        stuck[v] = 1;
       }
-    }
     moves += moved;
     if (moved == 0) break;
   }

@@ -6,8 +6,8 @@
 /// \file internal/hex_geometry.h
 /// Internal helpers shared by `smooth()`, `untangle()` and
 /// `optimize_quality()`: corner Jacobians, a Verdict-style scaled Jacobian,
-/// node/hex adjacency, a small thread pool substitute (`parallel_for` on
-/// `std::thread`), a local max-min node optimiser, and the pieces common to
+/// node/hex adjacency, a small thread pool substitute (`parallel_chunks()` on
+/// `std::thread`), classes of nodes sharing no hex, a local max-min node optimiser, and the pieces common to
 /// the two L-BFGS energies (free nodes, normalised frame, gradient gather,
 /// best-point tracker). Not part of the documented API.
 
@@ -190,10 +190,13 @@ inline int thread_count(int requested) {
   return h == 0 ? 1 : static_cast<int>(h);
 }
 
-/// Runs `f(begin, end, thread_id)` on `nthreads` contiguous chunks of [0, n).
+/// Runs `f(begin, end, thread_id)` on `nthreads` contiguous chunks of [0, n);
+/// on the calling thread alone when n is below `min_items` (the threads are
+/// started per call: the default suits items of a hex or two; items that each
+/// cost a node's neighbourhood pay for threads from a few dozen on).
 template <class F>
-void parallel_chunks(std::size_t n, int nthreads, const F& f) {
-  if (nthreads <= 1 || n < 2048) {
+void parallel_chunks(std::size_t n, int nthreads, const F& f, std::size_t min_items = 2048) {
+  if (nthreads <= 1 || n < (std::max)(min_items, std::size_t(2))) {
     f(std::size_t(0), n, 0);
     return;
   }
@@ -313,6 +316,38 @@ inline bool optimize_node_max_min(Hex_mesh& mesh, const Node_hex_adjacency& adj,
     }
   }
   return moved;
+}
+
+/// Items (node neighbourhoods) per thread from which the node loops of the
+/// smoothing and of the worst-hex pass run on several threads.
+constexpr std::size_t node_items_per_thread = 32;
+
+/// Splits `nodes` into classes of nodes that share no hex, greedily in the
+/// order given (each node takes the first class none of its hex neighbours
+/// is in): the nodes of one class can move concurrently, race-free, and each
+/// class keeps the order of `nodes`. `colour` is scratch space of one int per
+/// mesh node, all -1 on entry and on return.
+inline std::vector<std::vector<std::size_t>> independent_node_classes(const Hex_mesh& mesh,
+                                                                     const Node_hex_adjacency& adj,
+                                                                     const std::vector<std::size_t>& nodes,
+                                                                     std::vector<int>& colour) {
+  std::vector<std::vector<std::size_t>> classes;
+  std::vector<char> used;
+  for (std::size_t v : nodes) {
+    used.assign(classes.size() + 1, 0);
+    for (std::size_t j = adj.begin(v); j < adj.end(v); ++j)
+      for (int u : mesh.hexes[static_cast<std::size_t>(adj.hexes[j])]) {
+        const int c = colour[static_cast<std::size_t>(u)];
+        if (c >= 0) used[static_cast<std::size_t>(c)] = 1;
+      }
+    std::size_t c = 0;
+    while (used[c]) ++c;
+    if (c == classes.size()) classes.emplace_back();
+    classes[c].push_back(v);
+    colour[v] = static_cast<int>(c);
+  }
+  for (std::size_t v : nodes) colour[v] = -1;
+  return classes;
 }
 
 /// Hex scaled Jacobians of all hexes of `mesh`: min, mean and count <= 0.

@@ -95,17 +95,70 @@ inline std::uint64_t rd_directed_key(int a, int b) {
   return (static_cast<std::uint64_t>(static_cast<std::uint32_t>(a)) << 32) | static_cast<std::uint32_t>(b);
 }
 
-// face key (sorted_quad) -> the hexes having that face, once per occurrence
-using Face_hexes = std::unordered_map<std::array<int, 4>, std::vector<int>, Index_array_hash>;
+// The faces of the hexes as sorted keys (sorted_quad), each with the hexes
+// having it: flat arrays sorted once, looked up by binary search (hash maps
+// of all faces, with a vector per face, cost several times as much on
+// meshes of 10^5 hexes and more, and the §5 resolution builds this often).
+class Face_hexes {
+ public:
+  // the hexes having one face, in increasing order, each once
+  struct Hexes {
+    const int* first = nullptr;
+    const int* last = nullptr;
+    const int* begin() const { return first; }
+    const int* end() const { return last; }
+    std::size_t size() const { return static_cast<std::size_t>(last - first); }
+  };
+  explicit Face_hexes(const Hex_mesh& m) {
+    std::vector<std::pair<std::array<int, 4>, int>> all;
+    all.reserve(6 * m.hexes.size());
+    for (std::size_t h = 0; h < m.hexes.size(); ++h)
+      for (int lf = 0; lf < 6; ++lf) all.push_back({sorted_quad(hex_face_nodes(m.hexes[h], lf)), static_cast<int>(h)});
+    std::sort(all.begin(), all.end());
+    all.erase(std::unique(all.begin(), all.end()), all.end());  // a hex having a face twice has it once
+    hexes_.reserve(all.size());
+    for (std::size_t i = 0; i < all.size(); ++i) {
+      if (i == 0 || all[i].first != all[i - 1].first) {
+        keys_.push_back(all[i].first);
+        offsets_.push_back(hexes_.size());
+      }
+      hexes_.push_back(all[i].second);
+    }
+    offsets_.push_back(hexes_.size());
+  }
+  // the hexes having the face `key` (empty when no hex has it)
+  Hexes at(const std::array<int, 4>& key) const {
+    const auto it = std::lower_bound(keys_.begin(), keys_.end(), key);
+    if (it == keys_.end() || *it != key) return {};
+    const std::size_t k = static_cast<std::size_t>(it - keys_.begin());
+    return {hexes_.data() + offsets_[k], hexes_.data() + offsets_[k + 1]};
+  }
 
-// number of times each face key occurs
-inline std::unordered_map<std::array<int, 4>, int, Index_array_hash> rd_face_counts(const Hex_mesh& m) {
-  std::unordered_map<std::array<int, 4>, int, Index_array_hash> c;
-  c.reserve(3 * m.hexes.size() + 16);
-  for (const auto& h : m.hexes)
-    for (int lf = 0; lf < 6; ++lf) c[sorted_quad(hex_face_nodes(h, lf))]++;
-  return c;
-}
+ private:
+  std::vector<std::array<int, 4>> keys_;  // distinct, increasing
+  std::vector<std::size_t> offsets_;      // hexes of keys_[k]: hexes_[offsets_[k] .. offsets_[k + 1])
+  std::vector<int> hexes_;
+};
+
+// The number of times each face key occurs among the faces of the hexes
+// (a hex having a face twice counts twice), by one sort as `Face_hexes`.
+class Face_counts {
+ public:
+  explicit Face_counts(const Hex_mesh& m) {
+    keys_.reserve(6 * m.hexes.size());
+    for (const auto& h : m.hexes)
+      for (int lf = 0; lf < 6; ++lf) keys_.push_back(sorted_quad(hex_face_nodes(h, lf)));
+    std::sort(keys_.begin(), keys_.end());
+  }
+  // occurrences of the face `key` (0 when no hex has it)
+  std::size_t count(const std::array<int, 4>& key) const {
+    const auto r = std::equal_range(keys_.begin(), keys_.end(), key);
+    return static_cast<std::size_t>(r.second - r.first);
+  }
+
+ private:
+  std::vector<std::array<int, 4>> keys_;  // every face of every hex, sorted
+};
 
 inline Point_3d rd_face_normal(const std::vector<Point_3d>& P, const std::array<int, 4>& f) {
   const auto& p0 = P[static_cast<std::size_t>(f[0])];
@@ -293,7 +346,7 @@ inline std::vector<Degeneracy_detail> find_through_cells(const Hex_mesh& mesh, c
   }
   std::map<int, std::vector<int>> group;
   for (std::size_t i = 0; i < map.size(); ++i) group[map[i]].push_back(static_cast<int>(i));
-  const auto fc = internal::rd_face_counts(mesh);
+  const internal::Face_counts fc(mesh);
   const auto nh = internal::rd_node_hexes(mesh);
   for (const auto& g : group) {
     if (g.second.size() < 2) continue;
@@ -314,8 +367,7 @@ inline std::vector<Degeneracy_detail> find_through_cells(const Hex_mesh& mesh, c
       auto key = internal::sorted_quad(img);
       const bool distinct = std::unique(key.begin(), key.end()) == key.end();
       key = internal::sorted_quad(img);
-      auto it = fc.find(key);
-      if (!distinct || it == fc.end() || it->second != 1) d.quads.push_back(static_cast<int>(q));
+      if (!distinct || fc.count(key) != 1) d.quads.push_back(static_cast<int>(q));
     }
     d.message = "mesh node " + std::to_string(g.first) + " stands for " + std::to_string(g.second.size()) +
                 " surface nodes";
@@ -375,12 +427,12 @@ inline std::vector<Degeneracy_detail> find_non_distinct_sup_cells(const Hex_mesh
 /// two local faces), as `Degeneracy_report::boundary_dihedral` counts them.
 inline std::vector<Degeneracy_detail> find_boundary_dihedral(const Hex_mesh& mesh, double max_dihedral_deg = 150.0) {
   std::vector<Degeneracy_detail> out;
-  const auto fc = internal::rd_face_counts(mesh);
+  const internal::Face_counts fc(mesh);
   const double pi = 3.14159265358979323846;
   const double lim = std::cos((180.0 - max_dihedral_deg) * pi / 180.0);
   for (std::size_t h = 0; h < mesh.hexes.size(); ++h) {
     std::array<bool, 6> bnd;
-    for (int lf = 0; lf < 6; ++lf) bnd[lf] = fc.at(internal::sorted_quad(internal::hex_face_nodes(mesh.hexes[h], lf))) == 1;
+    for (int lf = 0; lf < 6; ++lf) bnd[lf] = fc.count(internal::sorted_quad(internal::hex_face_nodes(mesh.hexes[h], lf))) == 1;
     for (int a = 0; a < 6; ++a)
       for (int b = a + 1; b < 6; ++b) {
         if (!bnd[a] || !bnd[b] || a / 2 == b / 2) continue;
@@ -435,9 +487,8 @@ inline std::vector<int> separating_set(const Hex_mesh& mesh, const Face_hexes& f
         ok = rd_has_face(G, sorted_quad(f));
       }
       if (ok) continue;
-      auto it = fh.find(sorted_quad(f));
       bool added = false;
-      for (int o : it->second) {
+      for (int o : fh.at(sorted_quad(f))) {
         if (o == g) return {};
         if (in.count(o)) {
           if (o != k) added = true;
@@ -454,16 +505,7 @@ inline std::vector<int> separating_set(const Hex_mesh& mesh, const Face_hexes& f
   return set;
 }
 
-inline Face_hexes rd_face_hexes(const Hex_mesh& m) {
-  Face_hexes fh;
-  fh.reserve(3 * m.hexes.size() + 16);
-  for (std::size_t h = 0; h < m.hexes.size(); ++h)
-    for (int lf = 0; lf < 6; ++lf) {
-      auto& v = fh[sorted_quad(hex_face_nodes(m.hexes[h], lf))];
-      if (v.empty() || v.back() != static_cast<int>(h)) v.push_back(static_cast<int>(h));
-    }
-  return fh;
-}
+inline Face_hexes rd_face_hexes(const Hex_mesh& m) { return Face_hexes(m); }
 
 }  // namespace internal
 

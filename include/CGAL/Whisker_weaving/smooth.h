@@ -50,8 +50,8 @@ struct Smooth_options {
   /// lowers the sum of the scaled Jacobians of the hexes around the node, so
   /// that the mean scaled Jacobian never decreases either (used with `smart`)
   bool keep_mean = true;
-  /// worker threads for the Laplacian sweeps (<= 0: all hardware threads);
-  /// the result does not depend on it
+  /// worker threads for the Laplacian sweeps and the local optimisation
+  /// (<= 0: all hardware threads); the result does not depend on it
   int threads = 0;
   /// run the local condition-number optimisation after the sweeps
   bool optimize = true;

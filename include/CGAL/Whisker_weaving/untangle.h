@@ -60,7 +60,9 @@ struct Untangle_options {
   /// stop once every corner is positive and the energy decreased by less
   /// than this relative amount in one outer iteration
   double energy_tolerance = 1e-3;
-  /// worker threads for the energy/gradient (<= 0: all hardware threads)
+  /// worker threads for the energy/gradient and the final pass on the worst
+  /// hexes (<= 0: all hardware threads); the final pass's result does not
+  /// depend on it, the L-BFGS stages' sums may differ in their last bits
   int threads = 0;
   /// passes of the final local max-min optimisation of the worst hexes (0: none)
   int worst_passes = 8;

@@ -597,3 +597,31 @@ TEST_CASE("weave + resolve_degeneracies: faces shared by four hexes are separate
     CHECK(separated > 0);  // pillows alone left the face of 4 hexes
   }
 }
+
+TEST_CASE("the sorted face tables list each face's hexes once and count every occurrence") {
+  // a 2x1x1 block (two hexes sharing one face) and a third hex that has one
+  // face twice: nodes 0..3 as its bottom and, reversed, its top
+  Hex_mesh m = make_block_mesh(2, 1, 1, [](double u, double v, double w) { return Point_3d{{2 * u, v, w}}; });
+  REQUIRE(m.hexes.size() == 2);
+  const auto shared = internal::sorted_quad(internal::hex_face_nodes(m.hexes[0], 5));  // its face x1, at x = 1
+  const auto bottom = internal::sorted_quad(internal::hex_face_nodes(m.hexes[1], 0));
+  {
+    const internal::Face_hexes fh(m);
+    const internal::Face_counts fc(m);
+    std::vector<int> got(fh.at(shared).begin(), fh.at(shared).end());
+    CHECK(got == std::vector<int>{0, 1});
+    CHECK(fc.count(shared) == 2);
+    CHECK(fh.at(bottom).size() == 1);
+    CHECK(fc.count(bottom) == 1);
+    CHECK(fh.at({{-3, -2, -1, 0}}).size() == 0);  // no such face
+    CHECK(fc.count({{-3, -2, -1, 0}}) == 0);
+  }
+  const auto q = internal::hex_face_nodes(m.hexes[1], 0);
+  m.hexes.push_back({{q[0], q[1], q[2], q[3], q[0], q[3], q[2], q[1]}});
+  const auto twice = internal::sorted_quad(q);
+  const internal::Face_hexes fh(m);
+  const internal::Face_counts fc(m);
+  std::vector<int> got(fh.at(twice).begin(), fh.at(twice).end());
+  CHECK(got == std::vector<int>{1, 2});  // hex 2 once, though it has the face twice
+  CHECK(fc.count(twice) == 3);           // every occurrence counted
+}

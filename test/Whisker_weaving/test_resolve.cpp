@@ -351,7 +351,7 @@ TEST_CASE("the local defect count of a changed mesh equals the whole count") {
       Weave_result w = weave(s, Default_weaving_policy());
       REQUIRE(w.report.complete);
       const Hex_mesh& m = w.mesh;
-      const auto fh = internal::rd_face_hexes(m);
+      const internal::Face_hexes fh(m);
       std::vector<std::vector<int>> sets;
       for (const auto& d : find_non_simplicial_meets(m)) {
         sets.push_back(internal::separating_set(m, fh, d.hexes[0], d.hexes[1], 64));

@@ -140,26 +140,6 @@ class Face_hexes {
   std::vector<int> hexes_;
 };
 
-// The number of times each face key occurs among the faces of the hexes
-// (a hex having a face twice counts twice), by one sort as `Face_hexes`.
-class Face_counts {
- public:
-  explicit Face_counts(const Hex_mesh& m) {
-    keys_.reserve(6 * m.hexes.size());
-    for (const auto& h : m.hexes)
-      for (int lf = 0; lf < 6; ++lf) keys_.push_back(sorted_quad(hex_face_nodes(h, lf)));
-    std::sort(keys_.begin(), keys_.end());
-  }
-  // occurrences of the face `key` (0 when no hex has it)
-  std::size_t count(const std::array<int, 4>& key) const {
-    const auto r = std::equal_range(keys_.begin(), keys_.end(), key);
-    return static_cast<std::size_t>(r.second - r.first);
-  }
-
- private:
-  std::vector<std::array<int, 4>> keys_;  // every face of every hex, sorted
-};
-
 inline Point_3d rd_face_normal(const std::vector<Point_3d>& P, const std::array<int, 4>& f) {
   const auto& p0 = P[static_cast<std::size_t>(f[0])];
   const auto& p1 = P[static_cast<std::size_t>(f[1])];
@@ -505,7 +485,6 @@ inline std::vector<int> separating_set(const Hex_mesh& mesh, const Face_hexes& f
   return set;
 }
 
-inline Face_hexes rd_face_hexes(const Hex_mesh& m) { return Face_hexes(m); }
 
 }  // namespace internal
 
@@ -606,7 +585,7 @@ inline std::size_t rd_one_by_one(Hex_mesh& mesh, bool meets, const Resolve_optio
   Topology_defects cur = topology_defects(mesh);
   while (budget > 0) {
     auto bad = meets ? find_non_simplicial_meets(mesh) : find_non_distinct_sup_cells(mesh);
-    const auto fh = rd_face_hexes(mesh);
+    const Face_hexes fh(mesh);
     const auto nh = rd_node_hexes(mesh);
     bool done = false;
     for (const auto& d : bad) {
@@ -678,7 +657,7 @@ inline std::size_t rd_grouped_meets(Hex_mesh& mesh, const Resolve_options& opt, 
                                     Topology_defects& cur, Progress_lines& progress) {
   const auto bad = find_non_simplicial_meets(mesh);
   if (bad.empty()) return 0;
-  const auto fh = rd_face_hexes(mesh);
+  const Face_hexes fh(mesh);
   std::vector<std::vector<int>> chosen;
   std::set<int> used_nodes, partners, members;
   for (const auto& d : bad) {

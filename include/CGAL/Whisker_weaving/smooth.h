@@ -146,16 +146,15 @@ inline Smooth_report smooth(Hex_mesh& mesh, const Smooth_options& opt = {}) {
   internal::hex_geometry::Timed_report<Smooth_report> call;
   Smooth_report& rep = call.rep;
   const int T = internal::hex_geometry::thread_count(opt.threads);
-  // scaled Jacobian per hex (kept up to date by the sweeps below)
-  std::vector<double> sj;
-  auto stats = [&](double& mn, double& mean, std::size_t& inv) {
-    const internal::hex_geometry::Sj_stats st = internal::hex_geometry::sj_stats(mesh, T, &sj);
-    mn = st.min;
-    mean = st.mean;
-    inv = st.inverted;
-  };
   if (!internal::hex_geometry::indices_valid(mesh)) return call.finish(internal::hex_geometry::message_bad_indices);
-  stats(rep.sj_min_before, rep.sj_mean_before, rep.inverted_before);
+  // scaled Jacobian per hex: filled here, kept up to date by every move below
+  std::vector<double> sj;
+  {
+    const internal::hex_geometry::Sj_stats st = internal::hex_geometry::sj_stats(mesh, T, &sj);
+    rep.sj_min_before = st.min;
+    rep.sj_mean_before = st.mean;
+    rep.inverted_before = st.inverted;
+  }
   rep.sj_min_after = rep.sj_min_before;
   rep.sj_mean_after = rep.sj_mean_before;
   rep.inverted_after = rep.inverted_before;
@@ -196,8 +195,7 @@ inline Smooth_report smooth(Hex_mesh& mesh, const Smooth_options& opt = {}) {
     rep.plain_sweeps = opt.plain_sweeps;
   }
 
-  // the cache of the scaled Jacobians, filled by the first stats(): again
-  // when the plain sweeps moved the nodes
+  // the cache again when the plain sweeps moved the nodes
   if (opt.plain_sweeps > 0) internal::hex_geometry::sj_stats(mesh, T, &sj);
   // (number of inverted incident hexes, min incident scaled Jacobian) from the cache
   auto cached_quality = [&](std::size_t v) {
@@ -420,7 +418,11 @@ inline Smooth_report smooth(Hex_mesh& mesh, const Smooth_options& opt = {}) {
     }
   }
 
-  stats(rep.sj_min_after, rep.sj_mean_after, rep.inverted_after);
+  // the cache is up to date: every move above refreshed the hexes of its node
+  const internal::hex_geometry::Sj_stats after = internal::hex_geometry::sj_stats_of(sj);
+  rep.sj_min_after = after.min;
+  rep.sj_mean_after = after.mean;
+  rep.inverted_after = after.inverted;
   return call.finish(rep.inverted_after == 0 ? "no inverted hex" : "some hexes are still inverted");
 }
 

@@ -356,10 +356,24 @@ struct Sj_stats {
   std::size_t inverted = 0;
 };
 
-inline Sj_stats sj_stats(const Hex_mesh& mesh, int nthreads, std::vector<double>* per_hex = nullptr) {
+/// min, mean and count <= 0 of given per-hex scaled Jacobians (all zero when empty)
+inline Sj_stats sj_stats_of(const std::vector<double>& sj) {
   Sj_stats st;
+  if (sj.empty()) return st;
+  st.min = std::numeric_limits<double>::max();
+  double s = 0;
+  for (double x : sj) {
+    st.min = (std::min)(st.min, x);
+    s += x;
+    if (!(x > 0)) ++st.inverted;
+  }
+  st.mean = s / static_cast<double>(sj.size());
+  return st;
+}
+
+inline Sj_stats sj_stats(const Hex_mesh& mesh, int nthreads, std::vector<double>* per_hex = nullptr) {
   const std::size_t n = mesh.hexes.size();
-  if (n == 0) return st;
+  if (n == 0) return Sj_stats();
   std::vector<double> local(n);
   parallel_chunks(n, nthreads, [&](std::size_t b, std::size_t e, int) {
     Vec3 q[8];
@@ -368,14 +382,7 @@ inline Sj_stats sj_stats(const Hex_mesh& mesh, int nthreads, std::vector<double>
       local[h] = hex_scaled_jacobian(q);
     }
   });
-  st.min = std::numeric_limits<double>::max();
-  double s = 0;
-  for (double x : local) {
-    st.min = (std::min)(st.min, x);
-    s += x;
-    if (!(x > 0)) ++st.inverted;
-  }
-  st.mean = s / static_cast<double>(n);
+  const Sj_stats st = sj_stats_of(local);
   if (per_hex) per_hex->swap(local);
   return st;
 }

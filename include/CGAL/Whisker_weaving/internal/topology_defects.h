@@ -67,30 +67,47 @@ inline std::vector<std::vector<int>> rd_node_hexes(const Hex_mesh& m) {
   return nh;
 }
 
+// The number of times each face key occurs among the faces of the hexes
+// (a hex having a face twice counts twice), by one sort.
+class Face_counts {
+ public:
+  explicit Face_counts(const Hex_mesh& m) {
+    keys_.reserve(6 * m.hexes.size());
+    for (const auto& h : m.hexes)
+      for (int lf = 0; lf < 6; ++lf) keys_.push_back(sorted_quad(hex_face_nodes(h, lf)));
+    std::sort(keys_.begin(), keys_.end());
+  }
+  // occurrences of the face `key` (0 when no hex has it)
+  std::size_t count(const std::array<int, 4>& key) const {
+    const auto r = std::equal_range(keys_.begin(), keys_.end(), key);
+    return static_cast<std::size_t>(r.second - r.first);
+  }
+  // the faces that occur more than n times, increasing
+  std::vector<std::array<int, 4>> keys_above(std::size_t n) const {
+    std::vector<std::array<int, 4>> out;
+    for (std::size_t i = 0; i < keys_.size();) {
+      std::size_t j = i;
+      while (j < keys_.size() && keys_[j] == keys_[i]) ++j;
+      if (j - i > n) out.push_back(keys_[i]);
+      i = j;
+    }
+    return out;
+  }
+
+ private:
+  std::vector<std::array<int, 4>> keys_;  // every face of every hex, sorted
+};
+
 // Calls f(h, g, common nodes) for every pair of hexes h < g that is a
 // non-simplicial meet (see `find_non_simplicial_meets()`), in increasing
 // order of h, then g; the common nodes in increasing order.
 template <class F>
 void for_each_non_simplicial_meet(const Hex_mesh& mesh, F&& f) {
   const auto nh = rd_node_hexes(mesh);
-  // the faces that more than two hexes have (usually none): every face of
-  // every hex as a sorted key, sorted, and the runs longer than two (flat
-  // arrays rather than a hash map of all faces, which cost twice as much at
-  // 270k hexes, and a lookup per pair of face neighbours)
-  std::vector<std::array<int, 4>> overfull;
-  {
-    std::vector<std::array<int, 4>> faces;
-    faces.reserve(6 * mesh.hexes.size());
-    for (const auto& h : mesh.hexes)
-      for (int lf = 0; lf < 6; ++lf) faces.push_back(sorted_quad(hex_face_nodes(h, lf)));
-    std::sort(faces.begin(), faces.end());
-    for (std::size_t i = 0; i < faces.size();) {
-      std::size_t j = i;
-      while (j < faces.size() && faces[j] == faces[i]) ++j;
-      if (j - i > 2) overfull.push_back(faces[i]);
-      i = j;
-    }
-  }
+  // the faces that more than two hexes have (usually none), listed once (a
+  // hash map of all faces, looked up for every pair of face neighbours,
+  // cost twice as much at 270k hexes)
+  const std::vector<std::array<int, 4>> overfull = Face_counts(mesh).keys_above(2);
   std::vector<std::pair<int, int>> shared;  // (other hex, common node), grouped by hex below
   std::vector<int> common;
   for (std::size_t h = 0; h < mesh.hexes.size(); ++h) {

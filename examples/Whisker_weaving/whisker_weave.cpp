@@ -498,6 +498,7 @@ int main(int argc, char** argv) {
     js.integer("inverted", long(q.inverted));
     js.integer("below_0_2", long(q.below_0_2));
     js.integer("below_0_5", long(q.below_0_5));
+    js.num("condition_max", q.condition_max);
     js.integer("edge_splits", long(edge_splits));
     js.integer("inverted_pillowed", long(inverted_pillows));
     js.array("sj_histogram_edges", q.histogram_edges);

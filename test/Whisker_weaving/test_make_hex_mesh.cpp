@@ -43,6 +43,9 @@ TEST_CASE("make_hex_mesh on a real part: a valid mesh whose boundary is the modi
   CHECK(m.validity.valid);
   CHECK(m.quality.inverted == 0);
   CHECK(m.quality.sj_min > 0.1);
+  // no collapsed edge: the scaled-Jacobian optimisation alone left hexes of
+  // condition number 756 here (an edge 3e-3 of the median), 13 with its condition term
+  CHECK(m.quality.condition_max < 50);
   // the library's own check against the surface it returned, once more
   CHECK(check_hex_mesh(m.mesh, &s, false).valid);
   CHECK(lines > 0);

@@ -127,6 +127,33 @@ TEST_CASE("known distortions", "[quality]") {
   }
 }
 
+TEST_CASE("corner and hex condition numbers see what the scaled Jacobian does not", "[quality]") {
+  const auto c = unit_cube();
+  for (int k = 0; k < 8; ++k) CHECK(WW::corner_condition(c, k) == Approx(1.0).epsilon(1e-14));
+  CHECK(WW::hex_condition(c) == Approx(1.0).epsilon(1e-14));
+  // a box of sides 1 x 1 x t: kappa = sqrt(2 + t^2) sqrt(2 t^2 + 1) / (3 t) at every corner,
+  // while its scaled Jacobian stays 1
+  for (double t : {0.5, 1e-3, 1e-6}) {
+    auto b = c;
+    for (auto& p : b) p[2] *= t;
+    CHECK(WW::scaled_jacobian(b) == Approx(1.0).epsilon(1e-12));
+    const double kappa = std::sqrt(2 + t * t) * std::sqrt(2 * t * t + 1) / (3 * t);
+    CHECK(WW::hex_condition(b) == Approx(kappa).epsilon(1e-12));
+  }
+  // one edge shrunk to 1e-6 of the others: scaled Jacobian still 1, condition about 5e5
+  auto e = c;
+  e[5] = {{1e-6, 0, 1}};
+  e[1] = {{1e-6, 0, 0}};
+  e[2] = {{1e-6, 1, 0}};
+  e[6] = {{1e-6, 1, 1}};
+  CHECK(WW::scaled_jacobian(e) == Approx(1.0).epsilon(1e-9));
+  CHECK(WW::hex_condition(e) > 1e5);
+  // an inverted corner: infinite
+  auto m = c;
+  for (auto& q : m) q[0] = -q[0];
+  CHECK(std::isinf(WW::hex_condition(m)));
+}
+
 TEST_CASE("quality report", "[quality]") {
   Hex_mesh m = ww_test::make_block(2, 2, 2);
   auto r = WW::compute_quality(m);
@@ -135,6 +162,7 @@ TEST_CASE("quality report", "[quality]") {
   CHECK(r.sj_mean == 1.0);
   CHECK(r.inverted == 0);
   CHECK(r.below_0_2 == 0);
+  CHECK(r.condition_max == Approx(1.0).epsilon(1e-14));
   REQUIRE(r.histogram_edges.size() == 21);
   REQUIRE(r.sj_histogram.size() == 20);
   CHECK(r.sj_histogram.back() == 8);
@@ -149,6 +177,8 @@ TEST_CASE("quality report", "[quality]") {
   CHECK(r.sj_min < 0);
   CHECK(r.below_0_2 >= r.inverted);
   CHECK(r.below_0_5 >= r.below_0_2);
+  CHECK(std::isfinite(r.condition_max));  // over the hexes that are not inverted
+  CHECK(r.condition_max > 1.0);
   std::size_t total = 0;
   for (auto c : r.sj_histogram) total += c;
   CHECK(total == 8);

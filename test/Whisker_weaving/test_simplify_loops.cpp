@@ -333,6 +333,48 @@ TEST_CASE("simplify_loops leaves no new quad with two rim edges at a nearly stra
   CHECK(new_large_rim_corners(input, t, 160.0) > 0);
 }
 
+namespace {
+// smallest min(angle, 180 - angle) over the quad corners, in degrees
+double flattest_corner(const Quad_surface& s) {
+  double m = 180;
+  for (const auto& q : s.quads)
+    for (int k = 0; k < 4; ++k) {
+      const auto& p = s.points[q[k]];
+      const auto& a = s.points[q[(k + 1) % 4]];
+      const auto& b = s.points[q[(k + 3) % 4]];
+      double u[3], v[3];
+      for (int i = 0; i < 3; ++i) {
+        u[i] = a[i] - p[i];
+        v[i] = b[i] - p[i];
+      }
+      const double c = (u[0] * v[0] + u[1] * v[1] + u[2] * v[2]) /
+                       std::sqrt((u[0] * u[0] + u[1] * u[1] + u[2] * u[2]) * (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]));
+      const double ang = std::acos(std::max(-1.0, std::min(1.0, c))) * 180.0 / 3.14159265358979323846;
+      m = std::min(m, std::min(ang, 180.0 - ang));
+    }
+  return m;
+}
+}  // namespace
+
+TEST_CASE("simplify_loops opens the nearly flat corners the smoothing leaves", "[simplify_loops][geometry]") {
+  // l_bracket: the Laplacian left a corner of 168.4 degrees at a corner of
+  // the L (the hex on that quad could not reach a scaled Jacobian of 0.2);
+  // the compass search on the surface opens it. Every input corner is within
+  // 35..145 degrees.
+  const Quad_surface input = read_off_quads(corpus("good/l_bracket.off"));
+  REQUIRE(flattest_corner(input) > 30.0);
+  Quad_surface s = input;
+  REQUIRE(simplify_loops(s).ok());
+  CHECK(self_intersections(s) == 0);
+  CHECK(flattest_corner(s) >= 20.0);
+  // the search is what does it
+  Quad_surface t = input;
+  Simplify_options o;
+  o.open_angles_below_deg = 0;
+  REQUIRE(simplify_loops(t, o).ok());
+  CHECK(flattest_corner(t) < 15.0);
+}
+
 TEST_CASE("simplify_loops removes a doublet of the input (a cone's apex in two quads)", "[simplify_loops][doublet]") {
   // held-out Gmsh cone: its apex, node 0, is in two quads only
   Quad_surface s = read_off_quads(std::string(WW_TEST_DATA) + "/heldout/cone.off");

@@ -455,24 +455,74 @@ TEST_CASE("quality energy gradient matches finite differences", "[smooth][optimi
       var[i] = int(nodes.size());
       nodes.push_back(int(i));
     }
-  for (double c : {0.0, 2.0}) {
-    HG::Quality_energy E(m.points, m.hexes, var, nodes, 1);
-    E.penalty = c;
-    E.penalty_from = 1.0 / 0.9;  // penalise almost every hex
-    Eigen::VectorXd x(3 * nodes.size()), g(x.size()), gd(x.size());
-    for (std::size_t k = 0; k < nodes.size(); ++k)
-      for (int a = 0; a < 3; ++a) x[3 * k + a] = m.points[nodes[k]][a];
-    const double E0 = E(x, g);
-    REQUIRE(std::isfinite(E0));
-    for (Eigen::Index i = 0; i < x.size(); ++i) {
-      Eigen::VectorXd xp = x, xm = x;
-      const double h = 1e-6;
-      xp[i] += h;
-      xm[i] -= h;
-      const double fp = E(xp, gd), fm = E(xm, gd);
-      REQUIRE(g[i] == Approx((fp - fm) / (2 * h)).epsilon(1e-4).margin(1e-5));
+  for (double c : {0.0, 2.0})
+    for (double beta : {0.0, 0.5}) {
+      HG::Quality_energy E(m.points, m.hexes, var, nodes, 1);
+      E.penalty = c;
+      E.condition_weight = beta;
+      E.penalty_from = 1.0 / 0.9;  // penalise almost every hex
+      Eigen::VectorXd x(3 * nodes.size()), g(x.size()), gd(x.size());
+      for (std::size_t k = 0; k < nodes.size(); ++k)
+        for (int a = 0; a < 3; ++a) x[3 * k + a] = m.points[nodes[k]][a];
+      const double E0 = E(x, g);
+      REQUIRE(std::isfinite(E0));
+      for (Eigen::Index i = 0; i < x.size(); ++i) {
+        Eigen::VectorXd xp = x, xm = x;
+        const double h = 1e-6;
+        xp[i] += h;
+        xm[i] -= h;
+        const double fp = E(xp, gd), fm = E(xm, gd);
+        REQUIRE(g[i] == Approx((fp - fm) / (2 * h)).epsilon(1e-4).margin(1e-5));
+      }
     }
+}
+
+TEST_CASE("the condition term of the quality energy: value at a cube, gradient, and a barrier", "[smooth][optimize_quality]") {
+  // the unit cube in VTK order
+  double q[8][3] = {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}, {0, 0, 1}, {1, 0, 1}, {1, 1, 1}, {0, 1, 1}};
+  double E = 0, g[8][3] = {};
+  REQUIRE(HG::qo_condition_term(q, 0.25, E, g));
+  CHECK(E == Approx(0.25 * 8).epsilon(1e-12));  // 8 corners of condition number 1
+  for (auto& row : g)
+    for (double x : row) CHECK(x == Approx(0).margin(1e-12));  // a minimum
+  // a sheared and stretched hex: analytic gradient against central differences
+  double r[8][3];
+  for (int i = 0; i < 8; ++i) {
+    r[i][0] = q[i][0] + 0.3 * q[i][2] + 0.05 * i;
+    r[i][1] = 1.7 * q[i][1] - 0.02 * i * i;
+    r[i][2] = 0.6 * q[i][2] + 0.1 * q[i][0];
   }
+  double E0 = 0, g0[8][3] = {};
+  REQUIRE(HG::qo_condition_term(r, 1.0, E0, g0));
+  CHECK(E0 > 8.0);
+  for (int i = 0; i < 8; ++i)
+    for (int a = 0; a < 3; ++a) {
+      const double h = 1e-6, keep = r[i][a];
+      double Ep = 0, Em = 0, d[8][3] = {};
+      r[i][a] = keep + h;
+      REQUIRE(HG::qo_condition_term(r, 1.0, Ep, d));
+      r[i][a] = keep - h;
+      REQUIRE(HG::qo_condition_term(r, 1.0, Em, d));
+      r[i][a] = keep;
+      CHECK(g0[i][a] == Approx((Ep - Em) / (2 * h)).epsilon(1e-5).margin(1e-7));
+    }
+  // shrinking one edge: grows without bound (the scaled Jacobian would not move)
+  double prev = E0;
+  for (double t : {1e-1, 1e-2, 1e-3}) {
+    double s[8][3];
+    std::memcpy(s, q, sizeof s);
+    for (int i : {1, 2, 5, 6}) s[i][0] = t;
+    double Et = 0, d[8][3] = {};
+    REQUIRE(HG::qo_condition_term(s, 1.0, Et, d));
+    CHECK(Et > prev);
+    prev = Et;
+  }
+  // an inverted corner: refused
+  double m[8][3];
+  std::memcpy(m, q, sizeof m);
+  m[0][0] = 1.5;
+  double Em = 0, d[8][3] = {};
+  CHECK_FALSE(HG::qo_condition_term(m, 1.0, Em, d));
 }
 
 TEST_CASE("optimize_quality raises the mean, never lowers the minimum, keeps the surface", "[smooth][optimize_quality]") {

@@ -44,8 +44,16 @@ struct Quality_optimize_options {
   /// weights of the penalty \f$c\,(M_h - 1/\tau)_+^3\f$ of the stages after
   /// the first (\f$\tau\f$ = `target_min`); one stage per weight
   std::vector<double> penalty_weights = {10.0, 1.0, 100.0};
+  /// weight \f$\beta\f$ of the corner condition numbers in the energy of a
+  /// hex, \f$\beta \cdot \frac18 \sum_k \kappa_k\f$ with \f$\kappa_k =
+  /// |A_k|_F\,|A_k^{-1}|_F / 3\f$ of corner k's edge matrix \f$A_k\f$
+  /// (Verdict's hex condition is their maximum). The scaled Jacobian is
+  /// blind to edge lengths: without this term the optimisation may shrink
+  /// an edge to nothing (edge-length ratios of 1e-7 were measured) to free
+  /// the directions at its ends. 0: the scaled-Jacobian energy alone
+  double condition_weight = 0.1;
   /// maximal number of L-BFGS iterations of one stage
-  int max_iterations = 400;
+  int max_iterations = 1000;
   /// an L-BFGS stage stops when the energy decreases by less than this
   /// relative amount in one iteration
   double delta = 1e-7;
@@ -232,6 +240,56 @@ inline bool qo_hex_lanes(const double q[8][3], double qexp, double c, double M0,
   return true;
 }
 
+/// Adds \f$w\,\sum_k \kappa_k\f$ over the 8 corners of the hex q to E and its
+/// gradient to gq, with \f$\kappa_k = |A_k|_F\,|A_k^{-1}|_F / 3\f$ the
+/// condition number of corner k's edge matrix \f$A_k = (e_1, e_2, e_3)\f$:
+/// \f$\kappa = \sqrt{F\,G}/(3D)\f$ with \f$F = \sum |e_i|^2\f$,
+/// \f$G = \sum |e_i \times e_j|^2\f$ (the adjugate's Frobenius norm) and
+/// \f$D = \det A\f$. Returns false when a corner determinant is not positive.
+inline bool qo_condition_term(const double q[8][3], double w, double& E, double gq[8][3]) {
+  const auto& F = hex_corner_frames();
+  auto dot = [](const double* a, const double* b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; };
+  auto cross = [](const double* a, const double* b, double* c) {
+    c[0] = a[1] * b[2] - a[2] * b[1];
+    c[1] = a[2] * b[0] - a[0] * b[2];
+    c[2] = a[0] * b[1] - a[1] * b[0];
+  };
+  double sum = 0;
+  for (int k = 0; k < 8; ++k) {
+    const int o = F[k][0];
+    double e[3][3];
+    for (int j = 0; j < 3; ++j)
+      for (int a = 0; a < 3; ++a) e[j][a] = q[F[k][j + 1]][a] - q[o][a];
+    double c23[3], c31[3], c12[3];
+    cross(e[1], e[2], c23);
+    cross(e[2], e[0], c31);
+    cross(e[0], e[1], c12);
+    const double D = dot(e[0], c23);
+    const double n1 = dot(e[0], e[0]), n2 = dot(e[1], e[1]), n3 = dot(e[2], e[2]);
+    const double d12 = dot(e[0], e[1]), d23 = dot(e[1], e[2]), d31 = dot(e[2], e[0]);
+    const double Fr = n1 + n2 + n3, G = dot(c23, c23) + dot(c31, c31) + dot(c12, c12);
+    if (!(D > 0) || !(Fr > 0) || !(G > 0)) return false;  // also NaN
+    const double kappa = std::sqrt(Fr * G) / (3 * D);
+    sum += kappa;
+    // d kappa / d e_j = kappa (dF/(2F) + dG/(2G) - dD/D)
+    const double s = w * kappa;
+    for (int a = 0; a < 3; ++a) {
+      const double dG1 = (n3 + n2) * e[0][a] - d31 * e[2][a] - d12 * e[1][a];  // half of dG/de1
+      const double dG2 = (n1 + n3) * e[1][a] - d12 * e[0][a] - d23 * e[2][a];
+      const double dG3 = (n2 + n1) * e[2][a] - d23 * e[1][a] - d31 * e[0][a];
+      const double g1 = s * (e[0][a] / Fr + dG1 / G - c23[a] / D);
+      const double g2 = s * (e[1][a] / Fr + dG2 / G - c31[a] / D);
+      const double g3 = s * (e[2][a] / Fr + dG3 / G - c12[a] / D);
+      gq[F[k][1]][a] += g1;
+      gq[F[k][2]][a] += g2;
+      gq[F[k][3]][a] += g3;
+      gq[o][a] -= g1 + g2 + g3;
+    }
+  }
+  E += w * sum;
+  return true;
+}
+
 /// The global energy over the hexes with a free node; +infinity as soon as
 /// a determinant is not positive (a barrier: the line search backs off).
 class Quality_energy : public Free_node_hexes {
@@ -243,6 +301,7 @@ class Quality_energy : public Free_node_hexes {
   double qexp = 8;            ///< soft-min exponent
   double penalty = 0;         ///< penalty weight c
   double penalty_from = 4;    ///< M_0 = 1 / target
+  double condition_weight = 0;  ///< beta: weight of the mean corner condition number
   std::size_t evaluations = 0;  ///< energy/gradient evaluations
 
   /// energy (and gradient) at x
@@ -254,6 +313,7 @@ class Quality_energy : public Free_node_hexes {
         [&](const double q[8][3], double gq[8][3], double& sum) {
           double Eh = 0;
           if (!qo_hex_lanes(q, qexp, penalty, penalty_from, Eh, gq)) return false;
+          if (condition_weight > 0 && !qo_condition_term(q, condition_weight / 8, Eh, gq)) return false;
           sum += Eh;
           return true;
         },
@@ -292,8 +352,13 @@ inline LBFGSpp::LBFGSParam<double> lbfgs_param(int memory, double delta, int max
 ///
 /// Every hex gets the energy \f$M_h = (\sum_{k=1}^{9} n_k^{-q})^{1/q}\f$, a
 /// soft version of 1 / (its scaled Jacobian), where \f$n_k\f$ are Verdict's
-/// 9 normalised Jacobian determinants (8 corners and the centre); the energy
-/// is infinite when one of them is not positive, so L-BFGS (whose line
+/// 9 normalised Jacobian determinants (8 corners and the centre), plus
+/// \f$\beta\,\frac18\sum_k \kappa_k\f$, the mean condition number of its
+/// 8 corner edge matrices weighted by `condition_weight` (the scaled
+/// Jacobian does not see edge lengths: alone, it lets edges shrink to
+/// nothing, and it has local optima there; with the term, the corpus meshes
+/// reach higher minima and means, benchmark/Whisker_weaving/quality.md); the energy
+/// is infinite when a determinant is not positive, so L-BFGS (whose line
 /// search backs off from infinite values) cannot invert a hex. Stage 0
 /// minimises \f$\sum_h M_h\f$ (raises the mean); each further stage, from
 /// the result of the previous, adds \f$c\,(M_h - 1/\tau)_+^3\f$ with \f$c\f$
@@ -330,6 +395,7 @@ inline Quality_optimize_report optimize_quality(Hex_mesh& mesh, const Quality_op
   HG::Quality_energy energy(work, mesh.hexes, var_of_node, node_of_var, T);
   energy.qexp = opt.soft_min_exponent;
   energy.penalty_from = opt.target_min > 0 ? 1.0 / opt.target_min : 1e300;
+  energy.condition_weight = (std::max)(0.0, opt.condition_weight);
   const Eigen::Index n = static_cast<Eigen::Index>(3 * node_of_var.size());
   Eigen::VectorXd x(n), g(n);
   for (std::size_t k = 0; k < node_of_var.size(); ++k)

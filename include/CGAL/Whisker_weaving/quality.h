@@ -90,6 +90,43 @@ inline std::array<double, 8> corner_jacobians(const Hex_mesh& mesh, std::size_t 
   return corner_jacobians(internal::hex_points(mesh, hex));
 }
 
+namespace internal {
+/// `corner_condition()` on 8 points in VTK order given as an array
+inline double corner_condition_of(const Point_3d* p, int c) {
+  const auto& F = hex_corner_frames();
+  const auto a = verdict_sub(p[F[c][1]], p[F[c][0]]);
+  const auto b = verdict_sub(p[F[c][2]], p[F[c][0]]);
+  const auto d = verdict_sub(p[F[c][3]], p[F[c][0]]);
+  const auto ca = verdict_cross(b, d), cb = verdict_cross(d, a), cd = verdict_cross(a, b);
+  const double D = verdict_dot(a, ca);
+  if (!(D > 0)) return std::numeric_limits<double>::infinity();
+  const double nj = std::sqrt(verdict_length_squared(a) + verdict_length_squared(b) + verdict_length_squared(d));
+  const double na = std::sqrt(verdict_length_squared(ca) + verdict_length_squared(cb) + verdict_length_squared(cd));
+  return nj * na / (3.0 * D);
+}
+}  // namespace internal
+
+/// \ingroup PkgWhiskerWeavingRef
+/// The condition number \f$|A|_F\,|A^{-1}|_F / 3\f$ of the edge matrix
+/// \f$A\f$ of corner `c` (0..7, `hex_corner_frames()`) of a hexahedron given
+/// by its 8 points in VTK order: 1 at a cube corner, growing without bound
+/// as an edge at the corner shrinks or the corner flattens (the scaled
+/// Jacobian sees only the angles). +infinity when the corner Jacobian is
+/// not positive.
+inline double corner_condition(const std::array<Point_3d, 8>& p, int c) {
+  return internal::corner_condition_of(p.data(), c);
+}
+
+/// \ingroup PkgWhiskerWeavingRef
+/// The largest `corner_condition()` of the 8 corners of a hexahedron (the
+/// corner part of Verdict's hex condition metric); +infinity when a corner
+/// Jacobian is not positive.
+inline double hex_condition(const std::array<Point_3d, 8>& p) {
+  double m = 0;
+  for (int c = 0; c < 8; ++c) m = std::max(m, corner_condition(p, c));
+  return m;
+}
+
 /// \ingroup PkgWhiskerWeavingRef
 /// The scaled Jacobian of a hexahedron given by its 8 points in VTK order,
 /// exactly as Verdict's `hex_scaled_jacobian` (and so VTK's `vtkMeshQuality`
@@ -195,6 +232,11 @@ struct Quality_report {
   std::size_t below_0_2 = 0;
   /// hexes with a scaled Jacobian `< 0.5` (inverted ones included)
   std::size_t below_0_5 = 0;
+  /// largest `hex_condition()` over the hexes that are not inverted (1 for
+  /// a grid of cubes; large when an edge is much shorter than the others at
+  /// its corner, which the scaled Jacobian does not show); 0 when every hex
+  /// is inverted or the mesh is empty
+  double condition_max = 0;
   /// the 21 bin edges -1, -0.9, ..., 1
   std::vector<double> histogram_edges;
   /// 20 counts: bin `i` holds values in [edges[i], edges[i+1]), the last bin
@@ -224,7 +266,10 @@ inline Quality_report compute_quality(const Hex_mesh& mesh) {
     const double sj = scaled_jacobian(p);
     r.sj.push_back(sj);
     r.sj_min = std::min(r.sj_min, sj);
-    if (is_inverted(p)) ++r.inverted;
+    if (is_inverted(p))
+      ++r.inverted;
+    else
+      r.condition_max = std::max(r.condition_max, hex_condition(p));
     if (sj < 0.2) ++r.below_0_2;
     if (sj < 0.5) ++r.below_0_5;
     if (sj >= -1.0 && sj <= 1.0) {

@@ -52,6 +52,11 @@ struct Simplify_options {
   double split_weight = 1.0;
   /// constrained Laplacian iterations on the modified nodes and their ring
   int smoothing_iterations = 10;
+  /// after them, the surface nodes (off feature curves) of that ring with a
+  /// quad corner within this angle of 0 or 180 degrees around them move on
+  /// the surface to open it (the scaled Jacobian of the hex on a quad is at
+  /// most the sine of its corner angles); 0: never
+  double open_angles_below_deg = 20.0;
   /// maximum number of collapses; 0: number of self-intersections + 16
   int max_iterations = 0;
 };
@@ -768,6 +773,81 @@ class Loop_simplifier {
     if (opt_.smoothing_iterations <= 0 || modified_.empty()) return;
     inc_ = vertex_incidences(s_);
     smooth_around(modified_, opt_.smoothing_iterations);
+    open_angles_around(modified_, opt_.smoothing_iterations);
+  }
+
+  // The Laplacian leaves some corners near 0 or 180 degrees (the scaled
+  // Jacobian of the hex on a quad is at most the sine of its corner angles;
+  // l_bracket kept one of 168 degrees at a corner of its L). A compass
+  // search on the surface nodes (not on feature curves) of `seeds` and
+  // their 1-ring: a move, projected back on the input surface, is kept when
+  // it raises the smallest min(angle, 180 - angle) around the node and
+  // tilts none of its quads by more than 5 degrees (it stays on its face
+  // beside a feature curve).
+  void open_angles_around(const std::vector<int>& seeds, int passes) {
+    std::vector<char> in(s_.points.size(), 0);
+    std::vector<int> nodes;
+    auto take = [&](int w) { if (!in[w]) { in[w] = 1; if (kind_[w] == surface_node) nodes.push_back(w); } };
+    for (int v : seeds)
+      if (v < int(in.size()) && !inc_[v].empty()) {
+        take(v);
+        for (const auto& qc : inc_[v])
+          for (int w : s_.quads[qc.first]) take(w);
+      }
+    auto star_quality = [&](int v) {
+      double qmin = 180;
+      for (const auto& qc : inc_[v]) {
+        const auto& R = s_.quads[qc.first];
+        for (int k = 0; k < 4; ++k) {
+          const double a = corner_angle(s_, R, k);
+          qmin = std::min(qmin, std::min(a, 180.0 - a));
+        }
+      }
+      return qmin;
+    };
+    const double cos_tilt = std::cos(5.0 * 3.14159265358979323846 / 180.0);
+    std::vector<Point_3d> normals;
+    for (int pass = 0; pass < passes; ++pass) {
+      bool any = false;
+      for (int v : nodes) {
+        double h = 0;
+        normals.clear();
+        for (const auto& qc : inc_[v]) {
+          h += norm(sub(s_.points[s_.quads[qc.first][(qc.second + 1) % 4]], s_.points[v]));
+          const Point_3d n = quad_normal(s_, s_.quads[qc.first]);
+          const double l = norm(n);
+          normals.push_back(l > 0 ? scale(n, 1.0 / l) : n);
+        }
+        if (inc_[v].empty() || !(h > 0)) continue;
+        h /= double(inc_[v].size());
+        double best = star_quality(v);
+        if (best >= opt_.open_angles_below_deg) continue;
+        const Point_3d start = s_.points[v];
+        Point_3d best_p = start;
+        for (double step : {0.2 * h, 0.1 * h, 0.05 * h, 0.02 * h})
+          for (int a = 0; a < 3; ++a)
+            for (double sgn : {1.0, -1.0}) {
+              Point_3d c = best_p;
+              c[a] += sgn * step;
+              s_.points[v] = projector_.on_surface(c);
+              bool flat = true;
+              for (std::size_t i = 0; i < inc_[v].size() && flat; ++i) {
+                const Point_3d n = quad_normal(s_, s_.quads[inc_[v][i].first]);
+                const double l = norm(n);
+                flat = l > 0 && dot(n, normals[i]) >= cos_tilt * l;
+              }
+              const double q = flat ? star_quality(v) : -1.0;
+              if (q > best + 1e-9) {
+                best = q;
+                best_p = s_.points[v];
+              }
+              s_.points[v] = best_p;
+            }
+        if (!(best_p == start)) any = true;
+        s_.points[v] = best_p;
+      }
+      if (!any) break;
+    }
   }
 
   // smooths `seeds` and their 1-ring (corners never move, curve nodes slide

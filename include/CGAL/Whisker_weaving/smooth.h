@@ -99,18 +99,12 @@ namespace hex_geometry {
 inline double node_condition_energy(const Hex_mesh& mesh, const Node_hex_adjacency& adj, std::size_t v) {
   double s = 0;
   Vec3 q[8];
-  const auto& F = hex_corner_frames();
   for (std::size_t k = adj.begin(v); k < adj.end(v); ++k) {
     gather_hex(mesh.points, mesh.hexes[static_cast<std::size_t>(adj.hexes[k])], q);
     for (int c = 0; c < 8; ++c) {
-      const Vec3& o = q[F[c][0]];
-      Vec3 a = sub(q[F[c][1]], o), b = sub(q[F[c][2]], o), d = sub(q[F[c][3]], o);
-      Vec3 ca = cross(b, d), cb = cross(d, a), cd = cross(a, b);
-      double D = dot(a, ca);
-      if (!(D > 0)) return std::numeric_limits<double>::infinity();
-      double nj = std::sqrt(norm2(a) + norm2(b) + norm2(d));
-      double na = std::sqrt(norm2(ca) + norm2(cb) + norm2(cd));
-      s += nj * na / (3.0 * D);
+      const double kappa = corner_condition(q, c);
+      if (!std::isfinite(kappa)) return std::numeric_limits<double>::infinity();
+      s += kappa;
     }
   }
   return s;

@@ -13,6 +13,7 @@
 
 #include <CGAL/Whisker_weaving/Hex_mesh.h>
 #include <CGAL/Whisker_weaving/internal/vec3.h>
+#include <CGAL/Whisker_weaving/quality.h>
 
 #include <Eigen/Core>
 
@@ -228,6 +229,21 @@ inline std::pair<int, double> node_local_quality(const Hex_mesh& mesh, const Nod
   return {bad, mn};
 }
 
+/// `CGAL::Whisker_weaving::corner_condition()` of corner c of the hex q.
+inline double corner_condition(const Vec3 q[8], int c) { return corner_condition_of(q, c); }
+
+/// Largest corner condition number (`corner_condition()`) of the hexes
+/// around node v.
+inline double node_max_condition(const Hex_mesh& mesh, const Node_hex_adjacency& adj, std::size_t v) {
+  double mx = 0;
+  Vec3 q[8];
+  for (std::size_t k = adj.begin(v); k < adj.end(v); ++k) {
+    gather_hex(mesh.points, mesh.hexes[static_cast<std::size_t>(adj.hexes[k])], q);
+    for (int c = 0; c < 8; ++c) mx = (std::max)(mx, corner_condition(q, c));
+  }
+  return mx;
+}
+
 /// Number of invalid hexes around node v.
 inline int node_invalid_count(const Hex_mesh& mesh, const Node_hex_adjacency& adj, std::size_t v) {
   int bad = 0;
@@ -265,15 +281,22 @@ inline double node_soft_min(const Hex_mesh& mesh, const Node_hex_adjacency& adj,
 /// Moves node v (a free node) to locally maximise the minimum scaled Jacobian
 /// of its incident hexes. A move is accepted only when it does not increase
 /// the number of invalid incident hexes and strictly increases the local
-/// minimum (or decreases the number of invalid ones). Returns true if v moved.
+/// minimum (or decreases the number of invalid ones), and, when no incident
+/// hex is invalid, when the largest corner condition number around v stays
+/// at most max(its value before, `condition_cap`): the scaled Jacobian alone
+/// would let an edge shrink to nothing. Returns true if v moved.
 inline bool optimize_node_max_min(Hex_mesh& mesh, const Node_hex_adjacency& adj, std::size_t v,
-                                  double h_local, int steps) {
+                                  double h_local, int steps, double condition_cap = 10.0) {
   if (adj.begin(v) == adj.end(v) || !(h_local > 0)) return false;
   auto better = [](std::pair<int, double> a, std::pair<int, double> b) {
     return a.first < b.first || (a.first == b.first && a.second > b.second + 1e-12);
   };
   bool moved = false;
   std::pair<int, double> cur = node_local_quality(mesh, adj, v);
+  // the condition bound, once the neighbourhood is valid (before, every
+  // corner with a non-positive determinant has an infinite condition number)
+  double cond_bound = cur.first == 0 ? (std::max)(node_max_condition(mesh, adj, v), condition_cap)
+                                     : std::numeric_limits<double>::infinity();
   double step = 0.25 * h_local;
   for (int it = 0; it < steps && step > 1e-6 * h_local; ++it) {
     const Vec3 p0 = mesh.points[v];
@@ -301,7 +324,9 @@ inline bool optimize_node_max_min(Hex_mesh& mesh, const Node_hex_adjacency& adj,
       for (int half = 0; half < 5 && !improved; ++half, s *= 0.5) {
         mesh.points[v] = add(p0, scale(dirs[di], s));
         auto nq = node_local_quality(mesh, adj, v);
-        if (better(nq, cur)) {
+        if (better(nq, cur) && (nq.first > 0 || node_max_condition(mesh, adj, v) <= cond_bound)) {
+          if (cur.first > 0 && nq.first == 0)
+            cond_bound = (std::max)(node_max_condition(mesh, adj, v), condition_cap);
           cur = nq;
           improved = true;
         } else {

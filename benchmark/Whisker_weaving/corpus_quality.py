@@ -19,9 +19,9 @@ build = args[0]
 corpus = args[1] if len(args) > 1 else os.path.join(os.path.dirname(__file__), "..", "..", "test",
                                                             "Whisker_weaving", "data", "corpus")
 exe = os.path.join(build, "bin", "whisker_weave")
-print("| surface | exit | hexes | sj min | sj mean | < 0.2 | < 0.5 | inverted | max hexes/node | "
+print("| surface | exit | hexes | sj min | sj mean | condition max | < 0.2 | < 0.5 | inverted | max hexes/node | "
       "edge splits | hexes pillowed around inverted | padding layers | first smoothing: sweeps kept (inverted without / with) | simplify s | weave s | resolve s | padding s | smooth s | untangle s | edge split s | inverted pillows s | polish s | total s | peak MB |")
-print("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|")
+print("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|")
 subs = [s for s in ("good", "small") if os.path.isdir(os.path.join(corpus, s))] or ["."]
 for sub in subs:  # the corpus' good/ and small/, or a folder of surfaces (data/heldout)
     for f in sorted(x for x in os.listdir(os.path.join(corpus, sub)) if x.endswith((".off", ".obj", ".vtk", ".msh"))):
@@ -34,7 +34,7 @@ for sub in subs:  # the corpus' good/ and small/, or a folder of surfaces (data/
             first = (f"{fs.get('plain_sweeps')} ({fs.get('inverted_after_guarded')} / {fs.get('inverted_after_plain')})"
                      if fs.get("inverted_after_guarded") else (str(fs["plain_sweeps"]) if fs else "-"))
             fmt = lambda x: "-" if x is None else (f"{x:.3f}" if isinstance(x, float) else str(x))
-            print(f"| {f[:-4]} | {p.returncode} | {m.get('hexes')} | {fmt(q.get('sj_min'))} | {fmt(q.get('sj_mean'))} | "
+            print(f"| {f[:-4]} | {p.returncode} | {m.get('hexes')} | {fmt(q.get('sj_min'))} | {fmt(q.get('sj_mean'))} | {fmt(q.get('condition_max'))} | "
                   f"{q.get('below_0_2')} | {q.get('below_0_5')} | {q.get('inverted')} | {m.get('max_hexes_per_node')} | "
                   f"{q.get('edge_splits')} | {q.get('inverted_pillowed')} | {r.get('padding', {}).get('layers')} | {first} | {fmt(s.get('simplify'))} | {fmt(s.get('weave'))} | "
                   f"{fmt(s.get('resolve'))} | {fmt(s.get('padding'))} | {fmt(s.get('smooth'))} | "

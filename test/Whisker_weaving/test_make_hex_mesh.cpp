@@ -7,6 +7,7 @@
 
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <string>
 
 using namespace CGAL::Whisker_weaving;
@@ -122,6 +123,40 @@ TEST_CASE("make_hex_mesh with auto padding tries one layer fewer when more layer
   Result<Make_hex_mesh_result> r2 = make_hex_mesh(s2, two);
   REQUIRE(r2);
   CHECK_FALSE(r2.value().validity.valid);
+}
+
+TEST_CASE("make_hex_mesh with auto padding tries one layer more when the quality goals are missed",
+          "[make_hex_mesh]") {
+  // fig10 (24 quads): valid with two padding layers but below a mean scaled
+  // Jacobian of 0.7; three layers give a higher mean, at the same minimum
+  Make_hex_mesh_options off;
+  off.finish.retry_below_goals = false;
+  Quad_surface s2 = load(data + "/corpus/small/fig10.off");
+  Result<Make_hex_mesh_result> two = make_hex_mesh(s2, off);
+  REQUIRE(two);
+  REQUIRE(two.value().validity.valid);
+  CHECK(two.value().finish.padding_layers == 2);
+  CHECK(two.value().quality.sj_mean < 0.7);
+
+  Quad_surface s3 = load(data + "/corpus/small/fig10.off");
+  Result<Make_hex_mesh_result> r = make_hex_mesh(s3);
+  REQUIRE(r);
+  const Make_hex_mesh_result& m = r.value();
+  CHECK(m.validity.valid);
+  CHECK(m.quality.inverted == 0);
+  CHECK(m.finish.padding_layers == 3);
+  CHECK(std::min(m.quality.sj_min, 0.2) >= std::min(two.value().quality.sj_min, 0.2));
+  CHECK(m.quality.sj_mean > two.value().quality.sj_mean);
+  bool said = false;
+  for (const std::string& n : m.finish.notes)
+    if (n.find("kept the mesh with 3, which is better") != std::string::npos) said = true;
+  CHECK(said);
+  // a part that meets the goals with two layers is not redone
+  Quad_surface sp = load(data + "/corpus/good/bent_pipe.off");
+  Result<Make_hex_mesh_result> pipe = make_hex_mesh(sp);
+  REQUIRE(pipe);
+  CHECK(pipe.value().finish.padding_layers == 2);
+  CHECK(pipe.value().finish.notes.empty());
 }
 
 TEST_CASE("make_hex_mesh keeps the padding attempt with the fewest inverted hexes when none is valid",

@@ -51,6 +51,18 @@ struct Finish_options {
   /// (benchmark/quality.md: 2 raises the mean scaled Jacobian of every
   /// non-box corpus part by 0.02-0.07 over 1, for about 25 % more hexes)
   int auto_padding_layers = 2;
+  /// with auto padding: when the first attempt gives a valid mesh whose
+  /// scaled Jacobians miss `goal_sj_min` or `goal_sj_mean`, padding and
+  /// improvement are redone from the resolved mesh with one layer more, and
+  /// the better of the two valid meshes is kept, ranked by (min(minimum,
+  /// `goal_sj_min`), mean). Costs a second attempt on such parts (l_bracket:
+  /// 0.246 / 0.681 with 2 layers, 0.247 / 0.705 with 3;
+  /// benchmark/Whisker_weaving/quality.md)
+  bool retry_below_goals = true;
+  /// see `retry_below_goals`
+  double goal_sj_min = 0.2;
+  /// see `retry_below_goals`
+  double goal_sj_mean = 0.7;
   /// at most this many pillows in the §5 resolution (bounds its one-by-one pass)
   std::size_t max_pillows = 200;
   /// interior edges shared by more hexes than this are split before smoothing
@@ -195,8 +207,16 @@ inline Finish_report finish_hex_mesh(Hex_mesh& mesh, const Quad_surface& surface
     schedule = {auto_layers, auto_layers + 1};
     if (auto_layers > 0) schedule.push_back(auto_layers - 1);
   }
-  const int attempts = int(schedule.size());
-  const Hex_mesh resolved_mesh = attempts > 1 ? mesh : Hex_mesh();
+  const bool goal_retry = options.padding < 0 && auto_layers > 0 && options.retry_below_goals;
+  int attempts = int(schedule.size());
+  const Hex_mesh resolved_mesh = attempts > 1 || goal_retry ? mesh : Hex_mesh();
+  // the first attempt's valid mesh, while the one with a layer more runs
+  // (`retry_below_goals`)
+  std::unique_ptr<std::pair<Hex_mesh, Finish_report>> below_goals;
+  auto goal_key = [&](const Hex_mesh& m) {
+    const Quality_report q = compute_quality(m);
+    return std::make_pair((std::min)(q.sj_min, options.goal_sj_min), q.sj_mean);
+  };
   // when no attempt succeeds, the one that left the fewest hexes inverted is
   // returned (not merely the last one tried; the first of equals)
   struct Attempt {
@@ -426,6 +446,19 @@ inline Finish_report finish_hex_mesh(Hex_mesh& mesh, const Quad_surface& surface
     }
     if (!rep.topology_valid) break;
     const std::size_t left = inverted_hexes(mesh).size();
+    if (left == 0 && rep.topology_valid && goal_retry) {
+      const Quality_report q = compute_quality(mesh);
+      if (attempt == 0 && (q.sj_min < options.goal_sj_min || q.sj_mean <= options.goal_sj_mean)) {
+        say("  scaled Jacobian min %.3f, mean %.3f with %d padding layer%s, below the goals (%.2f, %.2f): again "
+            "from the resolved mesh with %d, keeping the better\n",
+            q.sj_min, q.sj_mean, wanted, wanted == 1 ? "" : "s", options.goal_sj_min, options.goal_sj_mean,
+            wanted + 1);
+        below_goals.reset(new std::pair<Hex_mesh, Finish_report>(mesh, rep));
+        schedule = {wanted, wanted + 1};
+        attempts = 2;
+        continue;
+      }
+    }
     if (left == 0 || attempts == 1) break;
     if (!best || left < best->inverted)
       best.reset(new Attempt{attempt, mesh, rep.padding_layers, rep.padding_hexes, rep.edge_splits,
@@ -434,6 +467,24 @@ inline Finish_report finish_hex_mesh(Hex_mesh& mesh, const Quad_surface& surface
     if (attempt + 1 >= attempts) break;
     say("  %zu hexes still inverted with %d padding layer%s: again from the resolved mesh with %d\n", left, wanted,
         wanted == 1 ? "" : "s", schedule[std::size_t(attempt) + 1]);
+  }
+  if (below_goals) {
+    // the attempt with one layer more ran: keep it only when valid and better
+    const bool valid_now = rep.topology_valid && inverted_hexes(mesh).empty();
+    if (!valid_now || !(goal_key(mesh) > goal_key(below_goals->first))) {
+      const std::map<std::string, double> seconds = rep.seconds;
+      const std::string why = valid_now ? "it was not better" : "it was not valid";
+      mesh = std::move(below_goals->first);
+      rep = std::move(below_goals->second);
+      rep.seconds = seconds;  // both attempts' time
+      rep.notes.push_back("below the quality goals with " + std::to_string(rep.padding_layers) +
+                          " padding layer(s); one more was tried and not kept (" + why + ")");
+    } else {
+      rep.notes.push_back("below the quality goals with " + std::to_string(schedule[0]) +
+                          " padding layer(s); kept the mesh with " + std::to_string(rep.padding_layers) +
+                          ", which is better");
+    }
+    return rep;
   }
   if (best && best->index != last_attempt &&
       (!rep.topology_valid || inverted_hexes(mesh).size() >= best->inverted)) {

@@ -176,12 +176,15 @@ for name, sweeps_kept in (("fig10", 200), ("octagonal_spindle", 0)):
               f"{name}: the default mesh is the one --plain-sweeps {sweeps_kept} gives")
 # padding: --padding N adds N sheets parallel to the surface (one hex per
 # surface quad each) and keeps the boundary; auto pads a box (no degeneracy
-# left by the weave) with nothing, and a part that needed resolution with two
+# left by the weave) with nothing, and a part that needed resolution with two,
+# or three when two miss the quality goals and three are better (fig10: mean
+# 0.591 with two, 0.622 with three)
 for rel, args, extra_layers in (("good/box_2x2x2.off", ["--padding", "2"], 2),
                                 ("good/box_2x2x2.off", ["--padding", "0"], 0),
                                 ("small/fig10.off", ["--padding", "0"], 0),
                                 ("small/fig10.off", ["--padding", "1"], 1),
-                                ("small/fig10.off", [], 2)):
+                                ("small/fig10.off", ["--padding", "2"], 2),
+                                ("small/fig10.off", [], 3)):
     name = os.path.basename(rel)[:-4]
     with tempfile.TemporaryDirectory() as d:
         rc, out, err = run([os.path.join(DATA, rel), "--report", "r.json", "--surface-out", "s.off"] + args, d)

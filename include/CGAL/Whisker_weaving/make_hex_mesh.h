@@ -212,9 +212,13 @@ inline Finish_report finish_hex_mesh(Hex_mesh& mesh, const Quad_surface& surface
   const Hex_mesh resolved_mesh = attempts > 1 || goal_retry ? mesh : Hex_mesh();
   // the first attempt's valid mesh, while the one with a layer more runs
   // (`retry_below_goals`)
-  std::unique_ptr<std::pair<Hex_mesh, Finish_report>> below_goals;
-  auto goal_key = [&](const Hex_mesh& m) {
-    const Quality_report q = compute_quality(m);
+  struct Below_goals {
+    Hex_mesh mesh;
+    Finish_report rep;
+    std::pair<double, double> key;  // goal_key of mesh
+  };
+  std::unique_ptr<Below_goals> below_goals;
+  auto goal_key = [&](const Quality_report& q) {
     return std::make_pair((std::min)(q.sj_min, options.goal_sj_min), q.sj_mean);
   };
   // when no attempt succeeds, the one that left the fewest hexes inverted is
@@ -446,14 +450,14 @@ inline Finish_report finish_hex_mesh(Hex_mesh& mesh, const Quad_surface& surface
     }
     if (!rep.topology_valid) break;
     const std::size_t left = inverted_hexes(mesh).size();
-    if (left == 0 && rep.topology_valid && goal_retry) {
+    if (left == 0 && goal_retry) {
       const Quality_report q = compute_quality(mesh);
       if (attempt == 0 && (q.sj_min < options.goal_sj_min || q.sj_mean <= options.goal_sj_mean)) {
         say("  scaled Jacobian min %.3f, mean %.3f with %d padding layer%s, below the goals (%.2f, %.2f): again "
             "from the resolved mesh with %d, keeping the better\n",
             q.sj_min, q.sj_mean, wanted, wanted == 1 ? "" : "s", options.goal_sj_min, options.goal_sj_mean,
             wanted + 1);
-        below_goals.reset(new std::pair<Hex_mesh, Finish_report>(mesh, rep));
+        below_goals.reset(new Below_goals{mesh, rep, goal_key(q)});
         schedule = {wanted, wanted + 1};
         attempts = 2;
         continue;
@@ -471,11 +475,11 @@ inline Finish_report finish_hex_mesh(Hex_mesh& mesh, const Quad_surface& surface
   if (below_goals) {
     // the attempt with one layer more ran: keep it only when valid and better
     const bool valid_now = rep.topology_valid && inverted_hexes(mesh).empty();
-    if (!valid_now || !(goal_key(mesh) > goal_key(below_goals->first))) {
+    if (!valid_now || !(goal_key(compute_quality(mesh)) > below_goals->key)) {
       const std::map<std::string, double> seconds = rep.seconds;
       const std::string why = valid_now ? "it was not better" : "it was not valid";
-      mesh = std::move(below_goals->first);
-      rep = std::move(below_goals->second);
+      mesh = std::move(below_goals->mesh);
+      rep = std::move(below_goals->rep);
       rep.seconds = seconds;  // both attempts' time
       rep.notes.push_back("below the quality goals with " + std::to_string(rep.padding_layers) +
                           " padding layer(s); one more was tried and not kept (" + why + ")");

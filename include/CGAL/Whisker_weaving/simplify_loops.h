@@ -776,6 +776,39 @@ class Loop_simplifier {
     open_angles_around(modified_, opt_.smoothing_iterations);
   }
 
+  // `seeds` and the nodes of their quads, each once, in that order, without
+  // the corners (never moving) and, with `surface_only`, without the
+  // feature-curve nodes
+  std::vector<int> ring_nodes(const std::vector<int>& seeds, bool surface_only) const {
+    std::vector<char> in(s_.points.size(), 0);
+    std::vector<int> nodes;
+    auto take = [&](int w) {
+      if (in[w]) return;
+      in[w] = 1;
+      if (surface_only ? kind_[w] == surface_node : kind_[w] != corner_node) nodes.push_back(w);
+    };
+    for (int v : seeds)
+      if (v < int(in.size()) && !inc_[v].empty()) {
+        take(v);
+        for (const auto& qc : inc_[v])
+          for (int w : s_.quads[qc.first]) take(w);
+      }
+    return nodes;
+  }
+
+  // the smallest min(angle, 180 - angle) of the corners of the quads around v
+  double star_quality(int v) const {
+    double qmin = 180;
+    for (const auto& qc : inc_[v]) {
+      const auto& R = s_.quads[qc.first];
+      for (int k = 0; k < 4; ++k) {
+        const double a = corner_angle(s_, R, k);
+        qmin = std::min(qmin, std::min(a, 180.0 - a));
+      }
+    }
+    return qmin;
+  }
+
   // The Laplacian leaves some corners near 0 or 180 degrees (the scaled
   // Jacobian of the hex on a quad is at most the sine of its corner angles;
   // l_bracket kept one of 168 degrees at a corner of its L). A compass
@@ -785,31 +818,14 @@ class Loop_simplifier {
   // tilts none of its quads by more than 5 degrees (it stays on its face
   // beside a feature curve).
   void open_angles_around(const std::vector<int>& seeds, int passes) {
-    std::vector<char> in(s_.points.size(), 0);
-    std::vector<int> nodes;
-    auto take = [&](int w) { if (!in[w]) { in[w] = 1; if (kind_[w] == surface_node) nodes.push_back(w); } };
-    for (int v : seeds)
-      if (v < int(in.size()) && !inc_[v].empty()) {
-        take(v);
-        for (const auto& qc : inc_[v])
-          for (int w : s_.quads[qc.first]) take(w);
-      }
-    auto star_quality = [&](int v) {
-      double qmin = 180;
-      for (const auto& qc : inc_[v]) {
-        const auto& R = s_.quads[qc.first];
-        for (int k = 0; k < 4; ++k) {
-          const double a = corner_angle(s_, R, k);
-          qmin = std::min(qmin, std::min(a, 180.0 - a));
-        }
-      }
-      return qmin;
-    };
+    const std::vector<int> nodes = ring_nodes(seeds, true);
     const double cos_tilt = std::cos(5.0 * 3.14159265358979323846 / 180.0);
     std::vector<Point_3d> normals;
     for (int pass = 0; pass < passes; ++pass) {
       bool any = false;
       for (int v : nodes) {
+        double best = star_quality(v);
+        if (inc_[v].empty() || best >= opt_.open_angles_below_deg) continue;
         double h = 0;
         normals.clear();
         for (const auto& qc : inc_[v]) {
@@ -818,10 +834,8 @@ class Loop_simplifier {
           const double l = norm(n);
           normals.push_back(l > 0 ? scale(n, 1.0 / l) : n);
         }
-        if (inc_[v].empty() || !(h > 0)) continue;
+        if (!(h > 0)) continue;
         h /= double(inc_[v].size());
-        double best = star_quality(v);
-        if (best >= opt_.open_angles_below_deg) continue;
         const Point_3d start = s_.points[v];
         Point_3d best_p = start;
         for (double step : {0.2 * h, 0.1 * h, 0.05 * h, 0.02 * h})
@@ -854,26 +868,7 @@ class Loop_simplifier {
   // on their curve); a move is kept only when it does not lower the smallest
   // min(angle, 180 - angle) of the quads around the node
   void smooth_around(const std::vector<int>& seeds, int iterations) {
-    std::vector<char> in(s_.points.size(), 0);
-    std::vector<int> nodes;
-    auto take = [&](int w) { if (!in[w]) { in[w] = 1; if (kind_[w] != corner_node) nodes.push_back(w); } };
-    for (int v : seeds)
-      if (v < int(in.size()) && !inc_[v].empty()) {
-        take(v);
-        for (const auto& qc : inc_[v])
-          for (int w : s_.quads[qc.first]) take(w);
-      }
-    auto star_quality = [&](int v) {
-      double qmin = 180;
-      for (const auto& qc : inc_[v]) {
-        const auto& R = s_.quads[qc.first];
-        for (int k = 0; k < 4; ++k) {
-          const double a = corner_angle(s_, R, k);
-          qmin = std::min(qmin, std::min(a, 180.0 - a));
-        }
-      }
-      return qmin;
-    };
+    const std::vector<int> nodes = ring_nodes(seeds, false);
     for (int it = 0; it < iterations; ++it)
       for (int v : nodes) {
         Point_3d target{{0, 0, 0}};

@@ -102,7 +102,7 @@ inline double node_condition_energy(const Hex_mesh& mesh, const Node_hex_adjacen
   for (std::size_t k = adj.begin(v); k < adj.end(v); ++k) {
     gather_hex(mesh.points, mesh.hexes[static_cast<std::size_t>(adj.hexes[k])], q);
     for (int c = 0; c < 8; ++c) {
-      const double kappa = corner_condition(q, c);
+      const double kappa = corner_condition_of(q, c);
       if (!std::isfinite(kappa)) return std::numeric_limits<double>::infinity();
       s += kappa;
     }

@@ -229,17 +229,14 @@ inline std::pair<int, double> node_local_quality(const Hex_mesh& mesh, const Nod
   return {bad, mn};
 }
 
-/// `CGAL::Whisker_weaving::corner_condition()` of corner c of the hex q.
-inline double corner_condition(const Vec3 q[8], int c) { return corner_condition_of(q, c); }
-
-/// Largest corner condition number (`corner_condition()`) of the hexes
-/// around node v.
+/// Largest corner condition number (`CGAL::Whisker_weaving::corner_condition()`)
+/// of the hexes around node v.
 inline double node_max_condition(const Hex_mesh& mesh, const Node_hex_adjacency& adj, std::size_t v) {
   double mx = 0;
   Vec3 q[8];
   for (std::size_t k = adj.begin(v); k < adj.end(v); ++k) {
     gather_hex(mesh.points, mesh.hexes[static_cast<std::size_t>(adj.hexes[k])], q);
-    for (int c = 0; c < 8; ++c) mx = (std::max)(mx, corner_condition(q, c));
+    for (int c = 0; c < 8; ++c) mx = (std::max)(mx, corner_condition_of(q, c));
   }
   return mx;
 }

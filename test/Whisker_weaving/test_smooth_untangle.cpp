@@ -422,6 +422,82 @@ TEST_CASE("the worst-hex pass of untangle gives the same result on 1, 2 and 3 th
   }
 }
 
+TEST_CASE("the L-BFGS energies are the same, bit for bit, on 1, 2, 3 and 8 threads", "[untangle][optimize_quality]") {
+  // The energy is summed in fixed blocks of active hexes, the block sums in
+  // block order: per-thread partial sums (the former code) change its last
+  // bits with the thread count, and with them the line searches' decisions.
+  WW::Hex_mesh m = WW::make_block_mesh(20, 20, 20, shell_sector);
+  WW::scramble_interior_nodes(m, 0.45, 43);
+  std::vector<int> var_of_node, node_of_var;
+  HG::number_free_nodes(m, var_of_node, node_of_var);
+  REQUIRE(node_of_var.size() > 4000);
+  Eigen::VectorXd x(Eigen::Index(3 * node_of_var.size()));
+  for (std::size_t k = 0; k < node_of_var.size(); ++k)
+    for (int a = 0; a < 3; ++a) x[Eigen::Index(3 * k + a)] = m.points[std::size_t(node_of_var[k])][a];
+  // the quality energy is a barrier (infinite with a hex inverted): on a valid mesh
+  WW::Hex_mesh mq = WW::make_block_mesh(20, 20, 20, shell_sector);
+  WW::scramble_interior_nodes(mq, 0.3, 44);
+  REQUIRE(inverted_count(mq) == 0);
+  Eigen::VectorXd xq(x.size());
+  for (std::size_t k = 0; k < node_of_var.size(); ++k)
+    for (int a = 0; a < 3; ++a) xq[Eigen::Index(3 * k + a)] = mq.points[std::size_t(node_of_var[k])][a];
+  std::vector<double> Eu, Eq;
+  std::vector<Eigen::VectorXd> Gu, Gq;
+  for (int t : {1, 2, 3, 8}) {
+    HG::Untangle_energy u(m, var_of_node, node_of_var, 0.5, t);
+    u.eps = 0.1;
+    Eigen::VectorXd g(x.size());
+    Eu.push_back(u(x, g));
+    Gu.push_back(g);
+    HG::Quality_energy q(mq.points, mq.hexes, var_of_node, node_of_var, t);
+    q.condition_weight = 0.1;
+    Eq.push_back(q(xq, g));
+    Gq.push_back(g);
+  }
+  REQUIRE(std::isfinite(Eu[0]));
+  REQUIRE(std::isfinite(Eq[0]));
+  REQUIRE(inverted_count(m) > 0);
+  for (std::size_t k = 1; k < Eu.size(); ++k) {
+    CHECK(std::memcmp(&Eu[k], &Eu[0], sizeof(double)) == 0);
+    CHECK(std::memcmp(&Eq[k], &Eq[0], sizeof(double)) == 0);
+    CHECK(std::memcmp(Gu[k].data(), Gu[0].data(), std::size_t(x.size()) * sizeof(double)) == 0);
+    CHECK(std::memcmp(Gq[k].data(), Gq[0].data(), std::size_t(x.size()) * sizeof(double)) == 0);
+  }
+}
+
+TEST_CASE("untangle and optimize_quality give the same mesh on 1, 2, 3 and 8 threads", "[untangle][optimize_quality]") {
+  // The L-BFGS energies sum over the active hexes in fixed blocks (not per
+  // thread): 4096 hexes are four blocks, so every thread count splits them
+  // differently. Before, the per-thread partial sums made the line searches,
+  // and so the node positions, depend on the number of threads.
+  WW::Hex_mesh m = WW::make_block_mesh(16, 16, 16, thick_c);
+  WW::scramble_interior_nodes(m, 0.45, 41);
+  REQUIRE(inverted_count(m) > 0);
+  std::vector<WW::Hex_mesh> untangled, optimised;
+  std::vector<WW::Untangle_report> reps;
+  for (int t : {1, 2, 3, 8}) {
+    untangled.push_back(m);
+    WW::Untangle_options o;
+    o.threads = t;
+    reps.push_back(WW::untangle(untangled.back(), o));
+    WW::Hex_mesh q = WW::make_block_mesh(16, 16, 16, shell_sector);
+    WW::scramble_interior_nodes(q, 0.3, 42);
+    WW::Quality_optimize_options qo;
+    qo.threads = t;
+    WW::optimize_quality(q, qo);
+    optimised.push_back(std::move(q));
+  }
+  REQUIRE(reps[0].inverted_after == 0);
+  REQUIRE(reps[0].evaluations > 0);
+  for (std::size_t k = 1; k < untangled.size(); ++k) {
+    CHECK(reps[k].evaluations == reps[0].evaluations);
+    CHECK(std::memcmp(untangled[0].points.data(), untangled[k].points.data(),
+                      m.points.size() * sizeof(WW::Point_3d)) == 0);
+    CHECK(std::memcmp(optimised[0].points.data(), optimised[k].points.data(),
+                      optimised[0].points.size() * sizeof(WW::Point_3d)) == 0);
+  }
+}
+
 TEST_CASE("the quality kernel with corners in lanes agrees bit for bit with qo_hex", "[smooth][optimize_quality]") {
   // qo_hex_lanes() (used by the energy) against qo_hex() (its reference):
   // valid and inverted hexes, with and without the penalty

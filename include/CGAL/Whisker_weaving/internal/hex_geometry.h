@@ -532,43 +532,52 @@ class Free_node_hexes {
   }
 
  protected:
+  /// Active hexes per block of `sum_over_hexes()`: the energy is summed
+  /// block by block, each block from zero, and the block sums in block
+  /// order, so the result does not depend on the number of threads (the
+  /// blocks, not the threads, fix the order of the additions).
+  static constexpr std::size_t sum_block = 1024;
+
   /// Runs `kernel(q, gq, sum)` on every active hex, on the threads: `q` are
   /// its 8 corners, `gq` (zeroed) receives its gradient, and the kernel adds
-  /// its energy to the running `sum` of the thread itself (it is not handed
-  /// a per-hex subtotal, so each energy keeps its own order of additions).
-  /// A kernel returning false stops its thread; then false is returned and
-  /// the slots are partly stale. Otherwise `E` is the sum of the per-thread
-  /// sums, in thread order.
+  /// its energy to the running `sum` of the block of `sum_block` hexes it is
+  /// in (it is not handed a per-hex subtotal, so each energy keeps its own
+  /// order of additions). A kernel returning false stops its thread; then
+  /// false is returned and the slots are partly stale. Otherwise `E` is the
+  /// sum of the block sums, in block order: the same for any thread count.
   template <class Kernel>
   bool sum_over_hexes(const Kernel& kernel, double& E) {
     const int T = (std::max)(nthreads_, 1);
-    std::vector<double> part(static_cast<std::size_t>(T), 0.0);
+    const std::size_t n = act_.size(), nblocks = (n + sum_block - 1) / sum_block;
+    std::vector<double> part(nblocks, 0.0);
     std::vector<char> bad(static_cast<std::size_t>(T), 0);
-    parallel_chunks(act_.size(), T, [&](std::size_t b, std::size_t e, int t) {
-      double sum = 0;
-      for (std::size_t h = b; h < e; ++h) {
-        double q[8][3], gq[8][3] = {};
-        for (int i = 0; i < 8; ++i) {
-          const double* p = &P_[3 * static_cast<std::size_t>(act_[h][i])];
-          q[i][0] = p[0];
-          q[i][1] = p[1];
-          q[i][2] = p[2];
+    parallel_chunks(nblocks, T, [&](std::size_t bb, std::size_t be, int t) {
+      for (std::size_t blk = bb; blk < be; ++blk) {
+        double sum = 0;
+        const std::size_t b = blk * sum_block, e = (std::min)(n, b + sum_block);
+        for (std::size_t h = b; h < e; ++h) {
+          double q[8][3], gq[8][3] = {};
+          for (int i = 0; i < 8; ++i) {
+            const double* p = &P_[3 * static_cast<std::size_t>(act_[h][i])];
+            q[i][0] = p[0];
+            q[i][1] = p[1];
+            q[i][2] = p[2];
+          }
+          if (!kernel(q, gq, sum)) {
+            bad[static_cast<std::size_t>(t)] = 1;
+            return;
+          }
+          double* out = &hgrad_[24 * h];
+          for (int i = 0; i < 8; ++i)
+            for (int a = 0; a < 3; ++a) out[3 * i + a] = gq[i][a];
         }
-        if (!kernel(q, gq, sum)) {
-          bad[static_cast<std::size_t>(t)] = 1;
-          return;
-        }
-        double* out = &hgrad_[24 * h];
-        for (int i = 0; i < 8; ++i)
-          for (int a = 0; a < 3; ++a) out[3 * i + a] = gq[i][a];
+        part[blk] = sum;
       }
-      part[static_cast<std::size_t>(t)] = sum;
-    });
+    }, 2);
+    for (char b : bad)
+      if (b) return false;
     E = 0;
-    for (int t = 0; t < T; ++t) {
-      if (bad[static_cast<std::size_t>(t)]) return false;
-      E += part[static_cast<std::size_t>(t)];
-    }
+    for (double p : part) E += p;
     return true;
   }
 

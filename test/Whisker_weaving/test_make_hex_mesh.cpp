@@ -8,6 +8,7 @@
 #include <catch2/catch.hpp>
 
 #include <algorithm>
+#include <cmath>
 #include <string>
 
 using namespace CGAL::Whisker_weaving;
@@ -211,5 +212,82 @@ TEST_CASE("make_hex_mesh smooths both ways from the weave's placement and keeps 
     CHECK(a.mesh.points == e.mesh.points);
     if (std::string(name) == "fig10") CHECK(f.plain_sweeps == 200);
     if (std::string(name) == "octagonal_spindle") CHECK(f.plain_sweeps == 0);
+  }
+}
+
+namespace {
+// the surface with every coordinate multiplied by `f` and shifted by `t`
+Quad_surface transformed(Quad_surface s, double f, double t = 0) {
+  for (Point_3d& p : s.points)
+    for (double& x : p) x = x * f + t;
+  return s;
+}
+}  // namespace
+
+TEST_CASE("make_hex_mesh does not depend on the units: scaled by 2^+-166, bit for bit; by 1e+-50, the same hexes",
+          "[make_hex_mesh][scale]") {
+  // Before the unit frame: a box scaled by 1e51 ended inverted (infinite
+  // Jacobians), one scaled by 1e-15 was meshed but reported sj min 1e30
+  // (Verdict's degenerate-size sentinel) and mean 0, and Eppstein's surface
+  // gave 114 hexes at 1e-13 and 88 at 1e-14. A power-of-two factor gives
+  // the same unit-frame surface bit for bit, so the same mesh times the
+  // factor; another factor rounds the input differently in the last bits,
+  // which the optimisation's line searches turn into a nearby optimum: the
+  // same hexes, the quality to a few thousandths.
+  for (const std::string name : {std::string("box"), std::string("eppstein"), std::string("fig10")}) {
+    INFO(name);
+    const Quad_surface base = name == "box" ? make_box_surface(3, 4, 5) : load(data + "/corpus/small/" + name + ".off");
+    Quad_surface s0 = base;
+    Result<Make_hex_mesh_result> r0 = make_hex_mesh(s0);
+    REQUIRE(r0);
+    REQUIRE(r0.value().validity.valid);
+    const Hex_mesh& ref = r0.value().mesh;
+    for (double f : {std::ldexp(1.0, 166), std::ldexp(1.0, -166), std::ldexp(1.0, -50), 1e50, 1e-50, 1e-15, 1e-13,
+                     1e-14}) {
+      INFO("scale " << f);
+      Quad_surface s = transformed(base, f);
+      const std::vector<Point_3d> in = s.points;
+      Result<Make_hex_mesh_result> r = make_hex_mesh(s);
+      REQUIRE(r);
+      const Make_hex_mesh_result& m = r.value();
+      CHECK(m.validity.valid);
+      CHECK(m.quality.inverted == 0);
+      REQUIRE(m.mesh.hexes == ref.hexes);
+      int e = 0;
+      if (std::frexp(f, &e) == 0.5) {
+        // exact: the same mesh times f, every bit, and the same report
+        bool same = m.mesh.points.size() == ref.points.size();
+        for (std::size_t i = 0; same && i < ref.points.size(); ++i)
+          for (int a = 0; a < 3; ++a) same = same && m.mesh.points[i][a] == ref.points[i][a] * f;
+        CHECK(same);
+        CHECK(m.quality.sj_min == r0.value().quality.sj_min);
+        CHECK(m.quality.sj_mean == r0.value().quality.sj_mean);
+      } else {
+        // the report is the scale-free one (no sentinel), near the reference's
+        CHECK(m.quality.sj_min == Approx(r0.value().quality.sj_min).margin(0.005));
+        CHECK(m.quality.sj_mean == Approx(r0.value().quality.sj_mean).margin(0.005));
+      }
+      // the input's own nodes keep their coordinates bit for bit
+      if (!m.simplify.modified) CHECK(s.points == in);
+    }
+  }
+}
+
+TEST_CASE("make_hex_mesh does not depend on where the part is", "[make_hex_mesh][scale]") {
+  const Quad_surface base = load(data + "/corpus/small/schneiders_pyramid.off");
+  Quad_surface s0 = base;
+  Result<Make_hex_mesh_result> r0 = make_hex_mesh(s0);
+  REQUIRE(r0);
+  REQUIRE(r0.value().validity.valid);
+  for (double t : {1e3, -7.5e5}) {
+    INFO("shift " << t);
+    Quad_surface s = transformed(base, 1, t);
+    Result<Make_hex_mesh_result> r = make_hex_mesh(s);
+    REQUIRE(r);
+    CHECK(r.value().validity.valid);
+    REQUIRE(r.value().mesh.hexes == r0.value().mesh.hexes);
+    CHECK(r.value().quality.sj_min == Approx(r0.value().quality.sj_min).margin(0.005));
+    // the mesh's boundary is exactly the returned surface's nodes
+    CHECK(check_hex_mesh(r.value().mesh, &s, false).valid);
   }
 }

@@ -14,6 +14,7 @@
 #include <CGAL/Whisker_weaving/Error.h>
 #include <CGAL/Whisker_weaving/Hex_mesh.h>
 #include <CGAL/Whisker_weaving/Quad_surface.h>
+#include <CGAL/Whisker_weaving/coordinate_frame.h>
 #include <CGAL/Whisker_weaving/hex_mesh_validity.h>
 #include <CGAL/Whisker_weaving/pillow.h>
 #include <CGAL/Whisker_weaving/quality.h>
@@ -80,6 +81,11 @@ struct Finish_options {
   int plain_sweeps = -1;
   /// the sweeps of the automatic choice (`plain_sweeps` = -1)
   int auto_plain_sweeps = 200;
+  /// worker threads of the smoothing, the untangling and the quality
+  /// optimisation (<= 0: all hardware threads). The mesh does not depend
+  /// on it: the same input gives the same mesh, bit for bit, with any number
+  /// of threads (tested with 1, 2, 3 and 8)
+  int threads = 0;
   /// receives one line per stage (progress); empty: silent
   std::function<void(const std::string&)> progress;
 };
@@ -283,6 +289,7 @@ inline Finish_report finish_hex_mesh(Hex_mesh& mesh, const Quad_surface& surface
       // the smoothing before each untangling, with the progress lines
       Smooth_options plain;
       plain.progress = options.progress;
+      plain.threads = options.threads;
       {
         // The first one starts from the weave's placement, which on a large
         // part leaves nodes many edge lengths from their neighbours and a
@@ -331,9 +338,11 @@ inline Finish_report finish_hex_mesh(Hex_mesh& mesh, const Quad_surface& surface
       hard.worst_passes = 30;
       hard.worst_threshold = 0.5;
       hard.progress = options.progress;
+      hard.threads = options.threads;
       // the default untangling, with the progress lines
       Untangle_options usual;
       usual.progress = options.progress;
+      usual.threads = options.threads;
       // true while the last repair was a local one (the global quality
       // optimisation of untangle() has then not run on the result)
       bool fixed_locally = false;
@@ -414,7 +423,7 @@ inline Finish_report finish_hex_mesh(Hex_mesh& mesh, const Quad_surface& surface
         // the rest of the mesh is untangled already: first around the new sheet only
         std::vector<int> sheet;
         for (std::size_t h = hexes_before; h < mesh.hexes.size(); ++h) sheet.push_back(static_cast<int>(h));
-        untangle_near(mesh, sheet, local_rings);
+        untangle_near(mesh, sheet, local_rings, usual);
         std::size_t left = inverted_hexes(mesh).size();
         if (left > 0) {
           untangle_near(mesh, sheet, local_rings, hard);
@@ -434,6 +443,7 @@ inline Finish_report finish_hex_mesh(Hex_mesh& mesh, const Quad_surface& surface
         t = mhm_now();
         Quality_optimize_options qo;
         qo.progress = options.progress;
+        qo.threads = options.threads;
         optimize_quality(mesh, qo);
         rep.seconds["untangle"] += mhm_now() - t;
       }
@@ -444,6 +454,7 @@ inline Finish_report finish_hex_mesh(Hex_mesh& mesh, const Quad_surface& surface
       polish.optimize_passes = 6;
       polish.optimize_threshold = 0.9;
       polish.progress = options.progress;
+      polish.threads = options.threads;
       say("polishing\n");
       smooth(mesh, polish);
       rep.seconds["polish"] += mhm_now() - t;
@@ -540,7 +551,12 @@ struct Make_hex_mesh_result {
 /// loops self-intersect, the quad count is odd or a node is in two quads
 /// only (`surface` is modified in place: the mesh conforms to the modified
 /// surface), the weave with `policy`, then `finish_hex_mesh()`, the quality
-/// and a full validity check.
+/// and a full validity check. Everything is computed in the surface's unit
+/// frame (`unit_frame()`), so the mesh does not depend on the units or the
+/// position of the part; the mesh and `surface` come back in the caller's
+/// coordinates, the input's nodes bit for bit. The quality and validity are
+/// those of the unit-frame mesh (scale free: no degenerate-size sentinel on
+/// a part of 1e-15 units).
 ///
 /// Returns an error when the surface cannot be meshed in the requested mode
 /// (`fixed_surface`), when loop simplification fails, or when the weave does
@@ -554,6 +570,14 @@ template <class WeavingPolicy, class Visitor>
 Result<Make_hex_mesh_result> make_hex_mesh(Quad_surface& surface, const WeavingPolicy& policy,
                                            const Make_hex_mesh_options& options, Visitor& visitor) {
   Make_hex_mesh_result r;
+  // The pipeline computes in the surface's unit frame (coordinate_frame.h):
+  // the result does not depend on the units or the position of the part.
+  // `surface` and the mesh are given back in the user's coordinates, the
+  // input's nodes bit for bit; quality and validity are measured before.
+  const std::vector<Point_3d> original = surface.points;
+  const Coordinate_frame frame = unit_frame(surface);
+  to_internal(surface, frame);
+  auto give_back = [&](Hex_mesh* mesh) { to_user(surface, mesh, frame, original); };
   const Surface_stc stc = compute_surface_stc(surface);
   const std::vector<int> doublets = doublet_nodes(surface);
   const bool odd = surface.quads.size() % 2 != 0;
@@ -566,21 +590,28 @@ Result<Make_hex_mesh_result> make_hex_mesh(Quad_surface& surface, const WeavingP
                           : std::to_string(stc.self_intersection_quads.size()) +
                                 " quads are self-intersections of their loops (weaving from self-intersecting "
                                 "loops, paper section 7, is not implemented)";
+      give_back(nullptr);
       return Error(Error_kind::cannot_mesh, "make_hex_mesh: cannot mesh the fixed surface: " + why);
     }
     Result<Simplify_report> s = simplify_loops(surface, options.simplify);
-    if (!s) return s.error();
+    if (!s) {
+      give_back(nullptr);
+      return s.error();
+    }
     r.simplify = s.value();
   }
   Weave_result w = weave(surface, policy, options.weave, visitor);
   r.weave = w.report;
   r.degeneracies = w.degeneracies;
-  if (!w.report.complete)
+  if (!w.report.complete) {
+    give_back(nullptr);
     return Error(Error_kind::cannot_mesh, "make_hex_mesh: the weave did not complete: " + w.report.message);
+  }
   r.mesh = std::move(w.mesh);
   r.finish = finish_hex_mesh(r.mesh, surface, w.degeneracies, w.surface_node_map, options.finish);
   r.quality = compute_quality(r.mesh);
   r.validity = check_hex_mesh(r.mesh, &surface, false);
+  give_back(&r.mesh);
   return r;
 }
 

@@ -1,6 +1,7 @@
 // Readers (every format) and validation (every corpus file, every defect).
 // No CGAL includes: index-based core only.
 
+#include <CGAL/Whisker_weaving/IO/read_hex_mesh.h>
 #include <CGAL/Whisker_weaving/IO/read_surface.h>
 #include <CGAL/Whisker_weaving/generators.h>
 #include <CGAL/Whisker_weaving/validate_surface.h>
@@ -11,6 +12,7 @@
 
 #include <algorithm>
 #include <array>
+#include <chrono>
 #include <cmath>
 #include <cstdint>
 #include <filesystem>
@@ -722,4 +724,381 @@ TEST_CASE("reflex_quad_corners finds a quad made non-convex, and none on a box",
     CHECK(x.sine < 0);
     CHECK(s.quads[x.quad][static_cast<std::size_t>(x.corner)] == static_cast<int>(c));
   }
+}
+
+// ====================================================================== issue 26: overflows, declared counts, scale
+
+namespace {
+
+/// reads `text` as `format` from a stream: the error (none if it reads)
+WW::Error read_text_error(const std::string& text, const std::string& format) {
+  std::istringstream in(text);
+  auto r = WW::read_polygon_soup(in, format);
+  return r.ok() ? WW::Error() : r.error();
+}
+
+/// the cube as a soup, its points scaled by `f`
+WW::Polygon_soup scaled_cube_soup(double f) {
+  WW::Polygon_soup s;
+  for (const auto& p : cube_points) s.points.push_back({{p[0] * f, p[1] * f, p[2] * f}});
+  for (const auto& q : cube_quads) s.faces.push_back({q[0], q[1], q[2], q[3]});
+  return s;
+}
+
+/// a 2x2x2 box surface as a soup, its points scaled by `f`
+WW::Polygon_soup scaled_box_soup(double f) {
+  WW::Quad_surface b = WW::make_box_surface(2, 2, 2);
+  WW::Polygon_soup s;
+  for (const auto& p : b.points) s.points.push_back({{p[0] * f, p[1] * f, p[2] * f}});
+  for (const auto& q : b.quads) s.faces.push_back({q[0], q[1], q[2], q[3]});
+  return s;
+}
+
+/// A closed, manifold, genus-0 surface that encloses nothing: two 2x2 grids
+/// in the plane z = 0 sharing their rim, each with its own centre vertex
+/// (vertex 4 on top, 9 below). No quad is degenerate.
+WW::Polygon_soup flat_pillow() {
+  WW::Polygon_soup s;
+  for (int j = 0; j < 3; ++j)
+    for (int i = 0; i < 3; ++i) s.points.push_back({{double(i), double(j), 0}});
+  s.points.push_back({{1, 1, 0}});  // 9: the centre of the bottom sheet
+  auto v = [](int i, int j) { return static_cast<long long>(3 * j + i); };
+  for (int j = 0; j < 2; ++j)
+    for (int i = 0; i < 2; ++i) {
+      s.faces.push_back({v(i, j), v(i + 1, j), v(i + 1, j + 1), v(i, j + 1)});
+      std::vector<long long> b = {v(i, j), v(i, j + 1), v(i + 1, j + 1), v(i + 1, j)};
+      for (auto& x : b)
+        if (x == 4) x = 9;
+      s.faces.push_back(b);
+    }
+  return s;
+}
+
+std::string soup_off(const WW::Polygon_soup& s) {
+  std::ostringstream o;
+  o.precision(17);
+  o << "OFF\n" << s.points.size() << " " << s.faces.size() << " 0\n";
+  for (const auto& p : s.points) o << p[0] << " " << p[1] << " " << p[2] << "\n";
+  for (const auto& f : s.faces) {
+    o << f.size();
+    for (long long x : f) o << " " << x;
+    o << "\n";
+  }
+  return o.str();
+}
+
+const std::string vtk_poly_head = "# vtk DataFile Version 3.0\nx\nASCII\nDATASET POLYDATA\n";
+const std::string vtk_grid_head = "# vtk DataFile Version 3.0\nx\nASCII\nDATASET UNSTRUCTURED_GRID\n";
+const std::string square_points = "POINTS 4 double\n0 0 0\n1 0 0\n1 1 0\n0 1 0\n";
+
+}  // namespace
+
+TEST_CASE("integers at the 64-bit limits are errors, not signed overflows", "[readers][overflow]") {
+  SECTION("OBJ: a relative face index of -2^63") {
+    WW::Error e = read_text_error("v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nf -9223372036854775808 -1 -2 -3\n", "obj");
+    INFO(e.message);
+    CHECK(e.kind == Error_kind::index_out_of_range);
+    CHECK(contains(e.message, "line 5"));
+    CHECK(contains(e.message, "relative vertex index -9223372036854775808"));
+    CHECK(contains(e.message, "only 4 vertices"));
+  }
+  SECTION("OBJ: an index beyond 64 bits") {
+    WW::Error e = read_text_error("v 0 0 0\nv 1 0 0\nv 1 1 0\nf 1 2 -9223372036854775809\n", "obj");
+    INFO(e.message);
+    CHECK(e.kind == Error_kind::index_out_of_range);
+    CHECK(contains(e.message, "line 4"));
+    CHECK(contains(e.message, "'-9223372036854775809' is out of range"));
+  }
+  SECTION("MEDIT: a vertex index of -2^63 (v - 1 would overflow)") {
+    WW::Error e = read_text_error(
+        "MeshVersionFormatted 2\nDimension 3\nVertices\n4\n0 0 0 0\n1 0 0 0\n1 1 0 0\n0 1 0 0\n"
+        "Quadrilaterals\n1\n1 2 -9223372036854775808 4 0\nEnd\n",
+        "mesh");
+    INFO(e.message);
+    CHECK(e.kind == Error_kind::index_out_of_range);
+    CHECK(contains(e.message, "line 11"));
+    CHECK(contains(e.message, "vertex 3 of quadrilateral 1 is -9223372036854775808"));
+    CHECK(contains(e.message, "start at 1"));
+    // 0 is refused by the reader too, with its line
+    WW::Error z = read_text_error(
+        "MeshVersionFormatted 2\nDimension 3\nVertices\n3\n0 0 0 0\n1 0 0 0\n1 1 0 0\nTriangles\n1\n0 1 2 0\nEnd\n",
+        "mesh");
+    CHECK(z.kind == Error_kind::index_out_of_range);
+    CHECK(contains(z.message, "vertex 1 of triangle 1 is 0"));
+  }
+  SECTION("VTK: a cell size of 2^63 - 1 (used + 1 + k would overflow)") {
+    for (const std::string& head : {vtk_poly_head + square_points + "POLYGONS 1 5\n",
+                                    vtk_grid_head + square_points + "CELLS 1 5\n"}) {
+      WW::Error e = read_text_error(head + "9223372036854775807 0 1 2 3\nCELL_TYPES 1\n9\n", "vtk");
+      INFO(e.message);
+      CHECK(e.kind == Error_kind::unreadable_file);
+      CHECK(contains(e.message, "line 11"));
+      CHECK(contains(e.message, "has 9223372036854775807 vertices: more than the section size 5 allows"));
+    }
+    // and as the declared section size itself
+    WW::Error e = read_text_error(vtk_poly_head + square_points + "POLYGONS 1 9223372036854775807\n4 0 1 2 3\n", "vtk");
+    INFO(e.message);
+    CHECK(e.kind == Error_kind::unreadable_file);
+    CHECK(contains(e.message, "POLYGONS declares 9223372036854775807 integers"));
+  }
+  SECTION("counts and indices beyond 64 bits name the line and the value") {
+    struct Case {
+      std::string format, text, line, value;
+    };
+    const std::vector<Case> cases = {
+        {"off", "OFF\n9223372036854775808 1 0\n", "line 2", "'9223372036854775808' is out of range"},
+        {"off", "9223372036854775808 1 0\n", "line 1", "'9223372036854775808' is out of range"},
+        {"off", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 99999999999999999999\n", "line 6",
+         "'99999999999999999999' is out of range"},
+        {"vtk", vtk_poly_head + "POINTS 18446744073709551616 float\n", "line 5", "'18446744073709551616' is out of range"},
+        {"msh", "$MeshFormat\n2.2 0 8\n$EndMeshFormat\n$Nodes\n1\n9223372036854775808 0 0 0\n$EndNodes\n", "line 6",
+         "'9223372036854775808' is out of range"},
+        {"mesh", "MeshVersionFormatted 2\nDimension 3\nVertices\n-9223372036854775809\n", "line 4",
+         "'-9223372036854775809' is out of range"},
+    };
+    for (const auto& c : cases) {
+      WW::Error e = read_text_error(c.text, c.format);
+      INFO(c.format << ": " << e.message);
+      CHECK(e.kind == Error_kind::unreadable_file);
+      CHECK(contains(e.message, c.line));
+      CHECK(contains(e.message, c.value));
+    }
+  }
+  SECTION("an OFF index of -2^63 reaches validation, which names it") {
+    auto r = WW::read_polygon_soup(write_file("minindex.off", "OFF\n4 1 0\n0 0 0\n1 0 0\n1 1 0\n0 1 0\n4 0 1 2 -9223372036854775808\n"));
+    REQUIRE(r.ok());
+    WW::Error e = WW::validate_surface(r.value()).error();
+    CHECK(e.kind == Error_kind::index_out_of_range);
+    CHECK(contains(e.message, "face 0 refers to vertex -9223372036854775808"));
+  }
+  SECTION("Gmsh: a node tag of -2^63 is only a tag") {
+    WW::Error e = read_text_error(
+        "$MeshFormat\n2.2 0 8\n$EndMeshFormat\n$Nodes\n1\n-9223372036854775808 0 0 0\n$EndNodes\n"
+        "$Elements\n1\n1 3 0 -9223372036854775808 1 2 3\n$EndElements\n",
+        "msh");
+    INFO(e.message);
+    CHECK(e.kind == Error_kind::index_out_of_range);
+    CHECK(contains(e.message, "refers to node 1, which is not in $Nodes"));
+  }
+}
+
+TEST_CASE("declared counts that cannot fit in the file are refused at once", "[readers][counts]") {
+  const std::string pad(1000, '\n');  // a 1 KB file
+  struct Case {
+    std::string name, text, needle;
+  };
+  const std::vector<Case> cases = {
+      {"off_vertices.off", "OFF\n1000000000000 1 0\n0 0 0\n" + pad, "the OFF header declares 1000000000000 vertices"},
+      {"off_noheader.off", "1000000000000 1 0\n0 0 0\n" + pad, "the OFF header declares 1000000000000 vertices"},
+      {"off_faces.off", "OFF\n3 1000000000000 0\n0 0 0\n1 0 0\n0 1 0\n" + pad,
+       "the OFF header declares 1000000000000 faces after its 3 vertices"},
+      {"vtk_points.vtk", vtk_poly_head + "POINTS 999999999999 float\n0 0 0\n" + pad, "POINTS declares 999999999999 points"},
+      {"vtk_polygons.vtk", vtk_poly_head + square_points + "POLYGONS 999999999999 5\n4 0 1 2 3\n" + pad,
+       "POLYGONS declares 999999999999 cells"},
+      {"vtk_size.vtk", vtk_poly_head + square_points + "POLYGONS 1 999999999999\n4 0 1 2 3\n" + pad,
+       "POLYGONS declares 999999999999 integers"},
+      {"vtk_offsets.vtk",
+       "# vtk DataFile Version 5.1\nx\nASCII\nDATASET POLYDATA\n" + square_points +
+           "POLYGONS 2 20\nOFFSETS vtktypeint64\n0 20\nCONNECTIVITY vtktypeint64\n0 1 2 3\n",
+       "POLYGONS declares 20 connectivity entries after 2 offsets"},
+      {"vtk_cells.vtk", vtk_grid_head + square_points + "CELLS 999999999999 5\n4 0 1 2 3\n" + pad,
+       "CELLS declares 999999999999 cells"},
+      {"vtk_types.vtk", vtk_grid_head + square_points + "CELLS 1 5\n4 0 1 2 3\nCELL_TYPES 999999999999\n9\n" + pad,
+       "CELL_TYPES declares 999999999999 cell types"},
+      {"msh22_nodes.msh", "$MeshFormat\n2.2 0 8\n$EndMeshFormat\n$Nodes\n999999999999\n1 0 0 0\n" + pad,
+       "$Nodes declares 999999999999 nodes"},
+      {"msh22_elements.msh",
+       "$MeshFormat\n2.2 0 8\n$EndMeshFormat\n$Nodes\n1\n1 0 0 0\n$EndNodes\n$Elements\n999999999999\n1 3 0 1 1 1 1\n" + pad,
+       "$Elements declares 999999999999 elements"},
+      {"msh41_nodes.msh", "$MeshFormat\n4.1 0 8\n$EndMeshFormat\n$Nodes\n1 999999999999 1 999999999999\n2 1 0 1\n1\n0 0 0\n" + pad,
+       "$Nodes declares 999999999999 nodes in 1 blocks"},
+      {"msh41_blocks.msh", "$MeshFormat\n4.1 0 8\n$EndMeshFormat\n$Nodes\n999999999999 1 1 1\n2 1 0 1\n1\n0 0 0\n" + pad,
+       "$Nodes declares 999999999999 entity blocks"},
+      {"msh41_block.msh", "$MeshFormat\n4.1 0 8\n$EndMeshFormat\n$Nodes\n1 1 1 1\n2 1 0 999999999999\n1\n0 0 0\n" + pad,
+       "the $Nodes block 1 declares 999999999999 nodes"},
+      {"msh41_elements.msh",
+       "$MeshFormat\n4.1 0 8\n$EndMeshFormat\n$Nodes\n1 1 1 1\n2 1 0 1\n1\n0 0 0\n$EndNodes\n"
+       "$Elements\n1 999999999999 1 999999999999\n2 1 3 999999999999\n1 1 1 1 1\n" + pad,
+       "$Elements declares 999999999999 elements in 1 blocks"},
+      {"medit_vertices.mesh", "MeshVersionFormatted 2\nDimension 3\nVertices\n999999999999\n0 0 0 0\n" + pad,
+       "Vertices declares 999999999999 vertices"},
+      {"medit_quads.mesh",
+       "MeshVersionFormatted 2\nDimension 3\nVertices\n1\n0 0 0 0\nQuadrilaterals\n999999999999\n1 1 1 1 0\n" + pad,
+       "Quadrilaterals declares 999999999999 quadrilaterals"},
+      {"medit_edges.mesh", "MeshVersionFormatted 2\nDimension 3\nEdges\n999999999999\n1 1 0\n" + pad,
+       "Edges declares 999999999999 entries"},
+  };
+  const auto start = std::chrono::steady_clock::now();
+  for (const auto& c : cases) {
+    const std::string path = write_file(c.name, c.text);
+    auto r = WW::read_polygon_soup(path);
+    INFO(c.name << ": " << r.error().message);
+    CHECK(r.error().kind == Error_kind::unreadable_file);
+    CHECK(contains(r.error().message, c.needle));
+    CHECK(contains(r.error().message, std::to_string(c.text.size()) + "-byte file"));
+    CHECK(contains(r.error().message, "line "));
+  }
+  // the refusal comes from the header, before any reading or allocation
+  CHECK(std::chrono::steady_clock::now() - start < std::chrono::seconds(10));
+
+  SECTION("the first error after an oversized count is given too") {
+    // garbage.off of the corpus: 3 vertices declared, 2 lines left, the second garbled
+    WW::Error e = read_text_error("OFF\n3 1 0\n0 0 0\n1 x 0\n", "off");
+    INFO(e.message);
+    CHECK(e.kind == Error_kind::unreadable_file);
+    CHECK(contains(e.message, "line 2: the OFF header declares 3 vertices"));
+    CHECK(contains(e.message, "the first error after it: line 4: expected the y coordinate of vertex 1, found 'x'"));
+    // a count too large for the points that follow: the next keyword is where numbers were expected
+    WW::Error v = read_text_error(vtk_poly_head + "POINTS 999999999999 float\n" + square_points.substr(16) +
+                                      "POLYGONS 1 5\n4 0 1 2 3\n",
+                                  "vtk");
+    INFO(v.message);
+    CHECK(contains(v.message, "line 5: POINTS declares 999999999999 points"));
+    CHECK(contains(v.message, "found 'POLYGONS'"));
+    // a count that is not used to read (Gmsh 4.1's total number of nodes) still refuses the file
+    WW::Error g = read_text_error(
+        "$MeshFormat\n4.1 0 8\n$EndMeshFormat\n$Nodes\n1 999999999999 1 1\n2 1 0 1\n1\n0 0 0\n$EndNodes\n"
+        "$Elements\n1 1 1 1\n2 1 3 1\n1 1 1 1 1\n$EndElements\n",
+        "msh");
+    INFO(g.message);
+    CHECK(contains(g.message, "line 5: $Nodes declares 999999999999 nodes in 1 blocks"));
+  }
+  SECTION("a count that fits exactly is accepted") {
+    // 3 vertices of 6 bytes, the last without its newline: 17 bytes after the header
+    auto r = WW::read_polygon_soup(write_file("exact.off", "OFF\n3 0 0\n0 0 0\n1 0 0\n0 1 0"));
+    INFO(r.error().message);
+    REQUIRE(r.ok());
+    CHECK(r.value().points.size() == 3);
+  }
+}
+
+TEST_CASE("the hex mesh reader refuses overflowing and oversized declared counts", "[readers][counts]") {
+  const std::string pad(1000, '\n');
+  const std::string head = "# vtk DataFile Version 3.0\nt\nASCII\nDATASET UNSTRUCTURED_GRID\n";
+  const std::string pts = "POINTS 8 double\n0 0 0 1 0 0 1 1 0 0 1 0 0 0 1 1 0 1 1 1 1 0 1 1\n";
+  const std::string medit = "MeshVersionFormatted 2\nDimension 3\n";
+  struct Case {
+    std::string name, text, needle;
+  };
+  const std::vector<Case> cases = {
+      {"hex_points.vtk", head + "POINTS 999999999999 double\n0 0 0\n" + pad, "POINTS declares 999999999999 points"},
+      {"hex_cells.vtk", head + pts + "CELLS 999999999999 9\n8 0 1 2 3 4 5 6 7\n" + pad, "CELLS declares 999999999999 cells"},
+      {"hex_size.vtk", head + pts + "CELLS 1 999999999999\n8 0 1 2 3 4 5 6 7\n" + pad, "CELLS declares 999999999999 integers"},
+      {"hex_cellsize.vtk", head + pts + "CELLS 1 9\n18446744073709551615 0 1 2 3 4 5 6 7\nCELL_TYPES 1\n12\n",
+       "'18446744073709551615' (out of range"},
+      {"hex_cellsize2.vtk", head + pts + "CELLS 2 9\n9223372036854775807 0 1 2 3 4 5 6 7\nCELL_TYPES 1\n12\n",
+       "cell 0 has 9223372036854775807 nodes: more than the CELLS size 9 allows"},
+      {"hex_types.vtk", head + pts + "CELLS 1 9\n8 0 1 2 3 4 5 6 7\nCELL_TYPES 999999999999\n12\n" + pad,
+       "CELL_TYPES declares 999999999999 cell types"},
+      {"hex_vertices.mesh", medit + "Vertices\n999999999999\n0 0 0 0\n" + pad, "Vertices declares 999999999999 vertices"},
+      {"hex_hexes.mesh", medit + "Vertices\n1\n0 0 0 0\nHexahedra\n999999999999\n1 1 1 1 1 1 1 1 0\n" + pad,
+       "Hexahedra declares 999999999999 hexahedra"},
+      // n * 3 tokens would overflow: 2^62 edges
+      {"hex_edges.mesh", medit + "Edges\n4611686018427387904\n1 1 0\n" + pad, "Edges declares 4611686018427387904 entries"},
+      {"hex_index.mesh", medit + "Vertices\n1\n0 0 0 0\nHexahedra\n1\n-9223372036854775808 1 1 1 1 1 1 1 0\n",
+       "refers to node -9223372036854775808"},
+  };
+  for (const auto& c : cases) {
+    auto r = WW::read_hex_mesh(write_file(c.name, c.text));
+    INFO(c.name << ": " << r.error().message);
+    REQUIRE_FALSE(r.ok());
+    CHECK(contains(r.error().message, c.needle));
+    CHECK(contains(r.error().message, c.name));
+  }
+}
+
+TEST_CASE("huge coordinates are named, not reported as zero areas", "[validate][scale]") {
+  SECTION("a vertex at 1e150") {
+    auto s = scaled_cube_soup(1);
+    s.points[6][2] = 1e150;
+    WW::Error e = WW::validate_surface(s).error();
+    INFO(kind_name(e.kind) << ": " << e.message);
+    CHECK(e.kind == Error_kind::non_finite_coordinate);
+    CHECK(contains(e.message, "vertex 6 at (1, 1, 1e+150)"));
+    CHECK(contains(e.message, "a z coordinate of 1e+150"));
+    CHECK(contains(e.message, "overflow"));
+    CHECK_FALSE(contains(e.message, "zero area"));
+    // from a file too
+    WW::Error f = read_and_validate_error(write_file("huge_coordinate.off", soup_off(s)));
+    CHECK(f.kind == Error_kind::non_finite_coordinate);
+    CHECK(contains(f.message, "vertex 6"));
+    // negative, on x
+    s.points[6][2] = 1;
+    s.points[3][0] = -3e200;
+    e = WW::validate_surface(s).error();
+    CHECK(e.kind == Error_kind::non_finite_coordinate);
+    CHECK(contains(e.message, "vertex 3 at (-3e+200, 1, 0) has an x coordinate of -3e+200"));
+  }
+  SECTION("an outlier vertex within range: zero area relative to the bounding box, which is shown") {
+    auto s = scaled_cube_soup(1);
+    s.points[6][2] = 1e80;
+    WW::Error e = WW::validate_surface(s).error();
+    INFO(e.message);
+    CHECK(e.kind == Error_kind::degenerate_quad);
+    CHECK(contains(e.message, "zero area relative to the bounding box"));
+    CHECK(contains(e.message, "1e+80"));
+  }
+  SECTION("a huge coordinate of an unused vertex is ignored") {
+    auto s = scaled_cube_soup(1);
+    s.points.push_back({{1e300, 0, 0}});
+    auto v = validate_ok(s);
+    CHECK(v.report.vertices == 8);
+  }
+}
+
+TEST_CASE("a uniformly scaled surface is accepted at any scale, and oriented as at scale 1", "[validate][scale]") {
+  const auto reference = validate_ok(scaled_box_soup(1));
+  for (double f : {1e50, 1e-50, 4e99, 1e-200}) {
+    INFO("scale " << f);
+    auto soup = scaled_box_soup(f);
+    auto v = validate_ok(soup);
+    CHECK(v.report.quads == 24);
+    CHECK(v.report.vertices == 26);
+    CHECK_FALSE(v.report.was_inward);
+    CHECK(v.report.flipped_quads == 0);
+    CHECK(v.surface.quads == reference.surface.quads);
+    CHECK(v.report.notes.empty());
+    // inward: reversed as a whole, as at scale 1
+    for (auto& q : soup.faces) std::reverse(q.begin(), q.end());
+    auto w = validate_ok(soup);
+    CHECK(w.report.was_inward);
+    for (std::size_t i = 0; i < w.surface.quads.size(); ++i)
+      CHECK(canonical(w.surface.quads[i]) == canonical(reference.surface.quads[i]));
+  }
+  // the volume is positive (where it is representable)
+  CHECK(signed_volume(validate_ok(scaled_box_soup(1e50)).surface) > 0);
+  CHECK(signed_volume(validate_ok(scaled_box_soup(1e-50)).surface) > 0);
+  // a degenerate quad is still found at a tiny scale
+  auto tiny = scaled_cube_soup(1e-200);
+  tiny.points[5] = tiny.points[1];  // quads on the x = 1 face and others collapse
+  CHECK(WW::validate_surface(tiny).error().kind == Error_kind::degenerate_quad);
+}
+
+TEST_CASE("a flat surface is rejected: it encloses no volume", "[validate][volume]") {
+  const WW::Polygon_soup pillow = flat_pillow();
+  for (double f : {1.0, 1e50, 1e-50}) {
+    WW::Polygon_soup s = pillow;
+    for (auto& p : s.points)
+      for (double& x : p) x *= f;
+    WW::Error e = WW::validate_surface(s).error();
+    INFO("scale " << f << ": " << kind_name(e.kind) << ": " << e.message);
+    CHECK(e.kind == Error_kind::degenerate_quad);
+    CHECK(contains(e.message, "the surface encloses no volume: "));
+    CHECK(contains(e.message, "flat"));
+  }
+  // from a file, as the CLI reads it
+  WW::Error e = read_and_validate_error(write_file("flat.off", soup_off(pillow)));
+  CHECK(e.kind == Error_kind::degenerate_quad);
+  CHECK(contains(e.message, "encloses no volume"));
+  // lifted a little, it encloses a volume again and is accepted, outward
+  WW::Polygon_soup lifted = pillow;
+  lifted.points[4][2] = 0.5;
+  lifted.points[9][2] = -0.5;
+  auto v = validate_ok(lifted);
+  CHECK(signed_volume(v.surface) > 0);
+  CHECK_FALSE(v.report.was_inward);
+  for (auto& q : lifted.faces) std::reverse(q.begin(), q.end());
+  auto w = validate_ok(lifted);
+  CHECK(w.report.was_inward);
+  CHECK(signed_volume(w.surface) == Approx(signed_volume(v.surface)));
 }

@@ -58,6 +58,12 @@ struct Validated_surface {
 
 namespace internal {
 
+/// Coordinates beyond this magnitude are refused: products of three of them
+/// (volumes) would overflow.
+constexpr double max_coordinate_magnitude = 1e100;
+/// An enclosed volume at most this fraction of the bounding box diagonal cubed is zero.
+constexpr double max_zero_volume = 1e-12;
+
 inline std::string format_number(double x) {
   std::ostringstream o;
   o.precision(10);
@@ -144,14 +150,19 @@ inline std::string quad_vertices(const std::vector<long long>& f) {
 /// message naming the defect and where it is (face, vertex indices of the
 /// input, coordinates):
 /// `unreadable_file` (no vertices or no faces), `index_out_of_range`,
-/// `non_finite_coordinate` (of a vertex used by a face), `non_quad_face`,
+/// `non_finite_coordinate` (of a vertex used by a face: NaN, infinite, or of
+/// a magnitude beyond 1e100, where areas and volumes overflow), `non_quad_face`,
 /// `degenerate_quad` (a repeated vertex, zero area, two corners at the same
 /// point, or two quads on the same four vertices), `non_manifold_edge`
 /// (an edge of three or more quads), `open_boundary` (an edge of one quad: a
 /// hole or an unmerged seam), `non_manifold_vertex`, `several_components`,
 /// `genus_not_zero`, `inconsistent_orientation` (a non-orientable surface,
-/// or quads to reverse when `options.repair_orientation` is false).
+/// or quads to reverse when `options.repair_orientation` is false), and last
+/// `degenerate_quad` for a surface that encloses no volume (a flat one).
 /// A non-manifold edge is reported before an open boundary elsewhere.
+/// The geometric tests are relative to the bounding box (zero area: at most
+/// 1e-14 diagonal^2; same point: 1e-10 diagonal; zero volume: 1e-12
+/// diagonal^3), so a uniformly scaled surface is accepted at any scale.
 ///
 /// Unused vertices are dropped (the others are renumbered in order) and noted.
 /// An odd number of quads is not an error here: `report.even` is false and
@@ -196,6 +207,25 @@ inline Result<Validated_surface> validate_surface(const Polygon_soup& soup, cons
                          (soup.faces[f].size() == 4 ? "quad " : "face ") + std::to_string(f) + ")");
       }
   }
+  // ---- coordinates too large for double arithmetic of areas and volumes:
+  // beyond +-1e100, products of three coordinates overflow, and a sum of
+  // squares of two; such a value is an outlier or a unit error. (Below it,
+  // any uniform scale is fine: the tests below are relative to the bounding
+  // box, computed on coordinates divided by its diagonal.)
+  for (std::size_t v = 0; v < nv_in; ++v) {
+    if (first_user[v] < 0) continue;
+    const Point_3d& p = soup.points[v];
+    for (int k = 0; k < 3; ++k)
+      if (std::abs(p[k]) > max_coordinate_magnitude) {
+        const std::size_t f = static_cast<std::size_t>(first_user[v]);
+        return Error(Error_kind::non_finite_coordinate,
+                     "vertex " + std::to_string(v) + " at " + format_point(p) + " has " +
+                         (k == 0 ? "an x" : k == 1 ? "a y" : "a z") + " coordinate of " + format_number(p[k]) +
+                         " (used by " + (soup.faces[f].size() == 4 ? "quad " : "face ") + std::to_string(f) +
+                         "): coordinates beyond +-" + format_number(max_coordinate_magnitude) +
+                         " make areas and volumes overflow double arithmetic (an outlier or a unit error?)");
+      }
+  }
 
   // ---- quads only
   {
@@ -222,9 +252,27 @@ inline Result<Validated_surface> validate_surface(const Polygon_soup& soup, cons
         lo[k] = (std::min)(lo[k], soup.points[v][k]);
         hi[k] = (std::max)(hi[k], soup.points[v][k]);
       }
-  const double diag = norm(sub(hi, lo));
-  const double area_tolerance = 1e-14 * diag * diag;
-  const double length_tolerance = 1e-10 * diag;
+  // the bounding box diagonal, without overflow or underflow of its squares,
+  // and the coordinates centred and divided by it (|unit| <= 1): the
+  // geometric tests are relative to the bounding box, whatever the scale
+  double diag = 0;
+  {
+    double span = 0;
+    for (int k = 0; k < 3; ++k) span = (std::max)(span, hi[k] - lo[k]);
+    if (span > 0) {
+      double s2 = 0;
+      for (int k = 0; k < 3; ++k) s2 += ((hi[k] - lo[k]) / span) * ((hi[k] - lo[k]) / span);
+      diag = span * std::sqrt(s2);
+    }
+  }
+  const Point_3d centre{{0.5 * lo[0] + 0.5 * hi[0], 0.5 * lo[1] + 0.5 * hi[1], 0.5 * lo[2] + 0.5 * hi[2]}};
+  std::vector<Point_3d> unit(nv_in, Point_3d{{0, 0, 0}});
+  if (diag > 0)
+    for (std::size_t v = 0; v < nv_in; ++v)
+      if (first_user[v] >= 0)
+        for (int k = 0; k < 3; ++k) unit[v][k] = (soup.points[v][k] - centre[k]) / diag;
+  const double area_tolerance = 1e-14;    // of diag^2
+  const double length_tolerance = 1e-10;  // of diag
   for (std::size_t f = 0; f < nf; ++f) {
     const auto& q = soup.faces[f];
     for (int i = 0; i < 4; ++i)
@@ -235,20 +283,24 @@ inline Result<Validated_surface> validate_surface(const Polygon_soup& soup, cons
   }
   for (std::size_t f = 0; f < nf; ++f) {
     const auto& q = soup.faces[f];
-    const Point_3d& a = soup.points[q[0]];
-    const Point_3d& b = soup.points[q[1]];
-    const Point_3d& c = soup.points[q[2]];
-    const Point_3d& d = soup.points[q[3]];
-    double area = 0.5 * (std::max)(split_area(a, b, c, d), split_area(b, c, d, a));
+    const Point_3d& a = unit[q[0]];
+    const Point_3d& b = unit[q[1]];
+    const Point_3d& c = unit[q[2]];
+    const Point_3d& d = unit[q[3]];
+    double area = 0.5 * (std::max)(split_area(a, b, c, d), split_area(b, c, d, a));  // of diag^2
     if (!(area > area_tolerance))
-      return Error(Error_kind::degenerate_quad, "quad " + std::to_string(f) + " (vertices " + quad_vertices(q) +
-                                                    ", first corner at " + format_point(a) + ") has zero area");
+      return Error(Error_kind::degenerate_quad,
+                   "quad " + std::to_string(f) + " (vertices " + quad_vertices(q) + ", first corner at " +
+                       format_point(soup.points[q[0]]) + ") has zero area" +
+                       (area > 0 ? " relative to the bounding box (area / diagonal^2 = " + format_number(area) +
+                                       ", bounding box " + format_point(lo) + " to " + format_point(hi) + ")"
+                                 : std::string()));
   }
   for (std::size_t f = 0; f < nf; ++f) {
     const auto& q = soup.faces[f];
     for (int i = 0; i < 4; ++i)
       for (int j = i + 1; j < 4; ++j)
-        if (!(norm(sub(soup.points[q[i]], soup.points[q[j]])) > length_tolerance))
+        if (!(norm(sub(unit[q[i]], unit[q[j]])) > length_tolerance))
           return Error(Error_kind::degenerate_quad,
                        "quad " + std::to_string(f) + " (vertices " + quad_vertices(q) + ") has two corners at the same point " +
                            format_point(soup.points[q[i]]) + ": vertices " + std::to_string(q[i]) + " and " +
@@ -352,7 +404,7 @@ inline Result<Validated_surface> validate_surface(const Polygon_soup& soup, cons
       std::size_t seams = 0;
       std::string seam;
       for (std::size_t i = 0; i + 1 < bv.size(); ++i)
-        if (norm(sub(P[bv[i]], P[bv[i + 1]])) <= length_tolerance) {
+        if (norm(sub(unit[old_index[bv[i]]], unit[old_index[bv[i + 1]]])) <= length_tolerance) {
           if (seams == 0) {
             std::size_t x = old_index[bv[i]], y = old_index[bv[i + 1]];
             seam = "vertices " + std::to_string((std::min)(x, y)) + " and " + std::to_string((std::max)(x, y)) +
@@ -498,16 +550,22 @@ inline Result<Validated_surface> validate_surface(const Polygon_soup& soup, cons
   // ---- outward: positive enclosed volume
   std::vector<Point_3d> points(nv);
   for (std::size_t v = 0; v < nv; ++v) points[v] = soup.points[old_index[v]];
-  Point_3d centre{{0.5 * (lo[0] + hi[0]), 0.5 * (lo[1] + hi[1]), 0.5 * (lo[2] + hi[2])}};
+  // six times the signed volume, of diag^3 (on the normalised coordinates:
+  // no overflow nor underflow whatever the scale)
   double volume6 = 0;
   for (const auto& q : quads) {
-    Point_3d a = sub(points[q[0]], centre), b = sub(points[q[1]], centre), c = sub(points[q[2]], centre),
-             d = sub(points[q[3]], centre);
+    const Point_3d& a = unit[old_index[q[0]]];
+    const Point_3d& b = unit[old_index[q[1]]];
+    const Point_3d& c = unit[old_index[q[2]]];
+    const Point_3d& d = unit[old_index[q[3]]];
     volume6 += dot(a, cross(b, c)) + dot(a, cross(c, d));
   }
-  if (!(std::abs(volume6) > 6e-14 * diag * diag * diag))
-    report.notes.push_back("the surface encloses no volume (" + format_number(volume6 / 6) +
-                           "): its outward orientation is arbitrary");
+  if (!(std::abs(volume6) > 6 * max_zero_volume))
+    return Error(Error_kind::degenerate_quad,
+                 "the surface encloses no volume: its enclosed volume is " + format_number(volume6 / 6) +
+                     " times its bounding box diagonal cubed (at most " + format_number(max_zero_volume) +
+                     " counts as zero): a flat or folded-flat surface, closed but around nothing (bounding box " +
+                     format_point(lo) + " to " + format_point(hi) + ", " + plural(nf, "quad", "quads") + ")");
   if (volume6 < 0) {
     report.was_inward = true;
     for (auto& q : quads) std::swap(q[1], q[3]);

@@ -4,19 +4,21 @@
 #define CGAL_WHISKER_WEAVING_IO_READ_HEX_MESH_H
 
 /// \file IO/read_hex_mesh.h
-/// Reading an all-hex mesh from legacy VTK (ASCII unstructured grid) or
-/// MEDIT (ASCII `.mesh`) files.
+/// Reading an all-hex mesh, with its blocks (`Hex_mesh::block`), from legacy
+/// VTK (ASCII unstructured grid) or MEDIT (ASCII `.mesh`) files.
 
 #include <CGAL/Whisker_weaving/Error.h>
 #include <CGAL/Whisker_weaving/Hex_mesh.h>
 #include <CGAL/Whisker_weaving/IO/write_surface.h>  // internal::lower_extension
 
+#include <algorithm>
 #include <cctype>
 #include <cerrno>
 #include <cmath>
 #include <cstddef>
 #include <cstdlib>
 #include <fstream>
+#include <limits>
 #include <sstream>
 #include <string>
 #include <utility>
@@ -38,6 +40,7 @@ class Hex_mesh_tokens {
       return next(t);
     }
     const std::size_t b = pos_;
+    token_ = b;
     while (pos_ < text_.size() && !is_space(text_[pos_])) ++pos_;
     t.assign(text_, b, pos_ - b);
     return true;
@@ -51,6 +54,20 @@ class Hex_mesh_tokens {
   void skip_line() {
     while (pos_ < text_.size() && text_[pos_] != '\n') ++pos_;
     if (pos_ < text_.size()) ++pos_;
+  }
+  /// skips the rest of the current line, then past the next empty (or
+  /// blank) line: the end of a legacy VTK `METADATA` block
+  void skip_past_blank_line() {
+    skip_line();
+    while (pos_ < text_.size()) {
+      std::size_t e = pos_;
+      while (e < text_.size() && text_[e] != '\n' && is_space(text_[e])) ++e;
+      if (e >= text_.size() || text_[e] == '\n') {
+        pos_ = e < text_.size() ? e + 1 : e;
+        return;
+      }
+      skip_line();
+    }
   }
   void set_skip_comments(bool b) { skip_comments_ = b; }
   // errors are collected in `error`
@@ -69,15 +86,37 @@ class Hex_mesh_tokens {
     char* end = nullptr;
     errno = 0;
     x = std::strtoll(t.c_str(), &end, 10);
-    if (end == t.c_str() || *end != '\0' || errno == ERANGE) return bad(t, what);
+    if (end == t.c_str() || *end != '\0') return bad(t, what);
+    if (errno == ERANGE) return bad(t, what, " (out of range: integers must lie within +-9223372036854775807)");
     return true;
   }
   bool read_count(std::size_t& n, const char* what) {
     long long v;
     if (!read_integer(v, what)) return false;
-    if (v < 0) return bad(std::to_string(v), what);
+    if (v < 0) return bad(std::to_string(v), what, " (negative)");
     n = static_cast<std::size_t>(v);
     return true;
+  }
+  /// Refuses a declared count of `n` entries, each at least `min_bytes`
+  /// bytes long (separator included), that cannot fit in the rest of the
+  /// file; call it before allocating anything from `n`.
+  bool fits(std::size_t n, std::size_t min_bytes, const std::string& subject, const std::string& noun) {
+    const std::size_t left = text_.size() - (std::min)(pos_, text_.size());
+    const std::size_t room = (left + 1) / (min_bytes > 0 ? min_bytes : 1);
+    if (n <= room) return true;
+    error = Error(Error_kind::unreadable_file,
+                  "'" + path_ + "' line " + std::to_string(line()) + ": " + subject + " declares " + std::to_string(n) +
+                      " " + noun + ", but the " + std::to_string(left) + " bytes left of the " +
+                      std::to_string(text_.size()) + "-byte file can hold at most " + std::to_string(room) +
+                      " (at least " + std::to_string(min_bytes) + " bytes each; a wrong count, or truncated?)");
+    return false;
+  }
+  /// line of the last token read (1-based)
+  std::size_t line() const {
+    const std::size_t end = (std::min)(token_, text_.size());
+    std::size_t n = 1;
+    for (std::size_t i = 0; i < end; ++i) n += text_[i] == '\n' ? 1 : 0;
+    return n;
   }
   Error error;
 
@@ -87,13 +126,14 @@ class Hex_mesh_tokens {
     error = Error(Error_kind::unreadable_file, "'" + path_ + "' is truncated: end of file while reading " + what);
     return false;
   }
-  bool bad(const std::string& t, const char* what) {
-    error = Error(Error_kind::unreadable_file,
-                  "'" + path_ + "': cannot read " + what + " from '" + t.substr(0, 40) + "'");
+  bool bad(const std::string& t, const char* what, const char* why = "") {
+    error = Error(Error_kind::unreadable_file, "'" + path_ + "' line " + std::to_string(line()) + ": cannot read " +
+                                                   what + " from '" + t.substr(0, 40) + "'" + why);
     return false;
   }
   std::string text_, path_;
   std::size_t pos_ = 0;
+  std::size_t token_ = 0;  // start of the last token
   bool skip_comments_ = false;
 };
 
@@ -137,11 +177,40 @@ inline Result<Hex_mesh> read_legacy_vtk_hex_mesh(const std::string& text, const 
   std::vector<long long> types;
   bool have_points = false, have_cells = false, have_types = false;
   enum { none, point_data, cell_data } section = none;
+  std::size_t cell_data_count = 0;
+  // the values of the cell data array `block` (SCALARS or FIELD array): integers >= 1
+  auto read_blocks = [&](std::size_t n, std::size_t components) -> bool {
+    if (components != 1) {
+      tok.error = Error(Error_kind::unreadable_file, "'" + path + "' line " + std::to_string(tok.line()) +
+                                                         ": the cell data array 'block' has " +
+                                                         std::to_string(components) + " components, not 1");
+      return false;
+    }
+    if (!tok.fits(n, 2, "the cell data array 'block'", "values")) return false;
+    m.block.resize(n);
+    for (std::size_t i = 0; i < n; ++i) {
+      double v;
+      if (!tok.read_double(v, "a block value")) return false;
+      if (!(v >= 1 && v <= static_cast<double>((std::numeric_limits<int>::max)()) && v == std::floor(v))) {
+        std::ostringstream vs;
+        vs << v;
+        tok.error = Error(Error_kind::unreadable_file,
+                          "'" + path + "' line " + std::to_string(tok.line()) + ": cell " + std::to_string(i) +
+                              " has block " + vs.str() + ": block ids are integers 1, 2, ...");
+        return false;
+      }
+      m.block[i] = static_cast<int>(v);
+    }
+    return true;
+  };
   while (tok.next(t)) {
     if (t == "POINTS") {
       std::size_t n;
       if (!tok.read_count(n, "the number of points")) return tok.error;
       if (!tok.next(t)) return Error(Error_kind::unreadable_file, "'" + path + "' is truncated after POINTS");
+      if (!tok.fits(n, 6, "POINTS", "points")) return tok.error;  // "0 0 0\n"
+      if (n > static_cast<std::size_t>((std::numeric_limits<int>::max)()))
+        return Error(Error_kind::unreadable_file, "'" + path + "': " + std::to_string(n) + " points are too many");
       m.points.resize(n);
       for (auto& p : m.points)
         for (int k = 0; k < 3; ++k)
@@ -150,10 +219,13 @@ inline Result<Hex_mesh> read_legacy_vtk_hex_mesh(const std::string& text, const 
     } else if (t == "CELLS") {
       std::size_t a, b;
       if (!tok.read_count(a, "the number of cells") || !tok.read_count(b, "the cell list size")) return tok.error;
+      // both layouts hold at least `a` and at least `b` integers, 2 bytes each ("0\n")
+      if (!tok.fits(a, 2, "CELLS", "cells") || !tok.fits(b, 2, "CELLS", "integers (its size)")) return tok.error;
       std::string nt;
       if (tok.peek(nt) && nt == "OFFSETS") {  // file version 5.x
         tok.next(nt);
         tok.next(nt);  // type
+        if (!tok.fits(a + b, 2, "CELLS", "offsets and connectivity entries")) return tok.error;
         std::vector<long long> off(a), conn(b);
         for (auto& o : off)
           if (!tok.read_integer(o, "a cell offset")) return tok.error;
@@ -170,11 +242,21 @@ inline Result<Hex_mesh> read_legacy_vtk_hex_mesh(const std::string& text, const 
           cells[i].assign(conn.begin() + off[i], conn.begin() + off[i + 1]);
         }
       } else {
+        if (a > b)
+          return Error(Error_kind::unreadable_file, "'" + path + "': CELLS declares " + std::to_string(a) +
+                                                        " cells but a size of " + std::to_string(b) +
+                                                        " integers, less than one per cell");
         cells.resize(a);
+        std::size_t used = 0;  // <= b
         for (std::size_t i = 0; i < a; ++i) {
           std::size_t k;
           if (!tok.read_count(k, "the size of a cell")) return tok.error;
-          if (k > b) return Error(Error_kind::unreadable_file, "'" + path + "': bad size of cell " + std::to_string(i));
+          if (k >= b - used)  // k + 1 > b - used, without overflow
+            return Error(Error_kind::unreadable_file, "'" + path + "' line " + std::to_string(tok.line()) +
+                                                          ": cell " + std::to_string(i) + " has " + std::to_string(k) +
+                                                          " nodes: more than the CELLS size " + std::to_string(b) +
+                                                          " allows");
+          used += k + 1;
           cells[i].resize(k);
           for (auto& c : cells[i])
             if (!tok.read_integer(c, "a cell node index")) return tok.error;
@@ -184,6 +266,7 @@ inline Result<Hex_mesh> read_legacy_vtk_hex_mesh(const std::string& text, const 
     } else if (t == "CELL_TYPES") {
       std::size_t n;
       if (!tok.read_count(n, "the number of cell types")) return tok.error;
+      if (!tok.fits(n, 2, "CELL_TYPES", "cell types")) return tok.error;
       types.resize(n);
       for (auto& c : types)
         if (!tok.read_integer(c, "a cell type")) return tok.error;
@@ -192,6 +275,50 @@ inline Result<Hex_mesh> read_legacy_vtk_hex_mesh(const std::string& text, const 
       section = point_data;
     } else if (t == "CELL_DATA") {
       section = cell_data;
+      if (!tok.read_count(cell_data_count, "the number of CELL_DATA values")) return tok.error;
+    } else if (t == "SCALARS" && section == cell_data) {
+      std::string name, type, nt;
+      if (!tok.next(name) || !tok.next(type)) break;
+      std::size_t components = 1;
+      if (tok.peek(nt) && !nt.empty() && std::isdigit(static_cast<unsigned char>(nt[0])))
+        if (!tok.read_count(components, "the number of components")) return tok.error;
+      if (tok.peek(nt) && nt == "LOOKUP_TABLE") {
+        tok.next(nt);
+        tok.next(nt);
+      }
+      if (name == "block" && !read_blocks(cell_data_count, components)) return tok.error;
+    } else if (t == "FIELD" && section == cell_data) {
+      std::string field_name;
+      std::size_t arrays;
+      if (!tok.next(field_name)) break;
+      if (!tok.read_count(arrays, "the number of FIELD arrays")) return tok.error;
+      for (std::size_t a = 0; a < arrays; ++a) {
+        std::string name, type, nt;
+        std::size_t components, tuples;
+        if (!tok.next(name)) return Error(Error_kind::unreadable_file, "'" + path + "' is truncated in a FIELD");
+        if (!tok.read_count(components, "the number of components of a FIELD array") ||
+            !tok.read_count(tuples, "the number of tuples of a FIELD array"))
+          return tok.error;
+        if (!tok.next(type)) return Error(Error_kind::unreadable_file, "'" + path + "' is truncated in a FIELD");
+        if (name == "block") {
+          if (!read_blocks(tuples, components)) return tok.error;
+        } else if (components > 0) {
+          const std::string what = "FIELD array '" + name.substr(0, 40) + "'";
+          if (tuples > (std::numeric_limits<std::size_t>::max)() / components)
+            return Error(Error_kind::unreadable_file, "'" + path + "' line " + std::to_string(tok.line()) + ": " +
+                                                          what + " declares " + std::to_string(tuples) +
+                                                          " tuples of " + std::to_string(components) +
+                                                          " components: too many");
+          if (!tok.fits(tuples * components, 2, what, "values")) return tok.error;
+          for (std::size_t i = 0; i < tuples * components; ++i)
+            if (!tok.next(nt))
+              return Error(Error_kind::unreadable_file, "'" + path + "' is truncated in FIELD array '" + name + "'");
+        }
+        if (tok.peek(nt) && nt == "METADATA") {
+          tok.next(nt);
+          tok.skip_past_blank_line();
+        }
+      }
     } else if (t == "SCALARS" && section == point_data) {
       std::string name, type, nt;
       if (!tok.next(name) || !tok.next(type)) break;
@@ -232,6 +359,10 @@ inline Result<Hex_mesh> read_legacy_vtk_hex_mesh(const std::string& text, const 
       m.hexes[i][k] = static_cast<int>(v);
     }
   }
+  if (!m.block.empty() && m.block.size() != m.hexes.size())
+    return Error(Error_kind::unreadable_file, "'" + path + "': the cell data array 'block' has " +
+                                                  std::to_string(m.block.size()) + " values for " +
+                                                  std::to_string(m.hexes.size()) + " cells");
   return finish_hex_mesh(std::move(m), path);
 }
 
@@ -242,9 +373,12 @@ inline Result<Hex_mesh> read_medit_hex_mesh(const std::string& text, const std::
   std::string t;
   std::size_t dim = 3;
   bool have_vertices = false;
+  bool refs_are_blocks = true;  // every hexahedron reference is >= 1 (and fits an int)
   auto skip = [&](std::size_t per_entity, const char* what) -> bool {
     std::size_t n;
     if (!tok.read_count(n, what)) return false;
+    // n * per_entity could overflow: check n first
+    if (!tok.fits(n, 2 * per_entity, what, "entries")) return false;
     for (std::size_t i = 0; i < n * per_entity; ++i) {
       std::string x;
       if (!tok.next(x)) {
@@ -267,6 +401,9 @@ inline Result<Hex_mesh> read_medit_hex_mesh(const std::string& text, const std::
     } else if (t == "Vertices") {
       std::size_t n;
       if (!tok.read_count(n, "the number of vertices")) return tok.error;
+      if (!tok.fits(n, 8, "Vertices", "vertices")) return tok.error;  // "0 0 0 0\n"
+      if (n > static_cast<std::size_t>((std::numeric_limits<int>::max)()))
+        return Error(Error_kind::unreadable_file, "'" + path + "': " + std::to_string(n) + " vertices are too many");
       m.points.resize(n);
       for (auto& p : m.points) {
         for (int k = 0; k < 3; ++k)
@@ -278,6 +415,7 @@ inline Result<Hex_mesh> read_medit_hex_mesh(const std::string& text, const std::
     } else if (t == "Hexahedra") {
       std::size_t n;
       if (!tok.read_count(n, "the number of hexahedra")) return tok.error;
+      if (!tok.fits(n, 18, "Hexahedra", "hexahedra")) return tok.error;  // 8 nodes and a reference
       m.hexes.resize(n);
       for (std::size_t h = 0; h < n; ++h) {
         for (int k = 0; k < 8; ++k) {
@@ -291,6 +429,8 @@ inline Result<Hex_mesh> read_medit_hex_mesh(const std::string& text, const std::
         }
         long long ref;
         if (!tok.read_integer(ref, "a hexahedron reference")) return tok.error;
+        if (ref < 1 || ref > (std::numeric_limits<int>::max)()) refs_are_blocks = false;
+        if (refs_are_blocks) m.block.push_back(static_cast<int>(ref));
       }
     } else if (t == "Tetrahedra" || t == "Prisms" || t == "Pyramids") {
       std::size_t n;
@@ -319,6 +459,7 @@ inline Result<Hex_mesh> read_medit_hex_mesh(const std::string& text, const std::
     // anything else is skipped token by token (as hexcheck.py does)
   }
   if (!have_vertices) return Error(Error_kind::unreadable_file, "'" + path + "' has no Vertices");
+  if (!refs_are_blocks || m.block.size() != m.hexes.size()) m.block.clear();
   return finish_hex_mesh(std::move(m), path);
 }
 
@@ -331,6 +472,17 @@ inline Result<Hex_mesh> read_medit_hex_mesh(const std::string& text, const std::
 ///    data `SCALARS on_surface` is read into `Hex_mesh::on_surface` when present;
 ///  - `.mesh`: MEDIT ASCII (`Vertices`, `Hexahedra`, 1-based; surface
 ///    elements are skipped; vertex references are ignored).
+///
+/// Blocks (`Hex_mesh::block`, as `write_hex_mesh()` writes them):
+///  - `.vtk`: the cell data array named `block`, one component, given as
+///    `SCALARS block <type> [1]` or as an array of a `FIELD` (as VTK's
+///    writer gives an array that is not the active scalars), of any numeric
+///    type; its values must be integers from 1 to `INT_MAX`, one per cell
+///    (else `Error_kind::unreadable_file`). Other cell data is skipped;
+///    without a `block` array, `block` stays empty;
+///  - `.mesh`: the hexahedron references are the blocks when every one of
+///    them is >= 1; when any is 0 or negative (`write_hex_mesh()` writes 0
+///    without blocks) the references are ignored and `block` stays empty.
 ///
 /// Node order is taken as is (both formats use the VTK hexahedron order).
 /// \return the mesh, or `Error_kind::unreadable_file` (missing, truncated,

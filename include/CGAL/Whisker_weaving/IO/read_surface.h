@@ -33,6 +33,10 @@
 #include <utility>
 #include <vector>
 
+#if defined(__unix__) || defined(__APPLE__)
+#include <sys/stat.h>
+#endif
+
 namespace CGAL {
 namespace Whisker_weaving {
 namespace internal {
@@ -99,14 +103,31 @@ inline bool parse_integer(std::string_view t, long long& out) {
   return r.ec == std::errc() && r.ptr == e;
 }
 
+/// true when `t` is a decimal integer that does not fit in 64 bits (e.g. 2^63)
+inline bool integer_out_of_range(std::string_view t) {
+  if (!t.empty() && t.front() == '+') t.remove_prefix(1);
+  if (t.empty()) return false;
+  const char* e = t.data() + t.size();
+  long long v = 0;
+  auto r = std::from_chars(t.data(), e, v);
+  return r.ec == std::errc::result_out_of_range && r.ptr == e;
+}
+
+/// "<what> 'token' is out of range (...)" for a too large integer
+inline std::string out_of_range_message(const std::string& what, std::string_view t) {
+  return what + " " + quoted(t) + " is out of range (integers must lie within +-9223372036854775807)";
+}
+
 /// A cursor over the whole text of a file, with line numbers.
 /// `comment` (0 for none) starts a comment running to the end of the line.
 class Scanner {
  public:
-  Scanner(const std::string& text, char comment) : p_(text.data()), end_(text.data() + text.size()), comment_(comment) {}
+  Scanner(const std::string& text, char comment)
+      : p_(text.data()), end_(text.data() + text.size()), size_(text.size()), comment_(comment) {}
 
   std::size_t line() const { return line_; }
   std::size_t bytes_left() const { return static_cast<std::size_t>(end_ - p_); }
+  std::size_t size() const { return size_; }
 
   /// skips blanks, newlines and comments
   void skip_space() {
@@ -169,6 +190,7 @@ class Scanner {
 
   const char* p_;
   const char* end_;
+  std::size_t size_;
   std::size_t line_ = 1;
   char comment_;
 };
@@ -195,8 +217,45 @@ inline bool read_double(Scanner& s, bool on_line, double& v, const std::string& 
 inline bool read_integer(Scanner& s, bool on_line, long long& v, const std::string& what, Error& err) {
   std::string_view t = on_line ? s.token_on_line() : s.token();
   if (parse_integer(t, v)) return true;
-  err = found_error(s, what, t);
+  err = integer_out_of_range(t) ? parse_error(s, out_of_range_message(what, t)) : found_error(s, what, t);
   return false;
+}
+
+/// Checks a declared count against what remains of the text: each of the
+/// `count` entries takes at least `min_bytes` bytes (its separator included,
+/// which the last one may lack), after `reserved` bytes that other declared
+/// entries need. A count that cannot fit sets `err` (unless it is already
+/// set) and returns false. Nothing is allocated from a declared count beyond
+/// what fits: the reservations are capped by the bytes left.
+inline bool check_declared_count(const Scanner& s, long long count, std::size_t min_bytes, std::size_t reserved,
+                                 const std::string& subject, const std::string& noun, Error& err) {
+  if (count <= 0 || !err.ok()) return true;
+  const std::size_t left = s.bytes_left();
+  const std::size_t room = reserved > left + 1 ? 0 : (left + 1 - reserved) / (std::max<std::size_t>)(min_bytes, 1);
+  if (static_cast<unsigned long long>(count) <= room) return true;
+  err = parse_error(s, subject + " declares " + std::to_string(count) + " " + noun + ", but the " +
+                           std::to_string(left) + " bytes left of the " + std::to_string(s.size()) +
+                           "-byte file can hold at most " + std::to_string(room) + " (at least " +
+                           std::to_string(min_bytes) + " bytes each; a wrong count, or truncated?)");
+  return false;
+}
+
+/// Runs the body of a reader, `body(scanner, too_many)`, where `too_many`
+/// records the first declared count that cannot fit in the file (see
+/// `check_declared_count()`); such a file is always refused, with that count
+/// in the message. The body goes on reading what is there, without
+/// reserving more than fits, so that the message can also give the first
+/// error met after the count (e.g. a syntax error on a line that is not what
+/// the count says: a wrong count, or a garbled file) unless the data just
+/// runs out.
+template <class Body>
+Result<Polygon_soup> read_checked(const std::string& text, char comment, Body body) {
+  Scanner s(text, comment);
+  Error too_many;
+  Result<Polygon_soup> r = body(s, too_many);
+  if (too_many.ok()) return r;
+  if (r.ok() || (s.bytes_left() == 0 && r.error().kind == Error_kind::unreadable_file)) return too_many;
+  return Error(too_many.kind, too_many.message + "; the first error after it: " + r.error().message);
 }
 
 inline bool read_count(Scanner& s, bool on_line, long long& v, const std::string& what, Error& err) {
@@ -218,8 +277,7 @@ inline Error empty_soup_error(const Polygon_soup& soup) {
 
 // ------------------------------------------------------------------ OFF
 
-inline Result<Polygon_soup> read_off(const std::string& text) {
-  Scanner s(text, '#');
+inline Result<Polygon_soup> read_off_body(Scanner& s, Error& too_many) {
   Polygon_soup soup;
   Error err;
   if (s.at_end()) return Error(Error_kind::unreadable_file, "the file is empty");
@@ -231,6 +289,7 @@ inline Result<Polygon_soup> read_off(const std::string& text) {
     nv = dummy;
     if (nv < 0) return parse_error(s, "the number of vertices is negative");
   } else {
+    if (integer_out_of_range(head)) return parse_error(s, out_of_range_message("the number of vertices", head));
     std::string h(head);
     if (h.size() < 3 || !iequals(std::string_view(h).substr(h.size() - 3), "OFF"))
       return parse_error(s, "expected the OFF header keyword, found " + quoted(head));
@@ -242,6 +301,7 @@ inline Result<Polygon_soup> read_off(const std::string& text) {
     if (iequals(t, "BINARY"))
       return Error(Error_kind::unsupported_format, "binary OFF is not supported (only ASCII)");
     if (!t.empty()) {
+      if (integer_out_of_range(t)) return parse_error(s, out_of_range_message("the number of vertices", t));
       if (!parse_integer(t, nv) || nv < 0) return found_error(s, "the number of vertices", t);
     } else if (!read_count(s, false, nv, "the number of vertices", err)) {
       return err;
@@ -250,8 +310,14 @@ inline Result<Polygon_soup> read_off(const std::string& text) {
   if (!read_count(s, false, nf, "the number of faces", err)) return err;
   if (!s.line_ends()) {
     std::string_view t = s.token_on_line();
-    if (!parse_integer(t, ne)) return found_error(s, "the number of edges", t);
+    if (!parse_integer(t, ne))
+      return integer_out_of_range(t) ? parse_error(s, out_of_range_message("the number of edges", t))
+                                     : found_error(s, "the number of edges", t);
   }
+  // a vertex takes at least 6 bytes ("0 0 0\n"), a face at least 2 ("0\n")
+  if (check_declared_count(s, nv, 6, 0, "the OFF header", "vertices", too_many))
+    check_declared_count(s, nf, 2, static_cast<std::size_t>(nv) * 6, "the OFF header",
+                         "faces after its " + std::to_string(nv) + " vertices", too_many);
   s.next_line();
 
   soup.points.reserve(capped_reservation(nv, s.bytes_left(), 6));
@@ -293,6 +359,8 @@ inline Result<Polygon_soup> read_off(const std::string& text) {
   return soup;
 }
 
+inline Result<Polygon_soup> read_off(const std::string& text) { return read_checked(text, '#', read_off_body); }
+
 // ------------------------------------------------------------------ OBJ
 
 inline Result<Polygon_soup> read_obj(const std::string& text) {
@@ -320,14 +388,18 @@ inline Result<Polygon_soup> read_obj(const std::string& text) {
         std::string_view idx = t.substr(0, t.find('/'));
         long long v;
         if (!parse_integer(idx, v))
-          return found_error(s, "a vertex index in face " + std::to_string(soup.faces.size() + 1), t);
+          return integer_out_of_range(idx)
+                     ? Error(Error_kind::index_out_of_range,
+                             "line " + std::to_string(s.line()) + ": " +
+                                 out_of_range_message("a vertex index of face " + std::to_string(soup.faces.size() + 1), idx))
+                     : found_error(s, "a vertex index in face " + std::to_string(soup.faces.size() + 1), t);
         long long n = static_cast<long long>(soup.points.size());
         if (v == 0)
           return Error(Error_kind::index_out_of_range,
                        "line " + std::to_string(s.line()) + ": face " + std::to_string(soup.faces.size() + 1) +
                            " has vertex index 0 (OBJ indices start at 1)");
         if (v < 0) {
-          if (-v > n)
+          if (v < -n)  // not -v > n: -v overflows for -2^63
             return Error(Error_kind::index_out_of_range,
                          "line " + std::to_string(s.line()) + ": face " + std::to_string(soup.faces.size() + 1) +
                              " has relative vertex index " + std::to_string(v) + " but only " +
@@ -361,14 +433,21 @@ inline Result<Polygon_soup> read_obj(const std::string& text) {
 
 /// Cells of a VTK legacy cell section (POLYGONS, CELLS, ...), either layout.
 inline bool read_vtk_cells(Scanner& s, const std::string& section, std::vector<std::vector<long long>>& cells,
-                           Error& err) {
+                           Error& err, Error& too_many) {
   long long n = 0, size = 0;
   if (!read_count(s, true, n, "the number of " + section, err)) return false;
   if (!read_count(s, true, size, "the size of " + section, err)) return false;
+  // both layouts hold at least `n` and at least `size` integers of 2 bytes ("0\n") each
+  std::string keyword = section;
+  for (char& ch : keyword) ch = static_cast<char>(std::toupper(static_cast<unsigned char>(ch)));
+  if (check_declared_count(s, n, 2, 0, keyword, "cells", too_many))
+    check_declared_count(s, size, 2, 0, keyword, "integers (its size)", too_many);
   // VTK >= 5.1: OFFSETS / CONNECTIVITY arrays
   const Scanner before = s;
   if (iequals(s.token(), "OFFSETS")) {
     s.token_on_line();  // data type
+    check_declared_count(s, size, 2, static_cast<std::size_t>(n) * 2, keyword,
+                         "connectivity entries after " + std::to_string(n) + " offsets", too_many);
     std::vector<long long> offsets;
     offsets.reserve(capped_reservation(n, s.bytes_left(), 2));
     for (long long i = 0; i < n; ++i) {
@@ -406,13 +485,18 @@ inline bool read_vtk_cells(Scanner& s, const std::string& section, std::vector<s
   }
   // classic layout: n records "k i1 ... ik", size = total number of integers
   s = before;
+  if (n > size) {
+    err = parse_error(s, section + " declares " + std::to_string(n) + " cells but a size of " + std::to_string(size) +
+                             " integers, less than one per cell");
+    return false;
+  }
   long long used = 0;
   cells.reserve(cells.size() + capped_reservation(n, s.bytes_left(), 4));
   for (long long i = 0; i < n; ++i) {
     long long k;
     if (!read_integer(s, false, k, "the vertex count of cell " + std::to_string(i) + " of " + section, err))
       return false;
-    if (k < 0 || used + 1 + k > size) {
+    if (k < 0 || k > size - used - 1) {  // 0 <= used <= size: no overflow (unlike used + 1 + k)
       err = parse_error(s, "cell " + std::to_string(i) + " of " + section + " has " + std::to_string(k) +
                                " vertices: more than the section size " + std::to_string(size) + " allows");
       return false;
@@ -432,8 +516,7 @@ inline bool read_vtk_cells(Scanner& s, const std::string& section, std::vector<s
   return true;
 }
 
-inline Result<Polygon_soup> read_vtk(const std::string& text) {
-  Scanner s(text, 0);
+inline Result<Polygon_soup> read_vtk_body(Scanner& s, Error& too_many) {
   Polygon_soup soup;
   Error err;
   if (s.at_end()) return Error(Error_kind::unreadable_file, "the file is empty");
@@ -464,6 +547,7 @@ inline Result<Polygon_soup> read_vtk(const std::string& text) {
       long long n;
       if (!read_count(s, true, n, "the number of points", err)) return err;
       s.token_on_line();  // data type
+      check_declared_count(s, n, 6, 0, "POINTS", "points", too_many);  // "0 0 0\n"
       soup.points.reserve(capped_reservation(n, s.bytes_left(), 6));
       for (long long i = 0; i < n; ++i) {
         Point_3d p;
@@ -478,7 +562,7 @@ inline Result<Polygon_soup> read_vtk(const std::string& text) {
                             iequals(key, "TRIANGLE_STRIPS"))) {
       std::string sec = lower(key);
       std::vector<std::vector<long long>> c;
-      if (!read_vtk_cells(s, sec, c, err)) return err;
+      if (!read_vtk_cells(s, sec, c, err, too_many)) return err;
       if (sec == "polygons") {
         for (auto& f : c) soup.faces.push_back(std::move(f));
       } else if (sec == "triangle_strips") {
@@ -488,10 +572,11 @@ inline Result<Polygon_soup> read_vtk(const std::string& text) {
                                             : std::vector<long long>{st[i + 1], st[i], st[i + 2]});
       }
     } else if (ugrid && iequals(key, "CELLS")) {
-      if (!read_vtk_cells(s, "cells", cells, err)) return err;
+      if (!read_vtk_cells(s, "cells", cells, err, too_many)) return err;
     } else if (ugrid && iequals(key, "CELL_TYPES")) {
       long long n;
       if (!read_count(s, true, n, "the number of cell types", err)) return err;
+      check_declared_count(s, n, 2, 0, "CELL_TYPES", "cell types", too_many);
       cell_types.reserve(capped_reservation(n, s.bytes_left(), 2));
       for (long long i = 0; i < n; ++i) {
         long long t;
@@ -539,6 +624,8 @@ inline Result<Polygon_soup> read_vtk(const std::string& text) {
   return soup;
 }
 
+inline Result<Polygon_soup> read_vtk(const std::string& text) { return read_checked(text, 0, read_vtk_body); }
+
 // ------------------------------------------------------------------ Gmsh
 
 /// splits the current line into tokens; false at the end of the text
@@ -550,8 +637,7 @@ inline bool line_tokens(Scanner& s, std::vector<std::string_view>& toks) {
   return true;
 }
 
-inline Result<Polygon_soup> read_msh(const std::string& text) {
-  Scanner s(text, 0);
+inline Result<Polygon_soup> read_msh_body(Scanner& s, Error& too_many) {
   Polygon_soup soup;
   std::vector<std::string_view> tk;
   if (s.at_end()) return Error(Error_kind::unreadable_file, "the file is empty");
@@ -563,7 +649,9 @@ inline Result<Polygon_soup> read_msh(const std::string& text) {
                       std::to_string(tk.size()));
     for (std::size_t i = from; i < from + count; ++i) {
       long long v;
-      if (!parse_integer(tk[i], v)) return line_err("expected an integer (" + what + "), found " + quoted(tk[i]));
+      if (!parse_integer(tk[i], v))
+        return line_err(integer_out_of_range(tk[i]) ? out_of_range_message("an integer (" + what + ")", tk[i])
+                                                    : "expected an integer (" + what + "), found " + quoted(tk[i]));
       out.push_back(v);
     }
     return Error();
@@ -611,8 +699,10 @@ inline Result<Polygon_soup> read_msh(const std::string& text) {
     for (std::size_t i = 0; i < corners; ++i) {
       long long v;
       if (!parse_integer(nodes_tokens[first + i], v))
-        return line_err("expected a node tag of element " + std::to_string(tag) + ", found " +
-                        quoted(nodes_tokens[first + i]));
+        return line_err(integer_out_of_range(nodes_tokens[first + i])
+                            ? out_of_range_message("a node tag of element " + std::to_string(tag), nodes_tokens[first + i])
+                            : "expected a node tag of element " + std::to_string(tag) + ", found " +
+                                  quoted(nodes_tokens[first + i]));
       f.tags.push_back(v);
     }
     raw.push_back(std::move(f));
@@ -636,6 +726,16 @@ inline Result<Polygon_soup> read_msh(const std::string& text) {
   auto truncated = [&](const std::string& where) {
     return line_err("the file ends inside " + where + " (truncated?)");
   };
+  // a declared count: negative is an error; too large for the file is recorded in `too_many`
+  auto count_ok = [&](long long n, std::size_t min_bytes, std::size_t reserved, const std::string& subject,
+                      const std::string& noun, Error& e) -> bool {
+    if (n < 0) {
+      e = line_err(subject + " declares a negative number of " + noun + " (" + std::to_string(n) + ")");
+      return false;
+    }
+    check_declared_count(s, n, min_bytes, reserved, subject, noun, too_many);  // see read_checked()
+    return true;
+  };
 
   while (line_tokens(s, tk)) {
     std::string_view sec = tk[0];
@@ -648,6 +748,7 @@ inline Result<Polygon_soup> read_msh(const std::string& text) {
         if (!line_tokens(s, tk)) return truncated("$Nodes");
         if (!(e = ints(0, 1, iv, "number of nodes")).ok()) return e;
         long long n = iv[0];
+        if (!count_ok(n, 8, 0, "$Nodes", "nodes", e)) return e;  // "1 0 0 0\n"
         s.next_line();
         soup.points.reserve(capped_reservation(n, s.bytes_left(), 8));
         for (long long i = 0; i < n; ++i) {
@@ -661,15 +762,20 @@ inline Result<Polygon_soup> read_msh(const std::string& text) {
       } else {
         if (!line_tokens(s, tk)) return truncated("$Nodes");
         if (!(e = ints(0, 4, iv, "numEntityBlocks numNodes minNodeTag maxNodeTag")).ok()) return e;
-        long long blocks = iv[0];
-        soup.points.reserve(capped_reservation(iv[1], s.bytes_left(), 8));
+        long long blocks = iv[0], total = iv[1];
+        // a block header takes at least 8 bytes ("0 0 0 0\n"), a node 8 (its tag "1\n" and "0 0 0\n")
+        if (!count_ok(blocks, 8, 0, "$Nodes", "entity blocks", e) ||
+            !count_ok(total, 8, static_cast<std::size_t>(blocks) * 8, "$Nodes",
+                      "nodes in " + std::to_string(blocks) + " blocks", e))
+          return e;
         s.next_line();
+        soup.points.reserve(capped_reservation(total, s.bytes_left(), 8));
         for (long long b = 0; b < blocks; ++b) {
           if (!line_tokens(s, tk)) return truncated("$Nodes");
           if (!(e = ints(0, 4, iv, "entityDim entityTag parametric numNodesInBlock")).ok()) return e;
           long long n = iv[3];
           bool parametric = iv[2] != 0;
-          if (n < 0) return line_err("negative node count in a block");
+          if (!count_ok(n, 8, 0, "the $Nodes block " + std::to_string(b + 1), "nodes", e)) return e;
           s.next_line();
           std::vector<long long> tags;
           tags.reserve(capped_reservation(n, s.bytes_left(), 2));
@@ -696,6 +802,7 @@ inline Result<Polygon_soup> read_msh(const std::string& text) {
         if (!line_tokens(s, tk)) return truncated("$Elements");
         if (!(e = ints(0, 1, iv, "number of elements")).ok()) return e;
         long long n = iv[0];
+        if (!count_ok(n, 8, 0, "$Elements", "elements", e)) return e;  // "1 15 0 1\n"
         s.next_line();
         raw.reserve(capped_reservation(n, s.bytes_left(), 8));
         for (long long i = 0; i < n; ++i) {
@@ -708,13 +815,19 @@ inline Result<Polygon_soup> read_msh(const std::string& text) {
       } else {
         if (!line_tokens(s, tk)) return truncated("$Elements");
         if (!(e = ints(0, 4, iv, "numEntityBlocks numElements minElementTag maxElementTag")).ok()) return e;
-        long long blocks = iv[0];
-        raw.reserve(capped_reservation(iv[1], s.bytes_left(), 8));
+        long long blocks = iv[0], total = iv[1];
+        // a block header takes at least 8 bytes, an element 4 ("1 1\n")
+        if (!count_ok(blocks, 8, 0, "$Elements", "entity blocks", e) ||
+            !count_ok(total, 4, static_cast<std::size_t>(blocks) * 8, "$Elements",
+                      "elements in " + std::to_string(blocks) + " blocks", e))
+          return e;
         s.next_line();
+        raw.reserve(capped_reservation(total, s.bytes_left(), 8));
         for (long long b = 0; b < blocks; ++b) {
           if (!line_tokens(s, tk)) return truncated("$Elements");
           if (!(e = ints(0, 4, iv, "entityDim entityTag elementType numElementsInBlock")).ok()) return e;
           long long type = iv[2], n = iv[3];
+          if (!count_ok(n, 4, 0, "the $Elements block " + std::to_string(b + 1), "elements", e)) return e;
           s.next_line();
           for (long long i = 0; i < n; ++i) {
             if (!line_tokens(s, tk)) return truncated("$Elements");
@@ -757,10 +870,11 @@ inline Result<Polygon_soup> read_msh(const std::string& text) {
   return soup;
 }
 
+inline Result<Polygon_soup> read_msh(const std::string& text) { return read_checked(text, 0, read_msh_body); }
+
 // ------------------------------------------------------------------ MEDIT
 
-inline Result<Polygon_soup> read_medit(const std::string& text) {
-  Scanner s(text, '#');
+inline Result<Polygon_soup> read_medit_body(Scanner& s, Error& too_many) {
   Polygon_soup soup;
   Error err;
   if (s.at_end()) return Error(Error_kind::unreadable_file, "the file is empty");
@@ -794,6 +908,8 @@ inline Result<Polygon_soup> read_medit(const std::string& text) {
     } else if (k == "vertices") {
       long long n;
       if (!read_count(s, false, n, "the number of vertices", err)) return err;
+      // dim coordinates and a reference, 2 bytes each at least
+      check_declared_count(s, n, static_cast<std::size_t>(dim + 1) * 2, 0, std::string(key), "vertices", too_many);
       soup.points.reserve(capped_reservation(n, s.bytes_left(), 8));
       for (long long i = 0; i < n; ++i) {
         Point_3d p{{0, 0, 0}};
@@ -812,6 +928,7 @@ inline Result<Polygon_soup> read_medit(const std::string& text) {
       std::size_t m = k == "triangles" ? 3 : 4;
       std::string what = k == "triangles" ? "triangle " : "quadrilateral ";
       if (!read_count(s, false, n, "the number of " + k, err)) return err;
+      check_declared_count(s, n, (m + 1) * 2, 0, std::string(key), k, too_many);
       soup.faces.reserve(soup.faces.size() + capped_reservation(n, s.bytes_left(), 8));
       for (long long i = 0; i < n; ++i) {
         std::vector<long long> f(m);
@@ -819,6 +936,10 @@ inline Result<Polygon_soup> read_medit(const std::string& text) {
           long long v;
           if (!read_integer(s, false, v, "vertex " + std::to_string(j + 1) + " of " + what + std::to_string(i + 1), err))
             return err;
+          if (v < 1)  // and v - 1 would overflow for -2^63
+            return Error(Error_kind::index_out_of_range,
+                         "line " + std::to_string(s.line()) + ": vertex " + std::to_string(j + 1) + " of " + what +
+                             std::to_string(i + 1) + " is " + std::to_string(v) + " (MEDIT indices start at 1)");
           f[j] = v - 1;  // MEDIT indices start at 1
         }
         long long ref;
@@ -835,6 +956,7 @@ inline Result<Polygon_soup> read_medit(const std::string& text) {
       }
       long long n;
       if (!read_count(s, false, n, "the number of " + std::string(key), err)) return err;
+      check_declared_count(s, n, static_cast<std::size_t>(rs) * 2, 0, std::string(key), "entries", too_many);
       for (long long i = 0; i < n; ++i)
         for (long long j = 0; j < rs; ++j) {
           double v;
@@ -848,6 +970,8 @@ inline Result<Polygon_soup> read_medit(const std::string& text) {
   if (!err.ok()) return err;
   return soup;
 }
+
+inline Result<Polygon_soup> read_medit(const std::string& text) { return read_checked(text, '#', read_medit_body); }
 
 inline std::string normalized_format(std::string f) {
   f = lower(f);
@@ -887,8 +1011,10 @@ inline const char* supported_formats() { return ".off, .obj, .vtk (legacy ASCII)
 ///
 /// \returns the soup, or an `Error` of kind `unsupported_format` (unknown
 /// format, binary file, unsupported version) or `unreadable_file` (empty,
-/// truncated or malformed input; the message gives the line number),
-/// or `index_out_of_range` for an OBJ index 0 or a Gmsh node tag that is not defined.
+/// truncated or malformed input, an integer beyond 64 bits, a declared
+/// count that cannot fit in the input; the message gives the line number),
+/// or `index_out_of_range` for an OBJ index 0 or below the vertices defined
+/// before it, a MEDIT index below 1, or a Gmsh node tag that is not defined.
 inline Result<Polygon_soup> read_polygon_soup(std::istream& in, const std::string& format) {
   std::string f = internal::normalized_format(format);
   if (f != "off" && f != "obj" && f != "vtk" && f != "msh" && f != "mesh")
@@ -913,7 +1039,9 @@ inline Result<Polygon_soup> read_polygon_soup(std::istream& in, const std::strin
 /// \returns the soup, or an `Error`: `unsupported_format` for an unknown
 /// extension, binary content or an unsupported version; `unreadable_file`
 /// for a missing, empty, truncated or malformed file (the message names the
-/// file and the line); `index_out_of_range` for an OBJ index 0 or an
+/// file and the line) or one that is not a regular file (a directory, FIFO or
+/// device: refused without opening it); `index_out_of_range` for an OBJ index 0
+/// (or a relative one before the first vertex), a MEDIT index below 1 or an
 /// undefined Gmsh node tag.
 inline Result<Polygon_soup> read_polygon_soup(const std::string& path) {
   const std::string ext = internal::extension_of(path);
@@ -923,6 +1051,23 @@ inline Result<Polygon_soup> read_polygon_soup(const std::string& path) {
                  "cannot read '" + path + "': unsupported format " +
                      (ext.empty() ? std::string("(no file extension)") : "'" + ext + "'") +
                      " (supported: " + internal::supported_formats() + ")");
+#if defined(__unix__) || defined(__APPLE__)
+  {
+    // only a regular file: opening a FIFO would block, a device (/dev/zero)
+    // would be read without end (checked before opening, which never blocks)
+    struct stat st;
+    if (::stat(path.c_str(), &st) == 0 && !S_ISREG(st.st_mode)) {
+      const char* what = S_ISDIR(st.st_mode)    ? "a directory"
+                         : S_ISFIFO(st.st_mode) ? "a FIFO"
+                         : S_ISCHR(st.st_mode)  ? "a character device"
+                         : S_ISBLK(st.st_mode)  ? "a block device"
+                         : S_ISSOCK(st.st_mode) ? "a socket"
+                                                : "a special file";
+      return Error(Error_kind::unreadable_file,
+                   "cannot read '" + path + "': it is " + what + ", not a regular file");
+    }
+  }
+#endif
   errno = 0;
   std::ifstream in(path, std::ios::in | std::ios::binary);
   if (!in) {

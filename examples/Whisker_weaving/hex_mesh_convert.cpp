@@ -8,6 +8,10 @@
 // its scaled Jacobian statistics (Verdict's definition). With --quality-json
 // the per-hex scaled Jacobians and the statistics are also written as JSON.
 // With --with-sj the scaled Jacobian is written as cell data (.vtk, .vtu).
+// The blocks of the input (a .vtk cell data array `block`, or MEDIT
+// hexahedron references >= 1) are kept: they are written as the output
+// format carries them (cell data `block`, MEDIT references, Gmsh physical
+// groups, Exodus element blocks), and their sizes are printed.
 // Exit status: 0 success, 1 unreadable input, 2 write failure, 64 bad usage.
 
 #include <CGAL/Whisker_weaving/IO/read_hex_mesh.h>
@@ -19,6 +23,7 @@
 #include <fstream>
 #include <iostream>
 #include <limits>
+#include <map>
 #include <string>
 
 namespace WW = CGAL::Whisker_weaving;
@@ -67,6 +72,13 @@ int main(int argc, char** argv) {
             << "topology: " << (v.valid ? "valid" : "INVALID") << " (Euler characteristic "
             << v.euler_characteristic << ", " << v.boundary_quads << " boundary quads)\n";
   for (const auto& p : v.problems) std::cout << "  " << p << "\n";
+  if (!m.block.empty()) {
+    std::map<int, std::size_t> sizes;
+    for (int b : m.block) ++sizes[b];
+    std::cout << sizes.size() << " blocks:";
+    for (const auto& s : sizes) std::cout << " " << s.first << " (" << s.second << " hexes)";
+    std::cout << "\n";
+  }
 
   const WW::Status st = WW::write_hex_mesh(out, m, options);
   if (!st.ok()) {

@@ -6,12 +6,14 @@
 #include <CGAL/Whisker_weaving/IO/read_surface.h>
 #include <CGAL/Whisker_weaving/IO/write_hex_mesh.h>
 #include <CGAL/Whisker_weaving/IO/write_surface.h>
+#include <CGAL/Whisker_weaving/coordinate_frame.h>
 #include <CGAL/Whisker_weaving/hex_mesh_validity.h>
 #include <CGAL/Whisker_weaving/make_hex_mesh.h>
 #include <CGAL/Whisker_weaving/pillow.h>
 #include <CGAL/Whisker_weaving/quality.h>
 #include <CGAL/Whisker_weaving/resolve_degeneracies.h>
 #include <CGAL/Whisker_weaving/simplify_loops.h>
+#include <CGAL/Whisker_weaving/solids.h>
 #include <CGAL/Whisker_weaving/smooth.h>
 #include <CGAL/Whisker_weaving/split_high_valence_edges.h>
 #include <CGAL/Whisker_weaving/surface_stc.h>
@@ -20,17 +22,24 @@
 #include <CGAL/Whisker_weaving/weave.h>
 
 #include <sys/resource.h>
+#include <sys/stat.h>
 #include <unistd.h>
 #if defined(__GLIBC__)
 #include <malloc.h>
 #endif
 
+#include <atomic>
+#include <cerrno>
 #include <chrono>
+#include <climits>
+#include <csignal>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <fstream>
 #include <iostream>
 #include <map>
+#include <memory>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -76,6 +85,9 @@ const char* usage_text =
     "                         hexes; 0: never\n"
     "  --write-invalid        debugging: write the mesh even when it is not a valid\n"
     "                         hex mesh yet (the exit status is still 3)\n"
+    "  --threads N            worker threads of the smoothing, untangling and quality\n"
+    "                         optimisation (1-1024; default: all hardware threads);\n"
+    "                         the mesh is the same with any number\n"
     "  --quiet                no progress output\n"
     "  --progress             progress output on stderr even when it is not a\n"
     "                         terminal (logs of long runs)\n"
@@ -83,7 +95,12 @@ const char* usage_text =
     "\n"
     "exit status: 0 a valid mesh was written; 1 the input was rejected (the message\n"
     "names the defect); 2 usage error; 3 valid input that cannot be meshed in the\n"
-    "requested mode; 4 internal error. No partial or invalid output file is left.\n";
+    "requested mode; 4 internal error. No partial or invalid output file is left:\n"
+    "the outputs are written to temporaries and renamed together at the end, and\n"
+    "a file of those names is replaced only then. The output folders, names and\n"
+    "extensions are checked before meshing (exit 2); the outputs must not be the\n"
+    "input or each other. SIGINT, SIGTERM, SIGHUP and SIGQUIT remove the\n"
+    "temporaries written so far.\n";
 
 // ------------------------------------------------------------------ tiny JSON
 struct Json {
@@ -130,6 +147,7 @@ struct Options {
   std::string policy = "default";
   int padding = -1;  // auto
   int plain_sweeps = -1;  // auto
+  int threads = 0;  // 0: all hardware threads
 };
 
 double now() {
@@ -163,6 +181,181 @@ struct Progress : WW::Weave_visitor_base {
   }
 };
 
+// ------------------------------------------------------------------ interruption
+// The writers' temporaries (WW::Staged_file) are announced through
+// WW::set_temporary_file_hook() and kept here in a fixed table of C strings,
+// so that the handler of SIGINT, SIGTERM, SIGHUP and SIGQUIT can unlink them
+// (unlink() is async-signal-safe) and then re-raise the signal with its
+// default action: the program ends with the signal's status and no
+// `.ww-tmp-*` file is left. Only the main thread writes files; a name longer
+// than max_temporary_path, or beyond max_temporaries, would not be tracked.
+constexpr int max_temporaries = 8;             // at most 3 exist at once (mesh, surface, report)
+constexpr std::size_t max_temporary_path = 4096;
+char temporary_names[max_temporaries][max_temporary_path];
+volatile std::sig_atomic_t temporary_used[max_temporaries];
+const int cleanup_signals[] = {SIGINT, SIGTERM, SIGHUP, SIGQUIT};
+
+void track_temporary(const char* path, bool created) {
+  if (created) {
+    const std::size_t n = std::strlen(path);
+    if (n >= max_temporary_path) return;
+    for (int i = 0; i < max_temporaries; ++i)
+      if (!temporary_used[i]) {
+        std::memcpy(temporary_names[i], path, n + 1);
+        std::atomic_signal_fence(std::memory_order_seq_cst);  // the name before the flag
+        temporary_used[i] = 1;
+        return;
+      }
+  } else {
+    for (int i = 0; i < max_temporaries; ++i)
+      if (temporary_used[i] && std::strcmp(temporary_names[i], path) == 0) {
+        temporary_used[i] = 0;
+        return;
+      }
+  }
+}
+
+void remove_temporaries_and_reraise(int sig) {
+  for (int i = 0; i < max_temporaries; ++i)
+    if (temporary_used[i]) unlink(temporary_names[i]);
+  struct sigaction dfl {};
+  dfl.sa_handler = SIG_DFL;
+  sigemptyset(&dfl.sa_mask);
+  sigaction(sig, &dfl, nullptr);
+  sigset_t s;
+  sigemptyset(&s);
+  sigaddset(&s, sig);
+  sigprocmask(SIG_UNBLOCK, &s, nullptr);
+  raise(sig);
+}
+
+void install_cleanup_handlers() {
+  WW::set_temporary_file_hook(track_temporary);
+  struct sigaction sa {};
+  sa.sa_handler = remove_temporaries_and_reraise;
+  sigemptyset(&sa.sa_mask);
+  for (int sig : cleanup_signals) sigaddset(&sa.sa_mask, sig);
+  for (int sig : cleanup_signals) {
+    struct sigaction old {};
+    // a signal ignored by the caller (nohup: SIGHUP) stays ignored
+    if (sigaction(sig, nullptr, &old) == 0 && old.sa_handler == SIG_IGN) continue;
+    sigaction(sig, &sa, nullptr);
+  }
+}
+
+// blocks the cleanup signals while the outputs are renamed in place (all of
+// them are committed, then a pending signal ends the program)
+struct Cleanup_signals_blocked {
+  sigset_t old;
+  Cleanup_signals_blocked() {
+    sigset_t s;
+    sigemptyset(&s);
+    for (int sig : cleanup_signals) sigaddset(&s, sig);
+    sigprocmask(SIG_BLOCK, &s, &old);
+  }
+  ~Cleanup_signals_blocked() { sigprocmask(SIG_SETMASK, &old, nullptr); }
+};
+
+// ------------------------------------------------------------------ file checks
+const char* file_kind(mode_t m) {
+  if (S_ISDIR(m)) return "a directory";
+  if (S_ISFIFO(m)) return "a FIFO";
+  if (S_ISCHR(m)) return "a character device";
+  if (S_ISBLK(m)) return "a block device";
+  if (S_ISSOCK(m)) return "a socket";
+  return "a special file";
+}
+
+// "a/b.vtk" -> "a", "b.vtk" -> ".", "/b.vtk" -> "/"
+std::string folder_of(const std::string& path) {
+  const auto slash = path.find_last_of('/');
+  if (slash == std::string::npos) return ".";
+  return slash == 0 ? std::string("/") : path.substr(0, slash);
+}
+
+std::string name_of(const std::string& path) { return path.substr(path.find_last_of('/') + 1); }
+
+// absolute, with ".", ".." and repeated slashes resolved lexically
+std::string normalised(const std::string& path) {
+  std::string abs = path;
+  if (abs.empty() || abs[0] != '/') {
+    char cwd[PATH_MAX];
+    if (getcwd(cwd, sizeof cwd)) abs = std::string(cwd) + "/" + path;
+  }
+  std::vector<std::string> parts;
+  std::size_t b = 0;
+  while (b <= abs.size()) {
+    std::size_t e = abs.find('/', b);
+    if (e == std::string::npos) e = abs.size();
+    const std::string p = abs.substr(b, e - b);
+    if (p == "..") {
+      if (!parts.empty()) parts.pop_back();
+    } else if (!p.empty() && p != ".") {
+      parts.push_back(p);
+    }
+    b = e + 1;
+  }
+  std::string r;
+  for (const auto& p : parts) r += "/" + p;
+  return r.empty() ? "/" : r;
+}
+
+// which file a path names: the device and inode when it exists, and the
+// resolved folder (realpath) + name
+struct File_identity {
+  bool exists = false;
+  dev_t dev = 0;
+  ino_t ino = 0;
+  std::string path;
+};
+
+File_identity identify(const std::string& path) {
+  File_identity id;
+  struct stat st;
+  if (::stat(path.c_str(), &st) == 0) {
+    id.exists = true;
+    id.dev = st.st_dev;
+    id.ino = st.st_ino;
+  }
+  char folder[PATH_MAX];
+  if (realpath(folder_of(path).c_str(), folder))
+    id.path = normalised(std::string(folder) + "/" + name_of(path));
+  else
+    id.path = normalised(path);
+  return id;
+}
+
+bool same_file(const File_identity& a, const File_identity& b) {
+  if (a.exists && b.exists) return a.dev == b.dev && a.ino == b.ino;
+  return a.path == b.path;
+}
+
+// why `path` (the value of `option`) cannot be written, or "" when it can:
+// its folder must exist and be writable, its name fit the file system, and
+// an existing file of that name be a regular file (it is replaced at the end)
+std::string output_problem(const std::string& option, const std::string& path) {
+  const std::string folder = folder_of(path), name = name_of(path);
+  const std::string what = option + " '" + path + "'";
+  if (name.empty() || name == "." || name == "..") return what + " names a folder, not a file";
+  struct stat st;
+  if (::stat(folder.c_str(), &st) != 0) {
+    const int e = errno;
+    return "the folder '" + folder + "' of " + what +
+           (e == ENOENT ? std::string(" does not exist") : std::string(" cannot be used: ") + std::strerror(e));
+  }
+  if (!S_ISDIR(st.st_mode)) return "'" + folder + "', the folder of " + what + ", is not a directory";
+  if (access(folder.c_str(), W_OK | X_OK) != 0)
+    return "the folder '" + folder + "' of " + what + " is not writable (" + std::strerror(errno) + ")";
+  long name_max = pathconf(folder.c_str(), _PC_NAME_MAX);
+  if (name_max <= 0) name_max = NAME_MAX;
+  if (long(name.size()) > name_max)
+    return "the file name of " + option + " is too long (" + std::to_string(name.size()) + " bytes; at most " +
+           std::to_string(name_max) + ")";
+  if (::stat(path.c_str(), &st) == 0 && !S_ISREG(st.st_mode))
+    return what + " exists and is " + file_kind(st.st_mode) + ", not a regular file";
+  return "";
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -174,6 +367,7 @@ int main(int argc, char** argv) {
   // at 539 MB that way, 421-469 MB with this (benchmark/Whisker_weaving/weave.md).
   mallopt(M_MMAP_THRESHOLD, 1 << 20);
 #endif
+  install_cleanup_handlers();
   Options opt;
   std::vector<std::string> args(argv + 1, argv + argc);
   auto usage_error = [&](const std::string& m) {
@@ -197,7 +391,7 @@ int main(int argc, char** argv) {
     auto value = [&](std::string& dst) {
       if (i + 1 >= args.size()) return false;
       dst = args[++i];
-      return true;
+      return !dst.empty();
     };
     if (a == "-h" || a == "--help") {
       std::fputs(usage_text, stdout);
@@ -222,6 +416,14 @@ int main(int argc, char** argv) {
       if (!value(v)) return usage_error("option --plain-sweeps needs a number of sweeps or auto");
       if (!whole_number_or_auto(v, 10000, opt.plain_sweeps))
         return usage_error("option --plain-sweeps needs auto or a number of sweeps from 0 to 10000, not '" + v + "'");
+    } else if (a == "--threads") {
+      std::string v;
+      if (!value(v)) return usage_error("option --threads needs a number of threads");
+      char* end = nullptr;
+      const long x = std::strtol(v.c_str(), &end, 10);
+      if (*end != '\0' || x < 1 || x > 1024)
+        return usage_error("option --threads needs a number of threads from 1 to 1024, not '" + v + "'");
+      opt.threads = int(x);
     } else if (a == "--fixed-surface") {
       opt.fixed_surface = true;
     } else if (a == "--quiet") {
@@ -239,17 +441,47 @@ int main(int argc, char** argv) {
     }
   }
   if (opt.input.empty()) return usage_error("no input file given");
+  const bool output_given = !opt.output.empty();
   if (opt.output.empty()) {
     std::string base = opt.input.substr(opt.input.find_last_of('/') + 1);
     std::size_t dot = base.find_last_of('.');
     opt.output = (dot == std::string::npos ? base : base.substr(0, dot)) + ".vtk";
   }
+  // ---------------------------------------------------------------- outputs, checked before meshing
   {
-    std::string ext = opt.output.substr(opt.output.find_last_of('.') + 1);
-    if (opt.output.find('.') == std::string::npos ||
-        (ext != "vtk" && ext != "vtu" && ext != "mesh" && ext != "msh" && ext != "exo" && ext != "e"))
-      return usage_error("cannot tell the output format of '" + opt.output +
-                         "' (use .vtk .vtu .mesh .msh .exo)");
+    const std::string ext = WW::internal::lower_extension(opt.output);
+    if (ext == ".exo" || ext == ".e") {
+      if (!WW::can_write_hex_mesh(opt.output))
+        return usage_error("cannot write '" + opt.output +
+                           "': this whisker_weave was built without Exodus II support (use .vtk .vtu .mesh .msh)");
+    } else if (!WW::can_write_hex_mesh(opt.output)) {
+      return usage_error("cannot tell the output format of '" + opt.output + "' (use .vtk .vtu .mesh .msh .exo)");
+    }
+    if (!opt.surface_out.empty() && !WW::can_write_quad_surface(opt.surface_out))
+      return usage_error("cannot tell the surface format of --surface-out '" + opt.surface_out + "' (use .off .obj .vtk)");
+    struct Named {
+      std::string option, path;
+      File_identity id;
+    };
+    std::vector<Named> files{{"the input", opt.input, identify(opt.input)}};
+    for (const auto& o : {std::make_pair(std::string("-o"), opt.output),
+                          std::make_pair(std::string("--surface-out"), opt.surface_out),
+                          std::make_pair(std::string("--report"), opt.report)}) {
+      if (o.second.empty()) continue;
+      const std::string why = output_problem(o.first, o.second);
+      if (!why.empty()) return usage_error(why);
+      files.push_back({o.first, o.second, identify(o.second)});
+    }
+    for (std::size_t j = 1; j < files.size(); ++j)
+      for (std::size_t k = 0; k < j; ++k)
+        if (same_file(files[j].id, files[k].id)) {
+          if (k == 0)
+            return usage_error(files[j].option + " '" + files[j].path + "' is the input file '" + opt.input +
+                               "': it would be replaced" +
+                               (files[j].option == "-o" && !output_given ? " (the default output; give -o)" : ""));
+          return usage_error(files[j].option + " '" + files[j].path + "' and " + files[k].option + " '" +
+                             files[k].path + "' are the same file: one would overwrite the other");
+        }
   }
   const bool progress = !opt.quiet && (opt.force_progress || isatty(2));
   auto say = [&](const char* fmt, auto... xs) {
@@ -270,37 +502,223 @@ int main(int argc, char** argv) {
     status_message = msg;
     return code;
   };
+  // the report's text with the current status (js itself is not changed)
+  auto report_text = [&]() {
+    Json j;
+    j.out << js.out.str();
+    j.first = js.first;
+    j.depth = js.depth;
+    j.open("seconds");
+    for (auto& kv : seconds) j.num(kv.first, kv.second);
+    j.num("total", now() - t_start);
+    j.close();
+    j.integer("peak_memory_mb", peak_memory_mb());
+    j.integer("exit_status", status);
+    j.str("message", status_message);
+    j.out << "\n}\n";
+    return j.out.str();
+  };
+  bool report_done = false;  // written (with the outputs) or given up
+  // the report alone (exit 3 or 4: it says why there is no mesh)
   auto finish_report = [&]() {
-    if (opt.report.empty() || status == 1 || status == 2) return;
-    js.open("seconds");
-    for (auto& kv : seconds) js.num(kv.first, kv.second);
-    js.num("total", now() - t_start);
-    js.close();
-    js.integer("peak_memory_mb", peak_memory_mb());
-    js.integer("exit_status", status);
-    js.str("message", status_message);
-    js.depth = 0;
-    js.out << "\n}\n";
-    std::string path = opt.report + ".tmp";
-    std::ofstream f(path);
-    f << js.out.str();
-    f.close();
-    if (!f || std::rename(path.c_str(), opt.report.c_str()) != 0) {
-      std::remove(path.c_str());
-      std::fprintf(stderr, "whisker_weave: cannot write the report %s\n", opt.report.c_str());
-    }
+    if (opt.report.empty() || status == 1 || status == 2 || report_done) return;
+    report_done = true;
+    const WW::Status st =
+        WW::internal::write_text_file_atomically(opt.report, [&](std::ostream& o) { o << report_text(); });
+    if (!st.ok()) std::fprintf(stderr, "whisker_weave: cannot write the report: %s\n", st.message.c_str());
+  };
+  // fail() and then the report, which says the exit status and why
+  auto fail_reported = [&](int code, const std::string& msg) {
+    fail(code, msg);
+    finish_report();
+    return code;
   };
 
+  // only a regular file: a FIFO would block the reading, a device such as
+  // /dev/zero would be read without end (stat() never blocks)
+  {
+    struct stat st;
+    if (::stat(opt.input.c_str(), &st) == 0 && !S_ISREG(st.st_mode))
+      return fail(1, "input rejected: cannot read '" + opt.input + "': it is " + file_kind(st.st_mode) +
+                         ", not a regular file");
+  }
+
   try {
+    // ---------------------------------------------------------------- writing
+    // The mesh, the surface and the report (with the exit status
+    // `final_status`) are all written to temporaries (WW::Staged_file) first,
+    // then renamed in place together: when one of them cannot be written,
+    // none is put in place, the temporaries are removed and files of those
+    // names are untouched.
+    auto write_outputs = [&](const WW::Hex_mesh& mesh, const WW::Quad_surface& surface, int final_status,
+                             const std::string& final_message) -> bool {
+      const double t = now();
+      std::vector<std::unique_ptr<WW::Staged_file>> files;  // destroyed: removes what is not committed
+      auto staged = [&](const std::string& path) -> WW::Staged_file& {
+        files.push_back(std::make_unique<WW::Staged_file>(path));
+        return *files.back();
+      };
+      WW::Status st = WW::write_hex_mesh(staged(opt.output), mesh);
+      if (!st.ok()) {
+        fail(4, "cannot write the mesh: " + st.message);
+        return false;
+      }
+      if (!opt.surface_out.empty()) {
+        st = WW::write_quad_surface(staged(opt.surface_out), surface);
+        if (!st.ok()) {
+          fail(4, "cannot write the surface: " + st.message);
+          return false;
+        }
+      }
+      seconds["write"] = now() - t;
+      if (!opt.report.empty()) {
+        const int s0 = status;
+        const std::string m0 = status_message;
+        status = final_status;
+        status_message = final_message;
+        st = WW::internal::write_text_file(staged(opt.report), [&](std::ostream& o) { o << report_text(); });
+        status = s0;
+        status_message = m0;
+        if (!st.ok()) {
+          report_done = true;  // not again alone
+          fail(4, "cannot write the report: " + st.message);
+          return false;
+        }
+      }
+      Cleanup_signals_blocked blocked;  // all renames, then a pending signal
+      for (auto& f : files) {
+        st = f->commit();
+        if (!st.ok()) {
+          fail(4, "cannot write the outputs: " + st.message);
+          return false;
+        }
+      }
+      report_done = true;
+      return true;
+    };
+
     // ---------------------------------------------------------------- read & validate
     double t = now();
     say("reading %s\n", opt.input.c_str());
     WW::Result<WW::Polygon_soup> soup = WW::read_polygon_soup(opt.input);
     if (!soup) return fail(1, "input rejected: " + soup.error().message);
-    WW::Result<WW::Validated_surface> val = WW::validate_surface(soup.value());
-    if (!val) return fail(1, "input rejected: " + val.error().message);
-    WW::Quad_surface surface = val.value().surface;
-    const WW::Surface_report& sr = val.value().report;
+    // the closed components, validated, and the solids they bound (solids.h)
+    WW::Result<WW::Solid_decomposition> dec = WW::decompose_into_solids(soup.value());
+    if (!dec) {
+      // an inclusion (a shell inside a solid, oriented like it) is valid input not meshed yet
+      if (dec.error().kind == WW::Error_kind::cannot_mesh) return fail_reported(3, "cannot mesh: " + dec.error().message);
+      return fail(1, "input rejected: " + dec.error().message);
+    }
+    if (dec.value().shells.size() > 1) {
+      // ---------------------------------------------------------------- several components
+      WW::Solid_decomposition& d = dec.value();
+      seconds["validate"] = now() - t;
+      std::size_t quads = 0, vertices = 0, cavities = 0;
+      std::vector<long long> genus, quads_of;
+      for (const WW::Shell& sh : d.shells) {
+        quads += sh.report.quads;
+        vertices += sh.report.vertices;
+        cavities += sh.role == WW::Shell::cavity ? 1 : 0;
+        genus.push_back(sh.report.genus);
+        quads_of.push_back(static_cast<long long>(sh.report.quads));
+      }
+      js.open("input");
+      js.str("file", opt.input);
+      js.integer("quads", long(quads));
+      js.integer("vertices", long(vertices));
+      js.integer("components", long(d.shells.size()));
+      js.array("component_quads", quads_of);
+      js.array("genus", genus);
+      js.integer("solids", long(d.solids.size()));
+      js.integer("cavities", long(cavities));
+      js.close();
+      for (const WW::Shell& sh : d.shells)
+        for (const auto& n : sh.report.notes)
+          if (!opt.quiet) std::fprintf(stderr, "whisker_weave: note: %s\n", n.c_str());
+      for (const auto& n : d.notes)
+        if (!opt.quiet) std::fprintf(stderr, "whisker_weave: note: %s\n", n.c_str());
+      say("  %zu components: %zu solids, %zu cavities\n", d.shells.size(), d.solids.size(), cavities);
+      t = now();
+      say("meshing %zu solids\n", d.solids.size());
+      WW::Make_hex_mesh_options mo;
+      mo.fixed_surface = opt.fixed_surface;
+      mo.finish.padding = opt.padding;
+      mo.finish.plain_sweeps = opt.plain_sweeps;
+      mo.finish.threads = opt.threads;
+      if (progress) mo.finish.progress = [](const std::string& line) { std::fputs(line.c_str(), stderr); };
+      WW::Result<WW::Make_hex_meshes_result> mr = opt.policy == "none"
+                                                      ? WW::make_hex_meshes(d, WW::Null_weaving_policy(), mo)
+                                                      : WW::make_hex_meshes(d, WW::Default_weaving_policy(), mo);
+      seconds["solids"] = now() - t;
+      if (!mr) return fail_reported(3, "cannot mesh: " + mr.error().message);
+      WW::Make_hex_meshes_result& m = mr.value();
+      std::vector<std::string> per_solid;
+      std::string first_problem;
+      long euler = 0;
+      for (std::size_t k = 0; k < m.solids.size(); ++k) {
+        const WW::Make_hex_mesh_result& r = m.solids[k];
+        const std::size_t hexes = (k + 1 < m.first_hex.size() ? m.first_hex[k + 1] : m.mesh.hexes.size()) - m.first_hex[k];
+        euler += r.validity.euler_characteristic;
+        if (!r.validity.valid && first_problem.empty())
+          first_problem = "solid " + std::to_string(k + 1) + ": " +
+                          (r.validity.problems.empty() ? std::string("invalid mesh") : r.validity.problems.front());
+        char buf[512];
+        std::snprintf(buf, sizeof buf,
+                      "{\"block\": %zu, \"quads\": %zu, \"surface_modified\": %s, \"hexes\": %zu, \"valid\": %s, "
+                      "\"padding_layers\": %d, \"sj_min\": %.10g, \"sj_mean\": %.10g, \"inverted\": %zu, "
+                      "\"condition_max\": %.10g}",
+                      k + 1, d.shells[std::size_t(d.solids[k].outer)].surface.quads.size(),
+                      r.simplify.modified ? "true" : "false", hexes, r.validity.valid ? "true" : "false",
+                      r.finish.padding_layers, r.quality.sj_min, r.quality.sj_mean, r.quality.inverted,
+                      r.quality.condition_max);
+        per_solid.push_back(buf);
+        for (const auto& n : r.finish.notes)
+          if (!opt.quiet) std::fprintf(stderr, "whisker_weave: note: solid %zu: %s\n", k + 1, n.c_str());
+      }
+      js.array("solids", per_solid);
+      js.open("mesh");
+      js.integer("hexes", long(m.mesh.hexes.size()));
+      js.integer("nodes", long(m.mesh.points.size()));
+      js.integer("blocks", long(m.solids.size()));
+      js.boolean("valid", m.valid);
+      js.integer("euler_characteristic", euler);
+      js.close();
+      const WW::Quality_report& q = m.quality;
+      js.open("quality");
+      js.num("sj_min", q.sj_min);
+      js.num("sj_mean", q.sj_mean);
+      js.integer("inverted", long(q.inverted));
+      js.integer("below_0_2", long(q.below_0_2));
+      js.integer("below_0_5", long(q.below_0_5));
+      js.num("condition_max", q.condition_max);
+      js.array("sj_histogram_edges", q.histogram_edges);
+      js.array("sj_histogram", q.sj_histogram);
+      js.close();
+      if (!m.valid) {
+        const std::string msg = "no valid hex mesh: " + first_problem;
+        if (opt.write_invalid && write_outputs(m.mesh, m.surface, 3, msg))
+          std::fprintf(stderr, "whisker_weave: --write-invalid: wrote the invalid mesh to %s\n", opt.output.c_str());
+        return fail_reported(3, msg);
+      }
+      if (!write_outputs(m.mesh, m.surface, 0, "")) {
+        finish_report();
+        return 4;
+      }
+      say("wrote %s: %zu solids, %zu hexes, scaled Jacobian min %.3f mean %.3f\n", opt.output.c_str(),
+          m.solids.size(), m.mesh.hexes.size(), q.sj_min, q.sj_mean);
+      status = 0;
+      finish_report();
+      return 0;
+    }
+    const WW::Shell& shell = dec.value().shells.front();
+    WW::Quad_surface surface = shell.surface;
+    const WW::Surface_report& sr = shell.report;
+    // the pipeline computes in the surface's unit frame (coordinate_frame.h):
+    // the mesh does not depend on the units or the position of the part;
+    // the mesh and the surface are written in the input's coordinates
+    const std::vector<WW::Point_3d> user_points = surface.points;
+    const WW::Coordinate_frame frame = WW::unit_frame(surface);
+    WW::to_internal(surface, frame);
     WW::Surface_stc stc = WW::compute_surface_stc(surface);
     seconds["validate"] = now() - t;
     js.open("input");
@@ -336,9 +754,8 @@ int main(int argc, char** argv) {
     if (!doublets.empty() && opt.fixed_surface) {
       js.boolean("modified", false);
       js.close();
-      finish_report();
-      const WW::Point_3d& p = surface.points[std::size_t(doublets.front())];
-      return fail(3, "cannot mesh with --fixed-surface: " + std::to_string(doublets.size()) +
+      const WW::Point_3d& p = user_points[std::size_t(doublets.front())];
+      return fail_reported(3, "cannot mesh with --fixed-surface: " + std::to_string(doublets.size()) +
                          " node(s) are in only two quads (first: node " + std::to_string(doublets.front()) + " at (" +
                          std::to_string(p[0]) + ", " + std::to_string(p[1]) + ", " + std::to_string(p[2]) +
                          ")); no hex mesh has such a boundary (the hexes on the two quads would share two "
@@ -348,8 +765,7 @@ int main(int argc, char** argv) {
       if (opt.fixed_surface) {
         js.boolean("modified", false);
         js.close();
-        finish_report();
-        return fail(3, "cannot mesh with --fixed-surface: " +
+        return fail_reported(3, "cannot mesh with --fixed-surface: " +
                            std::to_string(stc.self_intersection_quads.size()) +
                            " quads are self-intersections of their loops, and weaving from "
                            "self-intersecting loops is not implemented (section 7 of the paper); allow the "
@@ -359,9 +775,7 @@ int main(int argc, char** argv) {
       WW::Result<WW::Simplify_report> r = WW::simplify_loops(surface);
       if (!r) {
         js.close();
-        status = 3;
-        finish_report();
-        return fail(3, "loop simplification failed: " + r.error().message);
+        return fail_reported(3, "loop simplification failed: " + r.error().message);
       }
       simp = r.value();
       modified = simp.modified;
@@ -450,14 +864,14 @@ int main(int argc, char** argv) {
     };
     if (!R.complete) {
       write_degeneracies(nullptr, mesh.hexes.size());
-      finish_report();
-      return fail(3, "the weave did not complete: " + R.message);
+      return fail_reported(3, "the weave did not complete: " + R.message);
     }
     // ---------------------------------------------------------------- resolve, pad, improve (make_hex_mesh.h)
     const std::size_t woven_hexes = mesh.hexes.size();
     WW::Finish_options fo;
     fo.padding = opt.padding;
     fo.plain_sweeps = opt.plain_sweeps;
+    fo.threads = opt.threads;
     if (progress) fo.progress = [](const std::string& line) { std::fputs(line.c_str(), stderr); };
     const WW::Finish_report fr = WW::finish_hex_mesh(mesh, surface, D, wr.surface_node_map, fo);
     for (const auto& n : fr.notes) std::fprintf(stderr, "whisker_weave: note: %s\n", n.c_str());
@@ -507,24 +921,13 @@ int main(int argc, char** argv) {
     js.array("sj_histogram", q.sj_histogram);
     js.close();
 
+    // back to the input's coordinates (the input's nodes bit for bit); the
+    // quality and validity above are those of the unit-frame mesh
+    WW::to_user(surface, &mesh, frame, user_points);
+
     // ---------------------------------------------------------------- write
-    auto write_all = [&]() -> bool {
-      t = now();
-      WW::Status st = WW::write_hex_mesh(opt.output, mesh);
-      if (!st.ok()) {
-        fail(4, "cannot write the mesh: " + st.message);
-        return false;
-      }
-      if (!opt.surface_out.empty()) {
-        WW::Status s2 = WW::write_quad_surface(opt.surface_out, surface);
-        if (!s2.ok()) {
-          std::remove(opt.output.c_str());
-          fail(4, "cannot write the surface: " + s2.message);
-          return false;
-        }
-      }
-      seconds["write"] = now() - t;
-      return true;
+    auto write_all = [&](int final_status, const std::string& final_message) {
+      return write_outputs(mesh, surface, final_status, final_message);
     };
     if (!valid.valid) {
       std::string why = valid.problems.empty() ? std::string("invalid mesh") : valid.problems.front();
@@ -563,7 +966,7 @@ int main(int argc, char** argv) {
         msg += " (the weave left " + std::to_string(D.total()) + " degeneracies" +
                (resolved ? "; after resolving them (paper section 5) " + std::to_string(rr.non_simplicial_meets.remaining) +
                                " non-simplicial meets remain" : std::string()) + ")";
-      if (opt.write_invalid && write_all())
+      if (opt.write_invalid && write_all(3, msg))
         std::fprintf(stderr, "whisker_weave: --write-invalid: wrote the invalid mesh to %s\n", opt.output.c_str());
       status = 3;
       status_message = msg;
@@ -571,19 +974,15 @@ int main(int argc, char** argv) {
       std::fprintf(stderr, "whisker_weave: %s\n", msg.c_str());
       return 3;
     }
-    if (!write_all()) { finish_report(); return 4; }
+    if (!write_all(0, "")) { finish_report(); return 4; }
     say("wrote %s: %zu hexes, scaled Jacobian min %.3f mean %.3f\n", opt.output.c_str(), mesh.hexes.size(),
         q.sj_min, q.sj_mean);
     status = 0;
     finish_report();
     return 0;
   } catch (const std::bad_alloc&) {
-    status = 4;
-    finish_report();
-    return fail(4, "internal error: out of memory");
+    return fail_reported(4, "internal error: out of memory");
   } catch (const std::exception& e) {
-    status = 4;
-    finish_report();
-    return fail(4, std::string("internal error: ") + e.what());
+    return fail_reported(4, std::string("internal error: ") + e.what());
   }
 }

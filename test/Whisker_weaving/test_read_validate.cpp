@@ -314,7 +314,6 @@ TEST_CASE("every bad corpus file fails with its own error kind and a message nam
       {"nan_coordinate.off", {Error_kind::non_finite_coordinate, {"vertex 5 has a NaN", "used by quad"}}},
       {"nonmanifold_edge.off", {Error_kind::non_manifold_edge, {"edge (3,7)", "4 quads", "non-manifold"}}},
       {"open_box.off", {Error_kind::open_boundary, {"only one quad", "hole"}}},
-      {"two_components.off", {Error_kind::several_components, {"2 components (6 and 6 quads)"}}},
       {"unmerged_vertex.off", {Error_kind::open_boundary, {"only one quad", "seam", "vertices 0 and 26"}}},
   };
   const auto files = files_in(corpus + "/bad");

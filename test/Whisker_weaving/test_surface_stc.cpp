@@ -89,7 +89,7 @@ TEST_CASE("corpus loops and self-intersections equal the README", "[surface_stc]
       {"small/schneiders_pyramid.off", 16, 2, 8}, {"small/tetra_dice.off", 12, 4, 0},
       {"genus/torus.off", 1028, 10, 222},        {"bad/odd_quad_count.off", 23, 5, 1},
       {"bad/degenerate_quad.off", 24, 6, 0},
-      {"bad/two_components.off", 12, 6, 0},
+      {"../multi/two_components.off", 12, 6, 0},
   };
   for (const Expected& e : table) {
     INFO(e.file);

@@ -42,6 +42,12 @@ struct Hex_mesh {
   /// `--surface-out`) surface; those nodes never move. Either empty or of
   /// the size of `points`.
   std::vector<char> on_surface;
+  /// `block[h]` (1, 2, ...) is the body or region hex h belongs to
+  /// (`make_hex_meshes()`: the solid); either empty (one block) or of the
+  /// size of `hexes`. The writers give it as the CELL_DATA array `block`
+  /// (.vtk, .vtu), element blocks (Exodus), references (MEDIT) and physical
+  /// tags (Gmsh)
+  std::vector<int> block;
 
   /// number of nodes (size of `points`)
   std::size_t number_of_nodes() const { return points.size(); }

@@ -158,6 +158,33 @@ inline void pillow_place_copies(Hex_mesh& mesh, const std::vector<int>& copy_of,
   }
 }
 
+/// Keeps `mesh.block` (when there is one) of the size of `mesh.hexes`
+/// while a pillow appends its layer hexes: each new hex on a face `g` of an
+/// existing hex gets that hex's block. Call `record()` before relabelling
+/// Made after the hexes took their copies, before the layer is appended.
+class Pillow_blocks {
+ public:
+  explicit Pillow_blocks(const Hex_mesh& mesh) : on_(!mesh.block.empty() && mesh.block.size() == mesh.hexes.size()) {
+    if (!on_) return;
+    for (std::size_t h = 0; h < mesh.hexes.size(); ++h)
+      for (const auto& lf : hex_faces()) {
+        std::array<int, 4> f;
+        for (int i = 0; i < 4; ++i) f[std::size_t(i)] = mesh.hexes[h][std::size_t(lf[std::size_t(i)])];
+        block_of_face_.emplace(sorted_quad(f), mesh.block[h]);
+      }
+  }
+  /// appends the block of the new hex on the face `g` of an existing hex
+  void append(Hex_mesh& mesh, const std::array<int, 4>& g) const {
+    if (!on_) return;
+    const auto it = block_of_face_.find(sorted_quad(g));
+    mesh.block.push_back(it != block_of_face_.end() ? it->second : 1);
+  }
+
+ private:
+  bool on_;
+  std::unordered_map<std::array<int, 4>, int, Index_array_hash> block_of_face_;
+};
+
 }  // namespace internal
 
 /// \ingroup PkgWhiskerWeavingRef
@@ -254,10 +281,12 @@ inline Status pillow_hexes(Hex_mesh& mesh, const std::vector<int>& shrink_set, c
     for (int& v : mesh.hexes[static_cast<std::size_t>(h)])
       if (copy_of[static_cast<std::size_t>(v)] >= 0) v = copy_of[static_cast<std::size_t>(v)];
   internal::pillow_place_copies(mesh, copy_of, shrink_set, outer, inner, options);
+  const internal::Pillow_blocks blocks(mesh);
   for (const auto& f : bfaces) {
     std::array<int, 4> g;
     for (int i = 0; i < 4; ++i) g[i] = copy_of[static_cast<std::size_t>(f[i])];
     mesh.hexes.push_back(internal::pillow_layer_hex(f, g));
+    blocks.append(mesh, g);
   }
   return Status();
 }
@@ -373,11 +402,13 @@ inline Status boundary_layer(Hex_mesh& mesh, const Quad_surface& surface, const 
       }
     }
   }
+  const internal::Pillow_blocks blocks(mesh);
   for (const auto& q : surface.quads) {
     std::array<int, 4> g;
     for (int i = 0; i < 4; ++i)
       g[i] = copy_of[static_cast<std::size_t>(node_map[static_cast<std::size_t>(q[i])])];
     mesh.hexes.push_back(internal::pillow_layer_hex(q, g));
+    blocks.append(mesh, g);
   }
   return Status();
 }

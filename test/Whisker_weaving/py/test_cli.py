@@ -40,7 +40,6 @@ BAD = {
     "nan_coordinate.off": "NaN",
     "nonmanifold_edge.off": "non-manifold",
     "open_box.off": "only one quad",
-    "two_components.off": "2 components",
     "unmerged_vertex.off": "seam",
 }
 

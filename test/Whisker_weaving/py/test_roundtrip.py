@@ -8,6 +8,14 @@ program hex_mesh_convert (from WW_BIN_DIR) to every format, read back with
 VTK (vtkUnstructuredGridReader, vtkXMLUnstructuredGridReader) and meshio
 (medit, gmsh, exodus; vtkExodusIIReader if meshio cannot read Exodus), and
 compared exactly. Every missing reader or program is a failure, not a skip.
+
+Blocks (Hex_mesh::block): a mesh of two disjoint blocks with the cell array
+"block" (1, 2) is written by VTK's own writer, converted by hex_mesh_convert
+(which keeps the blocks it reads) to every format, and the blocks are read
+back independently: VTK's readers (the cell array "block" of .vtk and .vtu),
+meshio (Gmsh physical tags and names, MEDIT references, Exodus element
+blocks), netCDF4 (the Exodus file's num_el_blk, ids and names) and
+vtkExodusIIReader.
 Run with Debian's /usr/bin/python3 (python3-vtk9, python3-meshio, python3-netcdf4).
 """
 import json
@@ -177,6 +185,158 @@ def run(cmd):
     return p.returncode, p.stdout + p.stderr
 
 
+def two_block_mesh():
+    """two disjoint blocks of short-decimal coordinates (exact in VTK's ASCII
+    writer too): hexes of block 1 first, then those of block 2"""
+    P1, H1, S1, _ = block(3, 2, 2)
+    P2, H2, S2, _ = block(2, 1, 3)
+    P1 = P1 * np.array([0.5, 0.25, 1.0]) + np.array([-2.5, 10.0, 0.125])
+    P2 = P2 * np.array([0.75, 1.5, 0.5]) + np.array([4.0, -1.0, 2.0])
+    P = np.vstack([P1, P2])
+    H = np.vstack([H1, H2 + len(P1)])
+    S = np.concatenate([S1, S2])
+    B = np.array([1] * len(H1) + [2] * len(H2), dtype=np.int32)
+    return P, H, S, B
+
+
+def cell_array(ug, name):
+    arr = ug.GetCellData().GetArray(name)
+    if arr is None:
+        return None
+    return np.array([arr.GetValue(i) for i in range(arr.GetNumberOfTuples())])
+
+
+def check_blocks(exe, d):
+    """hex_mesh_convert keeps the blocks of a VTK-written .vtk, and every
+    output carries them where independent readers find them"""
+    import vtk
+    import meshio
+    from vtkmodules.util import numpy_support as ns
+    P, H, S, B = two_block_mesh()
+    ug = vtk_grid(P, H)
+    arr = ns.numpy_to_vtk(B, deep=True)
+    arr.SetName("block")
+    ug.GetCellData().AddArray(arr)  # not the active scalars: VTK writes it as a FIELD array
+    surf = ns.numpy_to_vtk(S.astype(np.int32), deep=True)
+    surf.SetName("on_surface")
+    ug.GetPointData().SetScalars(surf)
+    src = os.path.join(d, "two_blocks.vtk")
+    w = vtk.vtkUnstructuredGridWriter()
+    w.SetFileName(src)
+    w.SetInputData(ug)
+    w.SetFileTypeToASCII()
+    w.Write()
+    # the same with `block` as the active cell scalars (SCALARS block int)
+    ug2 = vtk_grid(P, H)
+    arr2 = ns.numpy_to_vtk(B, deep=True)
+    arr2.SetName("block")
+    ug2.GetCellData().SetScalars(arr2)
+    src2 = os.path.join(d, "two_blocks_scalars.vtk")
+    w.SetFileName(src2)
+    w.SetInputData(ug2)
+    w.Write()
+    with open(src) as f:
+        check("FIELD" in f.read(), "VTK wrote the block array as a FIELD array")
+    with open(src2) as f:
+        check("SCALARS block" in f.read(), "VTK wrote the active block array as SCALARS")
+
+    out = {}
+    for name, source, extra in (("vtk", src, []), ("vtu", src, []), ("mesh", src, []), ("msh", src, []),
+                                ("exo", src, []), ("sj.vtk", src, ["--with-sj"]), ("sj.vtu", src, ["--with-sj"]),
+                                ("scalars.mesh", src2, [])):
+        o = os.path.join(d, "two_blocks_out." + name)
+        rc, log = run([exe, source, o] + extra)
+        check(rc == 0 and os.path.isfile(o), "blocks: hex_mesh_convert -> .%s (rc %d)%s"
+              % (name, rc, "" if rc == 0 else ": " + log.strip()))
+        check("2 blocks: 1 (%d hexes) 2 (%d hexes)" % ((B == 1).sum(), (B == 2).sum()) in log,
+              "blocks: hex_mesh_convert read 2 blocks from %s" % os.path.basename(source))
+        out[name] = o
+    if FAILURES:
+        return
+
+    def same(name, pts, cells):
+        check(pts.shape == P.shape and np.array_equal(pts, P), "blocks: %s: points identical" % name)
+        check(cells.shape == H.shape and np.array_equal(cells, H), "blocks: %s: hexes identical" % name)
+
+    # VTK: the cell array `block` of .vtk and .vtu (with and without scaled_jacobian)
+    for name in ("vtk", "sj.vtk", "vtu", "sj.vtu"):
+        if name.endswith("vtk"):
+            r = vtk.vtkUnstructuredGridReader()
+            r.ReadAllScalarsOn()
+        else:
+            r = vtk.vtkXMLUnstructuredGridReader()
+        r.SetFileName(out[name])
+        r.Update()
+        g = r.GetOutput()
+        pts, cells, _ = ug_arrays(g)
+        same(name, pts, cells)
+        blk = cell_array(g, "block")
+        check(blk is not None and np.array_equal(blk, B), "blocks: %s: VTK reads the cell array block" % name)
+        if blk is not None:
+            check(g.GetCellData().GetArray("block").GetDataType() == vtk.VTK_INT,
+                  "blocks: %s: block is an int array" % name)
+        sj = cell_array(g, "scaled_jacobian")
+        check((sj is not None) == name.startswith("sj."), "blocks: %s: scaled_jacobian %s" % (
+            name, "kept beside block" if name.startswith("sj.") else "absent"))
+        if sj is not None:
+            check(np.allclose(sj, vtk_scaled_jacobian(P, H), rtol=0, atol=1e-12),
+                  "blocks: %s: scaled_jacobian values" % name)
+        on = g.GetPointData().GetArray("on_surface")
+        check(on is not None and np.array_equal(
+            np.array([on.GetValue(i) for i in range(on.GetNumberOfTuples())]), S),
+            "blocks: %s: on_surface kept" % name)
+
+    # meshio: MEDIT references, Gmsh physical tags and names
+    for name in ("mesh", "scalars.mesh"):
+        m = meshio.read(out[name], file_format="medit")
+        cells = np.vstack([c.data for c in m.cells if c.type == "hexahedron"]).astype(np.int64)
+        same(name + " (meshio)", np.asarray(m.points, dtype=np.float64), cells)
+        refs = m.cell_data.get("medit:ref")
+        refs = None if refs is None else np.concatenate(
+            [r for r, c in zip(refs, m.cells) if c.type == "hexahedron"])
+        check(refs is not None and np.array_equal(refs, B), "blocks: %s: meshio reads the references = blocks" % name)
+    m = meshio.read(out["msh"], file_format="gmsh")
+    hexes = [(c.data, ph) for c, ph in zip(m.cells, m.cell_data.get("gmsh:physical", [])) if c.type == "hexahedron"]
+    check(len(hexes) == 2, "blocks: msh: meshio finds 2 hexahedron blocks (%d)" % len(hexes))
+    if hexes:
+        cells = np.vstack([h[0] for h in hexes]).astype(np.int64)
+        phys = np.concatenate([h[1] for h in hexes])
+        same("msh (meshio)", np.asarray(m.points, dtype=np.float64), cells)
+        check(np.array_equal(phys, B), "blocks: msh: gmsh:physical = blocks")
+        geo = np.concatenate(m.cell_data.get("gmsh:geometrical", [np.array([])]))
+        check(np.array_equal(geo, B), "blocks: msh: gmsh:geometrical (entity tags) = blocks")
+    fd = {k: [int(x) for x in v] for k, v in m.field_data.items()}
+    check(fd == {"block_1": [1, 3], "block_2": [2, 3]}, "blocks: msh: physical names %s" % fd)
+
+    # Exodus: 2 element blocks (netCDF4, meshio, vtkExodusIIReader)
+    import netCDF4
+    with netCDF4.Dataset(out["exo"]) as nc:
+        nblk = len(nc.dimensions["num_el_blk"])
+        check(nblk == 2, "blocks: exo: num_el_blk = %d (netCDF4)" % nblk)
+        ids = [int(x) for x in nc.variables["eb_prop1"][:]]
+        check(ids == [1, 2], "blocks: exo: element block ids %s" % ids)
+        names = ["".join(c.decode() for c in row if c) for row in nc.variables["eb_names"][:]]
+        check(names == ["block_1", "block_2"], "blocks: exo: element block names %s" % names)
+        sizes = [len(nc.dimensions["num_el_in_blk%d" % (i + 1)]) for i in range(nblk)]
+        check(sizes == [int((B == 1).sum()), int((B == 2).sum())], "blocks: exo: block sizes %s" % sizes)
+        emap = np.asarray(nc.variables["elem_num_map"][:]) if "elem_num_map" in nc.variables else None
+        check(emap is not None and np.array_equal(emap, np.arange(1, len(H) + 1)),
+              "blocks: exo: elem_num_map gives the mesh order")
+    em = meshio.read(out["exo"], file_format="exodus")
+    eh = [c.data for c in em.cells if c.type == "hexahedron"]
+    check([len(c) for c in eh] == sizes, "blocks: exo: meshio reads 2 hexahedron blocks %s" % [len(c) for c in eh])
+    if eh:
+        same("exo (meshio)", np.asarray(em.points, dtype=np.float64), np.vstack(eh).astype(np.int64))
+    r = vtk.vtkExodusIIReader()
+    r.SetFileName(out["exo"])
+    r.UpdateInformation()
+    nb = r.GetNumberOfObjects(vtk.vtkExodusIIReader.ELEM_BLOCK)
+    vnames = [r.GetObjectName(vtk.vtkExodusIIReader.ELEM_BLOCK, i) for i in range(nb)]
+    vids = [r.GetObjectId(vtk.vtkExodusIIReader.ELEM_BLOCK, i) for i in range(nb)]
+    check(nb == 2 and vids == [1, 2] and vnames == ["block_1", "block_2"],
+          "blocks: exo: vtkExodusIIReader finds blocks %s named %s" % (vids, vnames))
+
+
 def main():
     bin_dir = os.environ.get("WW_BIN_DIR")
     check(bin_dir is not None, "WW_BIN_DIR is set")
@@ -307,6 +467,18 @@ def main():
                   % (rdiff, n, int((r_vtk < 0).sum())))
             check(rdiff <= 1e-12, "random hexes: C++ scaled Jacobian agrees with vtkMeshQuality to 1e-12")
             check((r_vtk < 0).sum() > n // 10, "random hexes: many are inverted")
+        # one block: no block array anywhere (the files are what they were before blocks)
+        for ext in ("vtk", "vtu", "msh"):
+            with open(outputs[ext]) as f:
+                check("block" not in f.read(), "one block: no 'block' in the .%s output" % ext)
+        with open(outputs["mesh"]) as f:
+            lines = f.read().split("Hexahedra\n", 1)[1].splitlines()[1:1 + len(H)]
+        check(all(l.split()[-1] == "0" for l in lines), "one block: MEDIT hexahedron references 0")
+        import netCDF4
+        with netCDF4.Dataset(outputs["exo"]) as nc:
+            check(len(nc.dimensions["num_el_blk"]) == 1 and int(nc.variables["eb_prop1"][0]) == 1
+                  and "elem_num_map" not in nc.variables, "one block: one Exodus element block of id 1, no map")
+        check_blocks(exe, d)
     return 1 if FAILURES else 0
 
 

@@ -4,7 +4,8 @@
 #define CGAL_WHISKER_WEAVING_IO_WRITE_HEX_MESH_H
 
 /// \file IO/write_hex_mesh.h
-/// Writing a `Hex_mesh` as legacy VTK, VTU, MEDIT, Gmsh 4.1 or Exodus II.
+/// Writing a `Hex_mesh` as legacy VTK, VTU, MEDIT, Gmsh 4.1 or Exodus II,
+/// with its blocks (`Hex_mesh::block`) in each format's own way.
 
 #include <CGAL/Whisker_weaving/Error.h>
 #include <CGAL/Whisker_weaving/Hex_mesh.h>
@@ -34,6 +35,45 @@ struct Write_options {
 
 namespace internal {
 
+/// the distinct values of `m.block` in increasing order (empty when `m.block` is)
+inline std::vector<int> hex_block_ids(const Hex_mesh& m) {
+  std::vector<int> ids(m.block);
+  std::sort(ids.begin(), ids.end());
+  ids.erase(std::unique(ids.begin(), ids.end()), ids.end());
+  return ids;
+}
+
+/// for each id of `ids` (`hex_block_ids(m)`), the hexes of that block in mesh order
+inline std::vector<std::vector<std::size_t>> hexes_by_block(const Hex_mesh& m, const std::vector<int>& ids) {
+  std::vector<std::vector<std::size_t>> groups(ids.size());
+  for (std::size_t h = 0; h < m.block.size(); ++h) {
+    const std::size_t k =
+        static_cast<std::size_t>(std::lower_bound(ids.begin(), ids.end(), m.block[h]) - ids.begin());
+    groups[k].push_back(h);
+  }
+  return groups;
+}
+
+/// `Error_kind::write_failed` naming `path` when `m.block` is neither empty
+/// nor one block id >= 1 per hex; ok otherwise
+inline Status check_hex_blocks(const Hex_mesh& m, const std::string& path) {
+  if (m.block.empty()) return Status();
+  if (m.block.size() != m.hexes.size())
+    return Status(Error_kind::write_failed,
+                  "cannot write '" + path + "': Hex_mesh::block has " + std::to_string(m.block.size()) +
+                      " entries for " + std::to_string(m.hexes.size()) +
+                      " hexes (it must be empty or hold one block id per hex)");
+  for (std::size_t h = 0; h < m.block.size(); ++h)
+    if (m.block[h] < 1)
+      return Status(Error_kind::write_failed, "cannot write '" + path + "': hex " + std::to_string(h) +
+                                                  " has block " + std::to_string(m.block[h]) +
+                                                  " (block ids are 1, 2, ...)");
+  return Status();
+}
+
+/// true when the (checked) `m.block` is to be written
+inline bool has_hex_blocks(const Hex_mesh& m) { return !m.block.empty() && m.block.size() == m.hexes.size(); }
+
 inline void write_hex_legacy_vtk(std::ostream& out, const Hex_mesh& m, const Write_options& o) {
   out << "# vtk DataFile Version 3.0\nhex mesh written by Whisker weaving\nASCII\n"
       << "DATASET UNSTRUCTURED_GRID\nPOINTS " << m.points.size() << " double\n";
@@ -46,9 +86,15 @@ inline void write_hex_legacy_vtk(std::ostream& out, const Hex_mesh& m, const Wri
   }
   out << "CELL_TYPES " << m.hexes.size() << '\n';
   for (std::size_t i = 0; i < m.hexes.size(); ++i) out << "12\n";
-  if (o.scaled_jacobian && !m.hexes.empty()) {
-    out << "CELL_DATA " << m.hexes.size() << "\nSCALARS scaled_jacobian double 1\nLOOKUP_TABLE default\n";
+  const bool sj = o.scaled_jacobian && !m.hexes.empty(), blocks = has_hex_blocks(m);
+  if (sj || blocks) out << "CELL_DATA " << m.hexes.size() << '\n';
+  if (sj) {
+    out << "SCALARS scaled_jacobian double 1\nLOOKUP_TABLE default\n";
     for (std::size_t i = 0; i < m.hexes.size(); ++i) out << scaled_jacobian(m, i) << '\n';
+  }
+  if (blocks) {  // a field array: every reader reads it, whatever its active scalars
+    out << "FIELD FieldData 1\nblock 1 " << m.hexes.size() << " int\n";
+    for (int b : m.block) out << b << '\n';
   }
   if (o.on_surface && m.on_surface.size() == m.points.size() && !m.points.empty()) {
     out << "POINT_DATA " << m.points.size() << "\nSCALARS on_surface int 1\nLOOKUP_TABLE default\n";
@@ -68,12 +114,19 @@ inline void write_hex_vtu(std::ostream& out, const Hex_mesh& m, const Write_opti
     for (char c : m.on_surface) out << (c ? 1 : 0) << '\n';
     out << "</DataArray>\n</PointData>\n";
   }
-  if (o.scaled_jacobian && !m.hexes.empty()) {
-    out << "<CellData Scalars=\"scaled_jacobian\">\n"
-        << "<DataArray type=\"Float64\" Name=\"scaled_jacobian\" format=\"ascii\">\n";
+  const bool sj = o.scaled_jacobian && !m.hexes.empty(), blocks = has_hex_blocks(m);
+  if (sj || blocks) out << (sj ? "<CellData Scalars=\"scaled_jacobian\">\n" : "<CellData>\n");
+  if (sj) {
+    out << "<DataArray type=\"Float64\" Name=\"scaled_jacobian\" format=\"ascii\">\n";
     for (std::size_t i = 0; i < m.hexes.size(); ++i) out << scaled_jacobian(m, i) << '\n';
-    out << "</DataArray>\n</CellData>\n";
+    out << "</DataArray>\n";
   }
+  if (blocks) {
+    out << "<DataArray type=\"Int32\" Name=\"block\" format=\"ascii\">\n";
+    for (int b : m.block) out << b << '\n';
+    out << "</DataArray>\n";
+  }
+  if (sj || blocks) out << "</CellData>\n";
   out << "<Points>\n<DataArray type=\"Float64\" NumberOfComponents=\"3\" format=\"ascii\">\n";
   for (const auto& p : m.points) out << p[0] << ' ' << p[1] << ' ' << p[2] << '\n';
   out << "</DataArray>\n</Points>\n<Cells>\n"
@@ -96,15 +149,76 @@ inline void write_hex_medit(std::ostream& out, const Hex_mesh& m, const Write_op
     const auto& p = m.points[i];
     out << p[0] << ' ' << p[1] << ' ' << p[2] << ' ' << (flags && m.on_surface[i] ? 1 : 0) << '\n';
   }
+  const bool blocks = has_hex_blocks(m);
   out << "Hexahedra\n" << m.hexes.size() << '\n';
-  for (const auto& h : m.hexes) {
-    for (int v : h) out << v + 1 << ' ';
-    out << "0\n";
+  for (std::size_t i = 0; i < m.hexes.size(); ++i) {
+    for (int v : m.hexes[i]) out << v + 1 << ' ';
+    out << (blocks ? m.block[i] : 0) << '\n';  // the reference: the block, 0 without blocks
   }
   out << "End\n";
 }
 
+/// Gmsh 4.1 of a mesh with blocks: per block id `b` (increasing), a volume
+/// entity of tag `b` in the physical group `b` named "block_b" and an element
+/// block on it (its hexes in mesh order, element tag = mesh index + 1); each
+/// node is classified on the entity of the smallest block using it.
+inline void write_hex_gmsh41_blocks(std::ostream& out, const Hex_mesh& m) {
+  const std::vector<int> ids = hex_block_ids(m);
+  const std::vector<std::vector<std::size_t>> groups = hexes_by_block(m, ids);
+  const std::size_t n = m.points.size(), h = m.hexes.size(), nb = ids.size();
+  std::vector<std::size_t> owner(n, nb);
+  for (std::size_t k = 0; k < nb; ++k)
+    for (std::size_t c : groups[k])
+      for (int v : m.hexes[c])
+        if (owner[static_cast<std::size_t>(v)] == nb) owner[static_cast<std::size_t>(v)] = k;
+  std::vector<std::vector<std::size_t>> nodes(nb);
+  for (std::size_t i = 0; i < n; ++i) nodes[owner[i] == nb ? 0 : owner[i]].push_back(i);
+  std::size_t node_blocks = 0;
+  for (const auto& g : nodes) node_blocks += g.empty() ? 0 : 1;
+
+  out << "$MeshFormat\n4.1 0 8\n$EndMeshFormat\n";
+  out << "$PhysicalNames\n" << nb << '\n';
+  for (int id : ids) out << "3 " << id << " \"block_" << id << "\"\n";
+  out << "$EndPhysicalNames\n";
+  out << "$Entities\n0 0 0 " << nb << '\n';
+  for (std::size_t k = 0; k < nb; ++k) {
+    double lo[3] = {0, 0, 0}, hi[3] = {0, 0, 0};
+    bool first = true;
+    for (std::size_t c : groups[k])
+      for (int v : m.hexes[c]) {
+        const Point_3d& p = m.points[static_cast<std::size_t>(v)];
+        for (int i = 0; i < 3; ++i) {
+          lo[i] = first ? p[i] : (std::min)(lo[i], p[i]);
+          hi[i] = first ? p[i] : (std::max)(hi[i], p[i]);
+        }
+        first = false;
+      }
+    out << ids[k] << ' ' << lo[0] << ' ' << lo[1] << ' ' << lo[2] << ' ' << hi[0] << ' ' << hi[1] << ' ' << hi[2]
+        << " 1 " << ids[k] << " 0\n";
+  }
+  out << "$EndEntities\n";
+  out << "$Nodes\n" << node_blocks << ' ' << n << ' ' << (n ? 1 : 0) << ' ' << n << '\n';
+  for (std::size_t k = 0; k < nb; ++k) {
+    if (nodes[k].empty()) continue;
+    out << "3 " << ids[k] << " 0 " << nodes[k].size() << '\n';
+    for (std::size_t i : nodes[k]) out << i + 1 << '\n';
+    for (std::size_t i : nodes[k]) out << m.points[i][0] << ' ' << m.points[i][1] << ' ' << m.points[i][2] << '\n';
+  }
+  out << "$EndNodes\n";
+  out << "$Elements\n" << nb << ' ' << h << " 1 " << h << '\n';
+  for (std::size_t k = 0; k < nb; ++k) {
+    out << "3 " << ids[k] << " 5 " << groups[k].size() << '\n';
+    for (std::size_t c : groups[k]) {
+      out << c + 1;
+      for (int v : m.hexes[c]) out << ' ' << v + 1;
+      out << '\n';
+    }
+  }
+  out << "$EndElements\n";
+}
+
 inline void write_hex_gmsh41(std::ostream& out, const Hex_mesh& m) {
+  if (has_hex_blocks(m)) return write_hex_gmsh41_blocks(out, m);
   double lo[3] = {0, 0, 0}, hi[3] = {0, 0, 0};
   for (std::size_t i = 0; i < m.points.size(); ++i)
     for (int k = 0; k < 3; ++k) {
@@ -141,10 +255,71 @@ inline void write_hex_gmsh41(std::ostream& out, const Hex_mesh& m) {
 
 #if defined(CGAL_WHISKER_WEAVING_HAS_EXODUS) && CGAL_WHISKER_WEAVING_HAS_EXODUS
 #include <CGAL/Whisker_weaving/IO/write_exodus.h>
+namespace CGAL {
+namespace Whisker_weaving {
+// defined in IO/write_exodus.h (declared here too for when that file, which
+// includes this one, was included first)
+inline Status write_exodus(Staged_file& tmp, const Hex_mesh& mesh);
+}  // namespace Whisker_weaving
+}  // namespace CGAL
 #endif
 
 namespace CGAL {
 namespace Whisker_weaving {
+
+/// \ingroup PkgWhiskerWeavingRef
+/// true when `write_hex_mesh()` can write the format of `path`'s extension
+/// (`.exo` and `.e` only when the package was built with Exodus support)
+inline bool can_write_hex_mesh(const std::string& path) {
+  const std::string ext = internal::lower_extension(path);
+#if defined(CGAL_WHISKER_WEAVING_HAS_EXODUS) && CGAL_WHISKER_WEAVING_HAS_EXODUS
+  if (ext == ".exo" || ext == ".e") return true;
+#endif
+  return ext == ".vtk" || ext == ".vtu" || ext == ".mesh" || ext == ".msh";
+}
+
+namespace internal {
+inline Status hex_mesh_format_error(const std::string& path) {
+  const std::string ext = lower_extension(path);
+  if (ext == ".exo" || ext == ".e")
+    return Status(Error_kind::unsupported_format,
+                  "cannot write '" + path +
+                      "': Exodus II support was not built (needs libexodusii-dev and the "
+                      "Whisker_weaving_exodus target)");
+  return Status(Error_kind::unsupported_format,
+                "cannot write '" + path + "': unknown hex mesh extension '" + ext +
+                    "' (supported: .vtk, .vtu, .mesh, .msh, .exo, .e)");
+}
+}  // namespace internal
+
+/// \ingroup PkgWhiskerWeavingRef
+/// Writes `mesh` into the temporary of `file`, the format chosen by the
+/// extension of `file.final_path()` as in `write_hex_mesh(path, mesh,
+/// options)`; `file.commit()` then puts it in place (so that several files
+/// can be committed together, or none).
+inline Status write_hex_mesh(Staged_file& file, const Hex_mesh& mesh,
+                             const Write_options& options = Write_options()) {
+  const std::string ext = internal::lower_extension(file.final_path());
+  if (can_write_hex_mesh(file.final_path())) {
+    Status st = internal::check_hex_blocks(mesh, file.final_path());
+    if (!st.ok()) return st;
+  }
+  if (ext == ".vtk")
+    return internal::write_text_file(
+        file, [&](std::ostream& out) { internal::write_hex_legacy_vtk(out, mesh, options); });
+  if (ext == ".vtu")
+    return internal::write_text_file(
+        file, [&](std::ostream& out) { internal::write_hex_vtu(out, mesh, options); });
+  if (ext == ".mesh")
+    return internal::write_text_file(
+        file, [&](std::ostream& out) { internal::write_hex_medit(out, mesh, options); });
+  if (ext == ".msh")
+    return internal::write_text_file(file, [&](std::ostream& out) { internal::write_hex_gmsh41(out, mesh); });
+#if defined(CGAL_WHISKER_WEAVING_HAS_EXODUS) && CGAL_WHISKER_WEAVING_HAS_EXODUS
+  if (ext == ".exo" || ext == ".e") return write_exodus(file, mesh);
+#endif
+  return internal::hex_mesh_format_error(file.final_path());
+}
 
 /// \ingroup PkgWhiskerWeavingRef
 /// Writes `mesh` to `path`, the format chosen by the extension (case insensitive):
@@ -156,42 +331,40 @@ namespace Whisker_weaving {
 ///    only when the package was built with Exodus support
 ///    (`CGAL_WHISKER_WEAVING_HAS_EXODUS`, target `Whisker_weaving_exodus`).
 ///
+/// When `mesh.block` is not empty, the block of every hex is written too:
+///  - `.vtk`: the cell data array `block` (`CELL_DATA` section, written as
+///    `FIELD FieldData 1` / `block 1 <hexes> int`, after the `SCALARS
+///    scaled_jacobian` of the same section when that is written);
+///  - `.vtu`: `<DataArray type="Int32" Name="block">` in `<CellData>` (after
+///    `scaled_jacobian`, which stays the active scalars when written);
+///  - `.mesh`: the reference of each hexahedron (the 9th number of its line) is
+///    its block (without blocks it stays 0, as always);
+///  - `.msh`: one volume entity per block id `b`, of tag `b`, in the physical
+///    group of tag `b` named `"block_b"` (`$PhysicalNames`), with an element
+///    block holding that block's hexes in mesh order; element tags stay the
+///    mesh index + 1, and each node is classified on the entity of the
+///    smallest block that uses it;
+///  - `.exo`, `.e`: one element block per block id (see `write_exodus()`).
+///
+/// Without blocks (`mesh.block` empty) every file is byte for byte what it
+/// was before blocks existed: no `block` array, references 0, one Gmsh
+/// entity of tag 1 without physical group, one Exodus element block of id 1.
+///
 /// All these formats use the VTK hexahedron node order of `Hex_mesh`.
 /// Coordinates are written with `max_digits10` significant digits, so they
 /// read back exactly. The file is written to a temporary in the same folder
-/// and renamed to `path` only when complete; on failure the temporary is
-/// removed and `path` is untouched.
+/// (`Staged_file`) and renamed to `path` only when complete; on failure the
+/// temporary is removed and `path` is untouched.
 /// \return `Error_kind::unsupported_format` for an unknown extension (or
 /// Exodus without Exodus support), `Error_kind::write_failed` when the file
-/// cannot be written; the messages name `path`.
+/// cannot be written, or when `mesh.block` is neither empty nor one block id
+/// (>= 1) per hex; the messages name `path`.
 inline Status write_hex_mesh(const std::string& path, const Hex_mesh& mesh,
                              const Write_options& options = Write_options()) {
-  const std::string ext = internal::lower_extension(path);
-  if (ext == ".vtk")
-    return internal::write_text_file_atomically(
-        path, [&](std::ostream& out) { internal::write_hex_legacy_vtk(out, mesh, options); });
-  if (ext == ".vtu")
-    return internal::write_text_file_atomically(
-        path, [&](std::ostream& out) { internal::write_hex_vtu(out, mesh, options); });
-  if (ext == ".mesh")
-    return internal::write_text_file_atomically(
-        path, [&](std::ostream& out) { internal::write_hex_medit(out, mesh, options); });
-  if (ext == ".msh")
-    return internal::write_text_file_atomically(
-        path, [&](std::ostream& out) { internal::write_hex_gmsh41(out, mesh); });
-  if (ext == ".exo" || ext == ".e") {
-#if defined(CGAL_WHISKER_WEAVING_HAS_EXODUS) && CGAL_WHISKER_WEAVING_HAS_EXODUS
-    return write_exodus(path, mesh);
-#else
-    return Status(Error_kind::unsupported_format,
-                  "cannot write '" + path +
-                      "': Exodus II support was not built (needs libexodusii-dev and the "
-                      "Whisker_weaving_exodus target)");
-#endif
-  }
-  return Status(Error_kind::unsupported_format,
-                "cannot write '" + path + "': unknown hex mesh extension '" + ext +
-                    "' (supported: .vtk, .vtu, .mesh, .msh, .exo, .e)");
+  if (!can_write_hex_mesh(path)) return internal::hex_mesh_format_error(path);
+  Staged_file file(path);
+  Status st = write_hex_mesh(file, mesh, options);
+  return st.ok() ? file.commit() : st;
 }
 
 }  // namespace Whisker_weaving

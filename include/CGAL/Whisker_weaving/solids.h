@@ -1,0 +1,460 @@
+// Copyright (c) 2026 Whisker Weaving contributors.
+// SPDX-License-Identifier: GPL-3.0-or-later
+//
+/// \file solids.h
+/// Inputs of several closed components (paper §7, "non-ball geometry"):
+/// `decompose_into_solids()` finds the closed components of a quad soup,
+/// validates each, tells by containment and orientation which bound a
+/// solid and which a cavity of one, and `make_hex_meshes()` meshes the
+/// solids independently, on the threads, into one mesh with a `block` per
+/// solid.
+///
+/// What is meshed today: every solid that is a ball (one genus-0 shell
+/// without cavities). A solid with a cavity, a component of genus > 0 and
+/// an inclusion (a shell inside a solid and oriented like it: a region of
+/// its own) are recognised and refused with a message naming them.
+
+#ifndef CGAL_WHISKER_WEAVING_SOLIDS_H
+#define CGAL_WHISKER_WEAVING_SOLIDS_H
+
+#include <CGAL/Whisker_weaving/Error.h>
+#include <CGAL/Whisker_weaving/Hex_mesh.h>
+#include <CGAL/Whisker_weaving/Quad_surface.h>
+#include <CGAL/Whisker_weaving/make_hex_mesh.h>
+#include <CGAL/Whisker_weaving/validate_surface.h>
+
+#include <algorithm>
+#include <array>
+#include <atomic>
+#include <cmath>
+#include <functional>
+#include <mutex>
+#include <numeric>
+#include <string>
+#include <thread>
+#include <vector>
+
+namespace CGAL {
+namespace Whisker_weaving {
+
+/// \ingroup PkgWhiskerWeavingRef
+/// One closed component of the input and its part in a solid.
+struct Shell {
+  /// the component, validated and oriented outward of the volume it encloses
+  /// (for a cavity: the quads face away from the solid; see `role`)
+  Quad_surface surface;
+  /// what validation found and repaired
+  Surface_report report;
+  /// the input faces of this component, in order (quad i of `surface` is input face `faces[i]`)
+  std::vector<std::size_t> faces;
+  /// the signed volume the component encloses as given in the input
+  /// (negative: its quads faced into the space it encloses)
+  double input_volume = 0;
+  /// number of other components it lies inside
+  int depth = 0;
+  /// the component it lies directly inside (-1: none)
+  int parent = -1;
+  /// the part a component plays
+  enum Role {
+    outer,  ///< the outer shell of a solid
+    cavity  ///< a cavity of a solid
+  };
+  /// the outer shell of a solid, or a cavity of one
+  Role role = outer;
+  /// the solid it bounds (index into `Solid_decomposition::solids`)
+  int solid = -1;
+};
+
+/// \ingroup PkgWhiskerWeavingRef
+/// A solid: an outer shell and the cavities inside it.
+struct Solid {
+  int outer = -1;             ///< its outer shell (index into `Solid_decomposition::shells`)
+  std::vector<int> cavities;  ///< its cavities (indices into `Solid_decomposition::shells`)
+};
+
+/// \ingroup PkgWhiskerWeavingRef
+/// The closed components of an input and the solids they bound.
+struct Solid_decomposition {
+  std::vector<Shell> shells;  ///< the components, in the order of their first face in the input
+  std::vector<Solid> solids;  ///< the solids, in the order of their outer shell
+  std::vector<std::string> notes;  ///< what was repaired, in words
+};
+
+namespace internal {
+
+/// Solid angle of the triangle (a, b, c) seen from p (Van Oosterom and
+/// Strackee), signed: positive when the triangle is counter-clockwise seen from p.
+inline double solid_angle(const Point_3d& p, const Point_3d& A, const Point_3d& B, const Point_3d& C) {
+  const double a[3] = {A[0] - p[0], A[1] - p[1], A[2] - p[2]};
+  const double b[3] = {B[0] - p[0], B[1] - p[1], B[2] - p[2]};
+  const double c[3] = {C[0] - p[0], C[1] - p[1], C[2] - p[2]};
+  auto dot = [](const double* u, const double* v) { return u[0] * v[0] + u[1] * v[1] + u[2] * v[2]; };
+  const double la = std::sqrt(dot(a, a)), lb = std::sqrt(dot(b, b)), lc = std::sqrt(dot(c, c));
+  const double det = a[0] * (b[1] * c[2] - b[2] * c[1]) - a[1] * (b[0] * c[2] - b[2] * c[0]) +
+                     a[2] * (b[0] * c[1] - b[1] * c[0]);
+  const double den = la * lb * lc + dot(a, b) * lc + dot(a, c) * lb + dot(b, c) * la;
+  return 2 * std::atan2(det, den);
+}
+
+/// Winding number of the closed outward surface `s` around p (1 inside, 0
+/// outside, about 1/2 on it), quads split into two triangles. The sign is
+/// such that an outward surface gives +1 inside.
+inline double winding_number(const Quad_surface& s, const Point_3d& p) {
+  double w = 0;
+  for (const auto& q : s.quads) {
+    const Point_3d &a = s.points[std::size_t(q[0])], &b = s.points[std::size_t(q[1])],
+                   &c = s.points[std::size_t(q[2])], &d = s.points[std::size_t(q[3])];
+    w += solid_angle(p, a, b, c) + solid_angle(p, a, c, d);
+  }
+  // counter-clockwise seen from outside: the normal points away from an
+  // inside point, a positive solid angle
+  return w / (4 * 3.14159265358979323846);
+}
+
+inline double enclosed_volume(const Quad_surface& s) {
+  // divergence theorem on the triangles (0,1,2), (0,2,3), relative to the first point
+  if (s.points.empty()) return 0;
+  const Point_3d o = s.points.front();
+  double v = 0;
+  for (const auto& q : s.quads) {
+    Point_3d p[4];
+    for (int i = 0; i < 4; ++i)
+      for (int a = 0; a < 3; ++a) p[i][a] = s.points[std::size_t(q[std::size_t(i)])][a] - o[a];
+    auto tri = [](const Point_3d& x, const Point_3d& y, const Point_3d& z) {
+      return x[0] * (y[1] * z[2] - y[2] * z[1]) - x[1] * (y[0] * z[2] - y[2] * z[0]) + x[2] * (y[0] * z[1] - y[1] * z[0]);
+    };
+    v += tri(p[0], p[1], p[2]) + tri(p[0], p[2], p[3]);
+  }
+  return v / 6;
+}
+
+inline std::string shell_name(std::size_t k, const Shell& s) {
+  return "component " + std::to_string(k + 1) + " (" + std::to_string(s.surface.quads.size()) +
+         " quads, input faces from " + std::to_string(s.faces.front()) + ")";
+}
+
+}  // namespace internal
+
+/// \ingroup PkgWhiskerWeavingRef
+/// Splits `soup` into its closed components, validates each
+/// (`validate_surface()`: the whole soup first, so that every defect is
+/// named with the input's face and vertex indices), and decides which bound
+/// a solid and which a cavity:
+/// - a component inside no other, or inside a cavity, is the outer shell of
+///   a solid (turned outward if it was given inward, with a note);
+/// - a component directly inside a solid's outer shell is a cavity of that
+///   solid when its quads face into the space it encloses (away from the
+///   solid); one oriented like its container bounds an inclusion (a region
+///   of its own inside the solid, the assemblies' case): refused
+///   (`Error_kind::cannot_mesh`), never flipped into a cavity;
+/// - components that cross each other (some of the sampled nodes of one
+///   inside the other, some outside) bound no solid: `Error_kind::crossing_shells`.
+///
+/// Containment is decided by the winding number of sampled nodes of one
+/// component around the other (up to 16 nodes each; a crossing between
+/// them is not searched for).
+inline Result<Solid_decomposition> decompose_into_solids(const Polygon_soup& soup,
+                                                         const Validation_options& options = {}) {
+  Solid_decomposition d;
+  Result<Validated_surface> whole = validate_surface(soup, options);
+  if (whole) {
+    Shell s;
+    s.surface = whole.value().surface;
+    s.report = whole.value().report;
+    s.faces.resize(soup.faces.size());
+    std::iota(s.faces.begin(), s.faces.end(), std::size_t(0));
+    s.input_volume = internal::enclosed_volume(s.surface) * (s.report.was_inward ? -1 : 1);
+    s.solid = 0;
+    d.shells.push_back(std::move(s));
+    d.solids.push_back(Solid{0, {}});
+    return d;
+  }
+  if (whole.error().kind != Error_kind::several_components) return whole.error();
+  // Every check before the one of the components passed on the whole soup
+  // (indices, coordinates, quads, manifoldness): split it by shared vertices.
+  const std::size_t nv = soup.points.size();
+  std::vector<std::size_t> up(nv);
+  std::iota(up.begin(), up.end(), std::size_t(0));
+  std::function<std::size_t(std::size_t)> find = [&](std::size_t x) {
+    while (up[x] != x) x = up[x] = up[up[x]];
+    return x;
+  };
+  for (const auto& f : soup.faces)
+    for (std::size_t i = 1; i < f.size(); ++i) {
+      const std::size_t a = find(std::size_t(f[0])), b = find(std::size_t(f[i]));
+      if (a != b) up[(std::max)(a, b)] = (std::min)(a, b);
+    }
+  std::vector<int> comp_of_root(nv, -1);
+  std::vector<std::vector<std::size_t>> comp_faces;
+  for (std::size_t fi = 0; fi < soup.faces.size(); ++fi) {
+    const std::size_t r = find(std::size_t(soup.faces[fi][0]));
+    if (comp_of_root[r] < 0) {
+      comp_of_root[r] = int(comp_faces.size());
+      comp_faces.emplace_back();
+    }
+    comp_faces[std::size_t(comp_of_root[r])].push_back(fi);
+  }
+  for (std::size_t k = 0; k < comp_faces.size(); ++k) {
+    Polygon_soup sub;
+    std::vector<long long> local(nv, -1);
+    for (std::size_t fi : comp_faces[k]) {
+      std::vector<long long> f;
+      for (long long v : soup.faces[fi]) {
+        if (local[std::size_t(v)] < 0) {
+          local[std::size_t(v)] = static_cast<long long>(sub.points.size());
+          sub.points.push_back(soup.points[std::size_t(v)]);
+        }
+        f.push_back(local[std::size_t(v)]);
+      }
+      sub.faces.push_back(std::move(f));
+    }
+    Shell s;
+    s.faces = comp_faces[k];
+    Result<Validated_surface> v = validate_surface(sub, options);
+    if (!v) {
+      s.surface.quads.resize(s.faces.size());
+      return Error(v.error().kind, internal::shell_name(k, s) + ": " + v.error().message);
+    }
+    s.surface = v.value().surface;
+    s.report = v.value().report;
+    s.input_volume = internal::enclosed_volume(s.surface) * (s.report.was_inward ? -1 : 1);
+    d.shells.push_back(std::move(s));
+  }
+  // ---- containment: inside[a][b] when component a lies inside component b
+  const std::size_t n = d.shells.size();
+  std::vector<std::array<double, 6>> box(n);
+  for (std::size_t k = 0; k < n; ++k) {
+    auto& b = box[k];
+    b = {{HUGE_VAL, HUGE_VAL, HUGE_VAL, -HUGE_VAL, -HUGE_VAL, -HUGE_VAL}};
+    for (const Point_3d& p : d.shells[k].surface.points)
+      for (int a = 0; a < 3; ++a) {
+        b[std::size_t(a)] = (std::min)(b[std::size_t(a)], p[a]);
+        b[std::size_t(a) + 3] = (std::max)(b[std::size_t(a) + 3], p[a]);
+      }
+  }
+  std::vector<std::vector<char>> inside(n, std::vector<char>(n, 0));
+  for (std::size_t a = 0; a < n; ++a) {
+    const Quad_surface& sa = d.shells[a].surface;
+    const std::size_t np = sa.points.size(), samples = (std::min)(np, std::size_t(16));
+    for (std::size_t b = 0; b < n; ++b) {
+      if (a == b) continue;
+      int in = 0, out = 0;
+      for (std::size_t i = 0; i < samples; ++i) {
+        const Point_3d& p = sa.points[i * np / samples];
+        bool in_box = true;
+        for (int c = 0; c < 3; ++c)
+          in_box = in_box && p[c] >= box[b][std::size_t(c)] && p[c] <= box[b][std::size_t(c) + 3];
+        const double w = in_box ? internal::winding_number(d.shells[b].surface, p) : 0.0;
+        if (std::abs(w - 1) < 0.25) ++in;
+        else if (std::abs(w) < 0.25) ++out;
+        // about 1/2: the node is on the other surface; decided by the others
+      }
+      if (in > 0 && out > 0)
+        return Error(Error_kind::crossing_shells,
+                     internal::shell_name(a, d.shells[a]) + " and " + internal::shell_name(b, d.shells[b]) +
+                         " cross each other (" + std::to_string(in) + " of the sampled nodes of the first are inside "
+                         "the second, " + std::to_string(out) + " outside): together they bound no solid");
+      if (in == 0 && out == 0)
+        return Error(Error_kind::crossing_shells, internal::shell_name(a, d.shells[a]) + " lies on " +
+                                                      internal::shell_name(b, d.shells[b]) +
+                                                      " (every sampled node of the first is on the second)");
+      inside[a][b] = in > 0;
+    }
+  }
+  for (std::size_t a = 0; a < n; ++a)
+    for (std::size_t b = a + 1; b < n; ++b)
+      if (inside[a][b] && inside[b][a])
+        return Error(Error_kind::crossing_shells, internal::shell_name(a, d.shells[a]) + " and " +
+                                                      internal::shell_name(b, d.shells[b]) +
+                                                      " each lie inside the other: they cross or coincide");
+  // parent: the smallest container; depth: the number of containers
+  for (std::size_t a = 0; a < n; ++a) {
+    double best = HUGE_VAL;
+    for (std::size_t b = 0; b < n; ++b)
+      if (inside[a][b]) {
+        ++d.shells[a].depth;
+        const double v = std::abs(d.shells[b].input_volume);
+        if (v < best) {
+          best = v;
+          d.shells[a].parent = int(b);
+        }
+      }
+  }
+  // ---- roles, by depth: even = outer shell, odd = cavity of its parent
+  for (std::size_t a = 0; a < n; ++a) {
+    Shell& s = d.shells[a];
+    if (s.depth % 2 == 0) {
+      s.role = Shell::outer;
+      if (s.input_volume < 0)
+        d.notes.push_back(internal::shell_name(a, s) + " bounds a solid and was given inward; it was turned outward");
+    } else {
+      s.role = Shell::cavity;
+      if (s.input_volume > 0) {
+        const std::size_t p = std::size_t(s.parent);
+        return Error(Error_kind::cannot_mesh,
+                     internal::shell_name(a, s) + " lies inside " + internal::shell_name(p, d.shells[p]) +
+                         " and is oriented like it: it bounds an inclusion (a region of its own inside that solid), "
+                         "which is not supported yet; if it bounds a cavity, orient its quads towards the space it "
+                         "encloses (away from the solid)");
+      }
+    }
+  }
+  for (std::size_t a = 0; a < n; ++a)
+    if (d.shells[a].role == Shell::outer) {
+      d.shells[a].solid = int(d.solids.size());
+      d.solids.push_back(Solid{int(a), {}});
+    }
+  for (std::size_t a = 0; a < n; ++a)
+    if (d.shells[a].role == Shell::cavity) {
+      const int s = d.shells[std::size_t(d.shells[a].parent)].solid;
+      d.shells[a].solid = s;
+      d.solids[std::size_t(s)].cavities.push_back(int(a));
+    }
+  return d;
+}
+
+/// \ingroup PkgWhiskerWeavingRef
+/// What `make_hex_meshes()` gives: one mesh of all the solids, a block per
+/// solid, and each solid's own result.
+struct Make_hex_meshes_result {
+  /// all the solids' meshes, nodes and hexes in solid order; `mesh.block[h]`
+  /// is 1 + the solid of hex h
+  Hex_mesh mesh;
+  /// the surfaces the mesh conforms to (each solid's, possibly modified by
+  /// loop simplification), nodes and quads in solid order
+  Quad_surface surface;
+  /// each solid's result (its `mesh` is moved into `mesh` and left empty)
+  std::vector<Make_hex_mesh_result> solids;
+  /// the first node of each solid in `mesh`
+  std::vector<std::size_t> first_node;
+  /// the first hex of each solid in `mesh`
+  std::vector<std::size_t> first_hex;
+  /// the scaled Jacobians of all the solids' hexes, in `mesh` order (each
+  /// solid's measured in its unit frame, as `make_hex_mesh()` does)
+  Quality_report quality;
+  /// true when every solid's mesh is valid
+  bool valid = false;
+};
+
+/// \ingroup PkgWhiskerWeavingRef
+/// Meshes every solid of `d` with `make_hex_mesh()`, `policy` and `options`
+/// (`options.finish.threads` threads in all: the solids run side by side,
+/// each on its share of the threads; the mesh does not depend on the
+/// number). Refused (`Error_kind::cannot_mesh`, naming the solid) when a
+/// solid has a cavity. When a solid's `make_hex_mesh()` fails, that error
+/// is returned, prefixed with the solid. `options.finish.progress` lines are
+/// prefixed with "[solid k] " when there are several solids.
+///
+/// \tparam WeavingPolicy a model of `WeavingPolicy`, copied for each solid
+template <class WeavingPolicy>
+Result<Make_hex_meshes_result> make_hex_meshes(Solid_decomposition& d, const WeavingPolicy& policy,
+                                               const Make_hex_mesh_options& options) {
+  const std::size_t n = d.solids.size();
+  for (std::size_t k = 0; k < n; ++k)
+    if (!d.solids[k].cavities.empty()) {
+      const Solid& s = d.solids[k];
+      const std::size_t c = std::size_t(s.cavities.front());
+      return Error(Error_kind::cannot_mesh,
+                   "solid " + std::to_string(k + 1) + " (outer shell: " +
+                       internal::shell_name(std::size_t(s.outer), d.shells[std::size_t(s.outer)]) + ") has " +
+                       std::to_string(s.cavities.size()) + " cavit" + (s.cavities.size() == 1 ? "y" : "ies") +
+                       " (first: " + internal::shell_name(c, d.shells[c]) +
+                       "); solids with cavities are not supported yet (they must be cut into balls first)");
+    }
+  const int T = internal::hex_geometry::thread_count(options.finish.threads);
+  const int workers = int((std::min)(std::size_t(T), (std::max)(n, std::size_t(1))));
+  const int per_solid = (std::max)(1, T / (std::max)(workers, 1));
+  std::vector<Quad_surface> surfaces(n);
+  std::vector<Result<Make_hex_mesh_result>> results(n, Result<Make_hex_mesh_result>(Error()));
+  std::mutex say_mutex;
+  std::atomic<std::size_t> next{0};
+  auto work = [&]() {
+    for (std::size_t k = next++; k < n; k = next++) {
+      surfaces[k] = d.shells[std::size_t(d.solids[k].outer)].surface;
+      Make_hex_mesh_options o = options;
+      o.finish.threads = per_solid;
+      if (options.finish.progress && n > 1)
+        o.finish.progress = [&, k](const std::string& line) {
+          std::lock_guard<std::mutex> lock(say_mutex);
+          options.finish.progress("[solid " + std::to_string(k + 1) + "] " + line);
+        };
+      Weave_visitor_base vis;
+      const WeavingPolicy own = policy;
+      results[k] = make_hex_mesh(surfaces[k], own, o, vis);
+    }
+  };
+  if (workers <= 1) {
+    work();
+  } else {
+    std::vector<std::thread> pool;
+    for (int t = 1; t < workers; ++t) pool.emplace_back(work);
+    work();
+    for (auto& th : pool) th.join();
+  }
+  Make_hex_meshes_result r;
+  r.valid = true;
+  Quality_report& Q = r.quality;
+  double sum = 0;
+  std::size_t in_range = 0;
+  for (std::size_t k = 0; k < n; ++k) {
+    if (!results[k])
+      return Error(results[k].error().kind, "solid " + std::to_string(k + 1) + ": " + results[k].error().message);
+    Make_hex_mesh_result& m = results[k].value();
+    const int off = int(r.mesh.points.size()), soff = int(r.surface.points.size());
+    r.first_node.push_back(r.mesh.points.size());
+    r.first_hex.push_back(r.mesh.hexes.size());
+    r.mesh.points.insert(r.mesh.points.end(), m.mesh.points.begin(), m.mesh.points.end());
+    if (m.mesh.on_surface.size() == m.mesh.points.size())
+      r.mesh.on_surface.insert(r.mesh.on_surface.end(), m.mesh.on_surface.begin(), m.mesh.on_surface.end());
+    else
+      r.mesh.on_surface.resize(r.mesh.points.size(), 0);
+    for (auto h : m.mesh.hexes) {
+      for (int& v : h) v += off;
+      r.mesh.hexes.push_back(h);
+      r.mesh.block.push_back(int(k) + 1);
+    }
+    r.surface.points.insert(r.surface.points.end(), surfaces[k].points.begin(), surfaces[k].points.end());
+    for (auto q : surfaces[k].quads) {
+      for (int& v : q) v += soff;
+      r.surface.quads.push_back(q);
+    }
+    r.valid = r.valid && m.validity.valid;
+    // the quality of all hexes from each solid's report
+    const Quality_report& q = m.quality;
+    if (Q.histogram_edges.empty()) {
+      Q.histogram_edges = q.histogram_edges;
+      Q.sj_histogram.assign(q.sj_histogram.size(), 0);
+      Q.sj_min = q.sj_min;
+    }
+    Q.hexes += q.hexes;
+    Q.sj_min = (std::min)(Q.sj_min, q.sj_min);
+    Q.inverted += q.inverted;
+    Q.below_0_2 += q.below_0_2;
+    Q.below_0_5 += q.below_0_5;
+    Q.condition_max = (std::max)(Q.condition_max, q.condition_max);
+    for (std::size_t i = 0; i < q.sj_histogram.size() && i < Q.sj_histogram.size(); ++i)
+      Q.sj_histogram[i] += q.sj_histogram[i];
+    for (double x : q.sj) {
+      Q.sj.push_back(x);
+      if (x >= -1 && x <= 1) {
+        sum += x;
+        ++in_range;
+      }
+    }
+    m.mesh = Hex_mesh();
+    r.solids.push_back(std::move(m));
+  }
+  Q.sj_mean = in_range ? sum / static_cast<double>(in_range) : 0.0;
+  return r;
+}
+
+/// \ingroup PkgWhiskerWeavingRef
+/// `make_hex_meshes()` with the default policy.
+inline Result<Make_hex_meshes_result> make_hex_meshes(Solid_decomposition& d, const Make_hex_mesh_options& options = {}) {
+  return make_hex_meshes(d, Default_weaving_policy(), options);
+}
+
+}  // namespace Whisker_weaving
+}  // namespace CGAL
+
+#endif

@@ -1,0 +1,97 @@
+"""Inputs of several closed components (solids.h) through whisker_weave.
+
+Several disjoint bodies are meshed independently into one mesh with a
+`block` cell array (1, 2, ...) per solid: the mesh read by VTK has only
+hexahedra, no inverted one, its boundary is the --surface-out surface, each
+block is one solid, and the report gives the components, solids and the
+quality per block. Cavities and inclusions are recognised and refused by
+name (exit 3); crossing shells and genus > 0 are rejected (exit 1).
+"""
+import json
+import os
+import subprocess
+import sys
+import tempfile
+
+import numpy as np
+import vtk
+from vtkmodules.util import numpy_support as ns
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from meshcheck import check_mesh  # noqa: E402
+
+BIN = os.path.join(os.environ["WW_BIN_DIR"], "whisker_weave")
+DATA = os.environ["WW_TEST_DATA"]
+MULTI = os.path.join(DATA, "multi")
+failures = []
+
+
+def check(cond, what):
+    if not cond:
+        failures.append(what)
+        print("FAIL:", what)
+
+
+def run(args, cwd):
+    p = subprocess.run([BIN] + args, cwd=cwd, capture_output=True, text=True, timeout=900)
+    return p.returncode, p.stdout, p.stderr
+
+
+def blocks_of(path):
+    r = vtk.vtkUnstructuredGridReader()
+    r.SetFileName(path)
+    r.ReadAllScalarsOn()
+    r.Update()
+    a = r.GetOutput().GetCellData().GetArray("block")
+    return None if a is None else ns.vtk_to_numpy(a).astype(int).ravel()
+
+
+# ---- several bodies: a mesh with a block each
+for name, solids in [("two_components.off", 2), ("two_parts.off", 2)]:
+    with tempfile.TemporaryDirectory() as d:
+        rc, out, err = run([os.path.join(MULTI, name), "-o", "m.vtk", "--surface-out", "s.off", "--report", "r.json",
+                            "--quiet"], d)
+        check(rc == 0, f"{name}: exit 0 (got {rc}: {err.strip()[-400:]})")
+        if rc != 0:
+            continue
+        rep = json.load(open(os.path.join(d, "r.json")))
+        check(rep["input"]["components"] == solids, f"{name}: report: {solids} components ({rep['input']})")
+        check(rep["input"]["solids"] == solids and rep["input"]["cavities"] == 0, f"{name}: report: solids, no cavity")
+        check(rep["input"]["genus"] == [0] * solids, f"{name}: report: genus per component")
+        check(len(rep["solids"]) == solids, f"{name}: report: quality per solid")
+        check(rep["mesh"]["valid"] and rep["mesh"]["blocks"] == solids, f"{name}: report: valid, {solids} blocks")
+        check(rep["mesh"]["euler_characteristic"] == solids, f"{name}: Euler characteristic {solids} (a ball each)")
+        only_hexes, cells, conforms, sj_min = check_mesh(os.path.join(d, "m.vtk"), os.path.join(d, "s.off"))
+        check(only_hexes and conforms, f"{name}: hexahedra only, boundary = the surface written")
+        check(sj_min > 0, f"{name}: no inverted hex (VTK sj min {sj_min})")
+        check(cells == rep["mesh"]["hexes"], f"{name}: {cells} cells = the report's hexes")
+        b = blocks_of(os.path.join(d, "m.vtk"))
+        check(b is not None, f"{name}: the mesh has a 'block' cell array")
+        if b is not None:
+            counts = [int((b == k + 1).sum()) for k in range(solids)]
+            check(counts == [s["hexes"] for s in rep["solids"]], f"{name}: block sizes {counts} = the report's")
+            check(sorted(set(b.tolist())) == list(range(1, solids + 1)), f"{name}: blocks 1..{solids}")
+        print(f"{name}: {cells} hexes in {solids} blocks, sj min {sj_min:.3f}, "
+              f"per solid {[(s['hexes'], round(s['sj_min'], 3)) for s in rep['solids']]}")
+
+# ---- recognised and refused by name
+for name, code, needles in [
+        ("hollow_box.off", 3, ["solid 1", "1 cavity", "component 2 (24 quads"]),
+        ("inclusion.off", 3, ["component 2 (24 quads", "lies inside component 1", "inclusion"]),
+        ("crossing.off", 1, ["component 1 (24 quads", "component 2 (24 quads", "cross each other"])]:
+    with tempfile.TemporaryDirectory() as d:
+        rc, out, err = run([os.path.join(MULTI, name), "-o", "m.vtk", "--surface-out", "s.off"], d)
+        check(rc == code, f"{name}: exit {code} (got {rc}: {err.strip()[-300:]})")
+        for n in needles:
+            check(n in err, f"{name}: the message says {n!r} ({err.strip()[-300:]!r})")
+        check(os.listdir(d) == [], f"{name}: no file written ({os.listdir(d)})")
+
+# ---- genus > 0 is still refused, naming the handle
+with tempfile.TemporaryDirectory() as d:
+    rc, out, err = run([os.path.join(DATA, "corpus", "genus", "torus.off"), "-o", "m.vtk"], d)
+    check(rc == 1 and "genus 1" in err, f"torus: exit 1 naming genus 1 (got {rc}: {err.strip()[-300:]})")
+
+if failures:
+    print(f"{len(failures)} failure(s)")
+    sys.exit(1)
+print("all solids checks passed")

@@ -45,6 +45,11 @@ add_subdirectory(benchmark/Whisker_weaving)
 if(BUILD_TESTING)
   add_subdirectory(test/Whisker_weaving)
 endif()
+# The reader fuzz driver (scripts/sanitize_check.sh turns it on; off for the normal build).
+option(WHISKER_WEAVING_BUILD_FUZZ "Build the reader fuzz driver test/Whisker_weaving/fuzz" OFF)
+if(WHISKER_WEAVING_BUILD_FUZZ)
+  add_subdirectory(test/Whisker_weaving/fuzz)
+endif()
 
 # ---------------------------------------------------------------- install
 include(GNUInstallDirs)

@@ -37,6 +37,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <fstream>
+#include <functional>
 #include <iostream>
 #include <map>
 #include <memory>
@@ -597,6 +598,21 @@ int main(int argc, char** argv) {
       return true;
     };
 
+    // the report's "quality" section; `more` adds keys before the histogram
+    auto write_quality = [&](const WW::Quality_report& q, const std::function<void()>& more) {
+      js.open("quality");
+      js.num("sj_min", q.sj_min);
+      js.num("sj_mean", q.sj_mean);
+      js.integer("inverted", long(q.inverted));
+      js.integer("below_0_2", long(q.below_0_2));
+      js.integer("below_0_5", long(q.below_0_5));
+      js.num("condition_max", q.condition_max);
+      more();
+      js.array("sj_histogram_edges", q.histogram_edges);
+      js.array("sj_histogram", q.sj_histogram);
+      js.close();
+    };
+
     // ---------------------------------------------------------------- read & validate
     double t = now();
     say("reading %s\n", opt.input.c_str());
@@ -684,16 +700,7 @@ int main(int argc, char** argv) {
       js.integer("euler_characteristic", euler);
       js.close();
       const WW::Quality_report& q = m.quality;
-      js.open("quality");
-      js.num("sj_min", q.sj_min);
-      js.num("sj_mean", q.sj_mean);
-      js.integer("inverted", long(q.inverted));
-      js.integer("below_0_2", long(q.below_0_2));
-      js.integer("below_0_5", long(q.below_0_5));
-      js.num("condition_max", q.condition_max);
-      js.array("sj_histogram_edges", q.histogram_edges);
-      js.array("sj_histogram", q.sj_histogram);
-      js.close();
+      write_quality(q, [] {});
       if (!m.valid) {
         const std::string msg = "no valid hex mesh: " + first_problem;
         if (opt.write_invalid && write_outputs(m.mesh, m.surface, 3, msg))
@@ -908,18 +915,10 @@ int main(int argc, char** argv) {
       js.array("problems", p);
     }
     js.close();
-    js.open("quality");
-    js.num("sj_min", q.sj_min);
-    js.num("sj_mean", q.sj_mean);
-    js.integer("inverted", long(q.inverted));
-    js.integer("below_0_2", long(q.below_0_2));
-    js.integer("below_0_5", long(q.below_0_5));
-    js.num("condition_max", q.condition_max);
-    js.integer("edge_splits", long(edge_splits));
-    js.integer("inverted_pillowed", long(inverted_pillows));
-    js.array("sj_histogram_edges", q.histogram_edges);
-    js.array("sj_histogram", q.sj_histogram);
-    js.close();
+    write_quality(q, [&] {
+      js.integer("edge_splits", long(edge_splits));
+      js.integer("inverted_pillowed", long(inverted_pillows));
+    });
 
     // back to the input's coordinates (the input's nodes bit for bit); the
     // quality and validity above are those of the unit-frame mesh

@@ -654,6 +654,12 @@ int main(int argc, char** argv) {
       for (const auto& n : d.notes)
         if (!opt.quiet) std::fprintf(stderr, "whisker_weave: note: %s\n", n.c_str());
       say("  %zu components: %zu solids, %zu cavities\n", d.shells.size(), d.solids.size(), cavities);
+      // an odd count has no conforming all-hex mesh: rejected, as for one body
+      if (opt.fixed_surface)
+        for (std::size_t k = 0; k < d.shells.size(); ++k)
+          if (!d.shells[k].report.even)
+            return fail(1, "input rejected: component " + std::to_string(k + 1) + ": " +
+                               WW::check_even(d.shells[k].report).message + " (--fixed-surface forbids making it even)");
       t = now();
       say("meshing %zu solids\n", d.solids.size());
       WW::Make_hex_mesh_options mo;

@@ -86,6 +86,32 @@ for name, code, needles in [
             check(n in err, f"{name}: the message says {n!r} ({err.strip()[-300:]!r})")
         check(os.listdir(d) == [], f"{name}: no file written ({os.listdir(d)})")
 
+# ---- --fixed-surface: an odd component is rejected (exit 1) as a single odd surface is
+with tempfile.TemporaryDirectory() as d:
+    odd = os.path.join(d, "odd_and_box.off")
+    pts, faces = [], []
+    for path, shift in [(os.path.join(DATA, "corpus", "good", "box_1x1x1.off"), 0.0),
+                        (os.path.join(DATA, "corpus", "bad", "odd_quad_count.off"), 10.0)]:
+        toks = [t for line in open(path) for t in line.split("#")[0].split()]
+        nv, nf = int(toks[1]), int(toks[2])
+        off = len(pts)
+        pts += [[float(toks[4 + 3 * i]) + shift, float(toks[5 + 3 * i]), float(toks[6 + 3 * i])] for i in range(nv)]
+        k = 4 + 3 * nv
+        for _ in range(nf):
+            n = int(toks[k])
+            faces.append([off + int(x) for x in toks[k + 1:k + 1 + n]])
+            k += 1 + n
+    with open(odd, "w") as f:
+        f.write("OFF\n%d %d 0\n" % (len(pts), len(faces)))
+        f.writelines("%r %r %r\n" % tuple(p) for p in pts)
+        f.writelines("%d %s\n" % (len(q), " ".join(map(str, q))) for q in faces)
+    rc, out, err = run([odd, "--fixed-surface", "-o", "m.vtk"], d)
+    check(rc == 1 and "component 2" in err and "odd" in err,
+          f"odd component with --fixed-surface: exit 1 naming it (got {rc}: {err.strip()[-300:]})")
+    check(not os.path.exists(os.path.join(d, "m.vtk")), "odd component with --fixed-surface: no mesh written")
+    rc, out, err = run([odd, "-o", "m2.vtk", "--quiet"], d)
+    check(rc == 0, f"odd component without --fixed-surface: made even and meshed (got {rc}: {err.strip()[-300:]})")
+
 # ---- genus > 0 is still refused, naming the handle
 with tempfile.TemporaryDirectory() as d:
     rc, out, err = run([os.path.join(DATA, "corpus", "genus", "torus.off"), "-o", "m.vtk"], d)

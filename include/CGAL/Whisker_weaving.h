@@ -22,6 +22,7 @@
 #include <CGAL/Whisker_weaving/Error.h>
 #include <CGAL/Whisker_weaving/Quad_surface.h>
 #include <CGAL/Whisker_weaving/Hex_mesh.h>
+#include <CGAL/Whisker_weaving/coordinate_frame.h>
 #include <CGAL/Whisker_weaving/generators.h>
 #include <CGAL/Whisker_weaving/validate_surface.h>
 #include <CGAL/Whisker_weaving/surface_stc.h>
@@ -49,6 +50,7 @@
 #  endif
 #  if __has_include(<CGAL/Whisker_weaving/make_hex_mesh.h>)
 #    include <CGAL/Whisker_weaving/make_hex_mesh.h>
+#    include <CGAL/Whisker_weaving/solids.h>
 #  endif
 #endif
 

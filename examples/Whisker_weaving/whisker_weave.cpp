@@ -258,15 +258,6 @@ struct Cleanup_signals_blocked {
 };
 
 // ------------------------------------------------------------------ file checks
-const char* file_kind(mode_t m) {
-  if (S_ISDIR(m)) return "a directory";
-  if (S_ISFIFO(m)) return "a FIFO";
-  if (S_ISCHR(m)) return "a character device";
-  if (S_ISBLK(m)) return "a block device";
-  if (S_ISSOCK(m)) return "a socket";
-  return "a special file";
-}
-
 // "a/b.vtk" -> "a", "b.vtk" -> ".", "/b.vtk" -> "/"
 std::string folder_of(const std::string& path) {
   const auto slash = path.find_last_of('/');
@@ -353,7 +344,7 @@ std::string output_problem(const std::string& option, const std::string& path) {
     return "the file name of " + option + " is too long (" + std::to_string(name.size()) + " bytes; at most " +
            std::to_string(name_max) + ")";
   if (::stat(path.c_str(), &st) == 0 && !S_ISREG(st.st_mode))
-    return what + " exists and is " + file_kind(st.st_mode) + ", not a regular file";
+    return what + " exists and is " + WW::internal::file_kind(st.st_mode) + ", not a regular file";
   return "";
 }
 
@@ -534,15 +525,6 @@ int main(int argc, char** argv) {
     finish_report();
     return code;
   };
-
-  // only a regular file: a FIFO would block the reading, a device such as
-  // /dev/zero would be read without end (stat() never blocks)
-  {
-    struct stat st;
-    if (::stat(opt.input.c_str(), &st) == 0 && !S_ISREG(st.st_mode))
-      return fail(1, "input rejected: cannot read '" + opt.input + "': it is " + file_kind(st.st_mode) +
-                         ", not a regular file");
-  }
 
   try {
     // ---------------------------------------------------------------- writing

@@ -111,25 +111,8 @@ inline double winding_number(const Quad_surface& s, const Point_3d& p) {
   return w / (4 * 3.14159265358979323846);
 }
 
-inline double enclosed_volume(const Quad_surface& s) {
-  // divergence theorem on the triangles (0,1,2), (0,2,3), relative to the first point
-  if (s.points.empty()) return 0;
-  const Point_3d o = s.points.front();
-  double v = 0;
-  for (const auto& q : s.quads) {
-    Point_3d p[4];
-    for (int i = 0; i < 4; ++i)
-      for (int a = 0; a < 3; ++a) p[i][a] = s.points[std::size_t(q[std::size_t(i)])][a] - o[a];
-    auto tri = [](const Point_3d& x, const Point_3d& y, const Point_3d& z) {
-      return x[0] * (y[1] * z[2] - y[2] * z[1]) - x[1] * (y[0] * z[2] - y[2] * z[0]) + x[2] * (y[0] * z[1] - y[1] * z[0]);
-    };
-    v += tri(p[0], p[1], p[2]) + tri(p[0], p[2], p[3]);
-  }
-  return v / 6;
-}
-
 inline std::string shell_name(std::size_t k, const Shell& s) {
-  return "component " + std::to_string(k + 1) + " (" + std::to_string(s.surface.quads.size()) +
+  return "component " + std::to_string(k + 1) + " (" + std::to_string(s.faces.size()) +
          " quads, input faces from " + std::to_string(s.faces.front()) + ")";
 }
 
@@ -163,7 +146,7 @@ inline Result<Solid_decomposition> decompose_into_solids(const Polygon_soup& sou
     s.report = whole.value().report;
     s.faces.resize(soup.faces.size());
     std::iota(s.faces.begin(), s.faces.end(), std::size_t(0));
-    s.input_volume = internal::enclosed_volume(s.surface) * (s.report.was_inward ? -1 : 1);
+    s.input_volume = s.report.enclosed_volume * (s.report.was_inward ? -1 : 1);
     s.solid = 0;
     d.shells.push_back(std::move(s));
     d.solids.push_back(Solid{0, {}});
@@ -212,12 +195,11 @@ inline Result<Solid_decomposition> decompose_into_solids(const Polygon_soup& sou
     s.faces = comp_faces[k];
     Result<Validated_surface> v = validate_surface(sub, options);
     if (!v) {
-      s.surface.quads.resize(s.faces.size());
       return Error(v.error().kind, internal::shell_name(k, s) + ": " + v.error().message);
     }
     s.surface = v.value().surface;
     s.report = v.value().report;
-    s.input_volume = internal::enclosed_volume(s.surface) * (s.report.was_inward ? -1 : 1);
+    s.input_volume = s.report.enclosed_volume * (s.report.was_inward ? -1 : 1);
     d.shells.push_back(std::move(s));
   }
   // ---- containment: inside[a][b] when component a lies inside component b

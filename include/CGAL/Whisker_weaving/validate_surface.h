@@ -46,6 +46,7 @@ struct Surface_report {
   bool repaired_orientation = false;  ///< whether some quads were reversed to agree with their neighbours
   std::size_t flipped_quads = 0;      ///< how many quads were reversed to agree with their neighbours
   bool was_inward = false;            ///< whether the (majority) orientation of the input was inward
+  double enclosed_volume = 0;         ///< the volume the surface encloses (positive: once oriented outward)
   std::vector<std::string> notes;     ///< what was repaired or ignored, in words
 };
 
@@ -566,6 +567,7 @@ inline Result<Validated_surface> validate_surface(const Polygon_soup& soup, cons
                      " times its bounding box diagonal cubed (at most " + format_number(max_zero_volume) +
                      " counts as zero): a flat or folded-flat surface, closed but around nothing (bounding box " +
                      format_point(lo) + " to " + format_point(hi) + ", " + plural(nf, "quad", "quads") + ")");
+  report.enclosed_volume = std::abs(volume6) / 6 * diag * diag * diag;
   if (volume6 < 0) {
     report.was_inward = true;
     for (auto& q : quads) std::swap(q[1], q[3]);

@@ -41,6 +41,18 @@ namespace CGAL {
 namespace Whisker_weaving {
 namespace internal {
 
+#if defined(__unix__) || defined(__APPLE__)
+/// what a file that is not a regular one is, in words ("a FIFO", ...)
+inline const char* file_kind(mode_t m) {
+  return S_ISDIR(m)    ? "a directory"
+         : S_ISFIFO(m) ? "a FIFO"
+         : S_ISCHR(m)  ? "a character device"
+         : S_ISBLK(m)  ? "a block device"
+         : S_ISSOCK(m) ? "a socket"
+                       : "a special file";
+}
+#endif
+
 // ------------------------------------------------------------------ scanning
 
 /// At most this many elements are reserved up front, whatever a file's header claims.
@@ -1044,6 +1056,17 @@ inline Result<Polygon_soup> read_polygon_soup(std::istream& in, const std::strin
 /// (or a relative one before the first vertex), a MEDIT index below 1 or an
 /// undefined Gmsh node tag.
 inline Result<Polygon_soup> read_polygon_soup(const std::string& path) {
+#if defined(__unix__) || defined(__APPLE__)
+  {
+    // only a regular file: opening a FIFO would block, a device (/dev/zero)
+    // would be read without end (checked before opening, which never blocks,
+    // and before the extension, which a device usually lacks)
+    struct stat st;
+    if (::stat(path.c_str(), &st) == 0 && !S_ISREG(st.st_mode))
+      return Error(Error_kind::unreadable_file,
+                   "cannot read '" + path + "': it is " + internal::file_kind(st.st_mode) + ", not a regular file");
+  }
+#endif
   const std::string ext = internal::extension_of(path);
   const std::string f = internal::normalized_format(ext);
   if (f != "off" && f != "obj" && f != "vtk" && f != "msh" && f != "mesh")
@@ -1051,23 +1074,6 @@ inline Result<Polygon_soup> read_polygon_soup(const std::string& path) {
                  "cannot read '" + path + "': unsupported format " +
                      (ext.empty() ? std::string("(no file extension)") : "'" + ext + "'") +
                      " (supported: " + internal::supported_formats() + ")");
-#if defined(__unix__) || defined(__APPLE__)
-  {
-    // only a regular file: opening a FIFO would block, a device (/dev/zero)
-    // would be read without end (checked before opening, which never blocks)
-    struct stat st;
-    if (::stat(path.c_str(), &st) == 0 && !S_ISREG(st.st_mode)) {
-      const char* what = S_ISDIR(st.st_mode)    ? "a directory"
-                         : S_ISFIFO(st.st_mode) ? "a FIFO"
-                         : S_ISCHR(st.st_mode)  ? "a character device"
-                         : S_ISBLK(st.st_mode)  ? "a block device"
-                         : S_ISSOCK(st.st_mode) ? "a socket"
-                                                : "a special file";
-      return Error(Error_kind::unreadable_file,
-                   "cannot read '" + path + "': it is " + what + ", not a regular file");
-    }
-  }
-#endif
   errno = 0;
   std::ifstream in(path, std::ios::in | std::ios::binary);
   if (!in) {

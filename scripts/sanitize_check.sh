@@ -110,6 +110,9 @@ run_weave() {
   if [ "$verdict" = ok ] && [ "$kind" = bad ] && [ -n "$(ls -A "$dir")" ]; then
     verdict="FAIL: files left behind: $(ls -A "$dir" | tr '\n' ' ')"
   fi
+  if [ "$verdict" = ok ] && [ "$kind" = refused ] && [ -e "$dir/out.vtk" ]; then
+    verdict="FAIL: a mesh was written"
+  fi
   if [ "$verdict" = ok ] && [ "$kind" = good ] && [ ! -s "$dir/out.vtk" ]; then
     verdict="FAIL: no mesh written"
   fi
@@ -137,7 +140,8 @@ for f in "$DATA"/bad/*; do
     run_weave bad "bad/$b" 1
   fi
 done
-run_weave bad genus/torus.off 1
+# a solid with a through-hole under --fixed-surface: cut, then refused (exit 3)
+run_weave refused genus/torus.off 3 --fixed-surface
 
 echo "== (b) small surfaces (expected: exit 0)"
 # times under ASan+UBSan: doc/Whisker_weaving/sanitize.md. The large good
@@ -148,6 +152,8 @@ for f in "$DATA"/small/*.off; do run_weave good "small/$(basename "$f")" 0; done
 for b in box_1x1x1 box_2x2x2 box_2x2x2_one_flipped box_3x4x5 box_6x2x3 box_10x10x10 bent_pipe $LARGE; do
   run_weave good "good/$b.off" 0
 done
+# a solid with a through-hole: cut along a disc, meshed, glued (handles.h)
+run_weave good ../genus/ring.off 0
 
 echo "== (c) fuzz smoke of the readers: $ITERATIONS mutants, seed $FUZZ_SEED (waiting for it)"
 set +e

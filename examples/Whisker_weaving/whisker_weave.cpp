@@ -601,14 +601,17 @@ int main(int argc, char** argv) {
     WW::Result<WW::Polygon_soup> soup = WW::read_polygon_soup(opt.input);
     if (!soup) return fail(1, "input rejected: " + soup.error().message);
     // the closed components, validated, and the solids they bound (solids.h)
-    WW::Result<WW::Solid_decomposition> dec = WW::decompose_into_solids(soup.value());
+    // a shell of genus g > 0 (g through-holes) is accepted: cut into a ball (handles.h)
+    WW::Validation_options validation;
+    validation.allow_handles = true;
+    WW::Result<WW::Solid_decomposition> dec = WW::decompose_into_solids(soup.value(), validation);
     if (!dec) {
       // an inclusion (a shell inside a solid, oriented like it) is valid input not meshed yet
       if (dec.error().kind == WW::Error_kind::cannot_mesh) return fail_reported(3, "cannot mesh: " + dec.error().message);
       return fail(1, "input rejected: " + dec.error().message);
     }
-    if (dec.value().shells.size() > 1) {
-      // ---------------------------------------------------------------- several components
+    if (dec.value().shells.size() > 1 || dec.value().shells.front().report.genus > 0) {
+      // ---------------------------------------------------------------- several components, or handles
       WW::Solid_decomposition& d = dec.value();
       seconds["validate"] = now() - t;
       std::size_t quads = 0, vertices = 0, cavities = 0;
@@ -666,12 +669,21 @@ int main(int argc, char** argv) {
         if (!r.validity.valid && first_problem.empty())
           first_problem = "solid " + std::to_string(k + 1) + ": " +
                           (r.validity.problems.empty() ? std::string("invalid mesh") : r.validity.problems.front());
-        char buf[512];
+        std::string cuts;
+        for (const WW::Cut_disc& c : r.cuts) {
+          char cb[160];
+          std::snprintf(cb, sizeof cb, "%s{\"loop_edges\": %zu, \"disc_quads\": %zu}", cuts.empty() ? "" : ", ",
+                        c.loop_edges, c.disc_quads);
+          cuts += cb;
+        }
+        char buf[1024];
         std::snprintf(buf, sizeof buf,
-                      "{\"block\": %zu, \"quads\": %zu, \"surface_modified\": %s, \"hexes\": %zu, \"valid\": %s, "
+                      "{\"block\": %zu, \"quads\": %zu, \"genus\": %d, \"cuts\": [%s], \"surface_modified\": %s, "
+                      "\"hexes\": %zu, \"valid\": %s, "
                       "\"padding_layers\": %d, \"sj_min\": %.10g, \"sj_mean\": %.10g, \"inverted\": %zu, "
                       "\"condition_max\": %.10g}",
                       k + 1, d.shells[std::size_t(d.solids[k].outer)].surface.quads.size(),
+                      d.shells[std::size_t(d.solids[k].outer)].report.genus, cuts.c_str(),
                       r.simplify.modified ? "true" : "false", hexes, r.validity.valid ? "true" : "false",
                       r.finish.padding_layers, r.quality.sj_min, r.quality.sj_mean, r.quality.inverted,
                       r.quality.condition_max);

@@ -50,6 +50,7 @@
 #  endif
 #  if __has_include(<CGAL/Whisker_weaving/make_hex_mesh.h>)
 #    include <CGAL/Whisker_weaving/make_hex_mesh.h>
+#    include <CGAL/Whisker_weaving/handles.h>
 #    include <CGAL/Whisker_weaving/solids.h>
 #  endif
 #endif

@@ -18,6 +18,7 @@
 #include <cstdint>
 #include <limits>
 #include <map>
+#include <unordered_set>
 #include <string>
 #include <unordered_map>
 #include <utility>
@@ -35,6 +36,10 @@ struct Validity_report {
   std::vector<std::string> problems;
   /// V - E + F - H of the cell complex (V counts the nodes used by hexes); 1 for a ball
   long euler_characteristic = 0;
+  /// the Euler characteristic the mesh must have: half that of the surface
+  /// given to `check_hex_mesh()` (else of the mesh's boundary); 1 for a
+  /// ball, 1 - g for a handlebody of genus g, summed over the solids
+  long solid_euler_characteristic = 1;
   /// V - E + F of the boundary quads; 2 for a sphere
   long boundary_euler_characteristic = 0;
   /// faces in exactly one hex
@@ -77,8 +82,25 @@ struct Validity_problem_log {
   }
 };
 
-
-
+/// The Euler characteristic of the solid a closed surface bounds: half the
+/// surface's (V - E + F over its used nodes, edges and quads): 1 for a
+/// sphere, 0 for a torus, 1 - g for genus g, summed over components.
+inline long solid_euler_characteristic(const std::vector<std::array<int, 4>>& quads, std::size_t nodes) {
+  std::vector<char> used(nodes, 0);
+  std::unordered_set<std::uint64_t> edges;
+  edges.reserve(2 * quads.size() + 16);
+  long V = 0;
+  for (const auto& q : quads)
+    for (int i = 0; i < 4; ++i) {
+      if (q[i] >= 0 && std::size_t(q[i]) < nodes && !used[std::size_t(q[i])]) {
+        used[std::size_t(q[i])] = 1;
+        ++V;
+      }
+      edges.insert(edge_key(q[i], q[(i + 1) % 4]));
+    }
+  const long chi = V - static_cast<long>(edges.size()) + static_cast<long>(quads.size());
+  return chi / 2;
+}
 
 // true when quads a and b (same node set) have the same cyclic orientation
 inline bool validity_same_orientation(const std::array<int, 4>& a, const std::array<int, 4>& b) {
@@ -102,7 +124,9 @@ inline bool validity_same_orientation(const std::array<int, 4>& a, const std::ar
 ///    (boundary edge);
 ///  - the boundary quads form a closed 2-manifold (every boundary edge in
 ///    exactly two boundary quads);
-///  - Euler characteristic V - E + F - H equal to 1 (a ball);
+///  - Euler characteristic V - E + F - H equal to half that of the surface
+///    (1 for a ball, 0 for a solid torus; without `surface`, of the mesh's
+///    boundary): a hex mesh of a solid has half its boundary's;
 ///  - when `surface` is given, the boundary quads equal the surface's quads,
 ///    matched **by node coordinates** as `hexcheck.py` does (coordinates
 ///    rounded to 1e-7 times the largest extent of the bounding box of both),
@@ -235,10 +259,23 @@ inline Validity_report check_hex_mesh(const Hex_mesh& mesh, const Quad_surface* 
   rep.euler_characteristic =
       static_cast<long>(nused) - static_cast<long>(nedges) + static_cast<long>(nfaces) -
       static_cast<long>(H);
-  if (rep.euler_characteristic != 1)
+  // A hex mesh of a solid has half the Euler characteristic of its boundary
+  // (1 for a ball, 0 for a solid torus, 1 - g for genus g, 2 for a ball with
+  // a cavity): that of the given surface, else of the mesh's own boundary.
+  if (!surface) {
+    std::vector<std::array<int, 4>> boundary;
+    for (std::size_t h = 0; h < H; ++h)
+      for (int lf = 0; lf < 6; ++lf)
+        if (face_hexes[hex_face[h][lf]].size() == 1) boundary.push_back(internal::hex_face_nodes(mesh.hexes[h], lf));
+    rep.solid_euler_characteristic = internal::solid_euler_characteristic(boundary, N);
+  } else {
+    rep.solid_euler_characteristic = internal::solid_euler_characteristic(surface->quads, surface->points.size());
+  }
+  if (rep.euler_characteristic != rep.solid_euler_characteristic)
     log.add("euler_characteristic", "the Euler characteristic V-E+F-H is " +
-                                        std::to_string(rep.euler_characteristic) +
-                                        ", not 1 (the mesh is not a ball)");
+                                        std::to_string(rep.euler_characteristic) + ", not " +
+                                        std::to_string(rep.solid_euler_characteristic) +
+                                        (surface ? " (half the surface's)" : " (half the boundary's)"));
 
   // ---- how two hexes meet
   {

@@ -553,6 +553,9 @@ struct Resolve_report {
   double seconds = 0;
   /// what could not be done, in words
   std::vector<std::string> notes;
+  /// for each surface node, its mesh node after the resolution (a boundary
+  /// layer gives every surface node its own)
+  std::vector<int> surface_node_map;
 };
 
 namespace internal {
@@ -579,10 +582,10 @@ inline void rd_say(Progress_lines& progress, const Resolve_options& opt, std::si
 }
 
 inline std::size_t rd_one_by_one(Hex_mesh& mesh, bool meets, const Resolve_options& opt, std::size_t& budget,
-                                 Progress_lines& progress) {
+                                 Progress_lines& progress, long solid_euler = 1) {
   std::size_t inserted = 0;
   std::set<std::vector<int>> hopeless;
-  Topology_defects cur = topology_defects(mesh);
+  Topology_defects cur = topology_defects(mesh, solid_euler);
   while (budget > 0) {
     auto bad = meets ? find_non_simplicial_meets(mesh) : find_non_distinct_sup_cells(mesh);
     const Face_hexes fh(mesh);
@@ -784,10 +787,10 @@ inline std::size_t rd_split_nodes_by_gluing(
 // gluing (`rd_split_nodes_by_gluing()`), and the matching leaving the fewest
 // topological defects is kept when it lowers their number. One face at a
 // time, until none improves. Returns the number of faces separated.
-inline std::size_t rd_separate_overfull_faces(Hex_mesh& mesh) {
+inline std::size_t rd_separate_overfull_faces(Hex_mesh& mesh, long solid_euler = 1) {
   std::size_t separated = 0;
   std::set<std::array<int, 4>> hopeless;
-  Topology_defects cur = topology_defects(mesh);
+  Topology_defects cur = topology_defects(mesh, solid_euler);
   while (cur.overfull_faces > 0) {
     const auto nh = rd_node_hexes(mesh);
     std::map<std::array<int, 4>, std::vector<std::pair<int, int>>> occurrences;
@@ -886,6 +889,8 @@ inline Result<Resolve_report> resolve_degeneracies(Hex_mesh& mesh, const Quad_su
   const auto t0 = std::chrono::steady_clock::now();
   Resolve_report rep;
   rep.hexes_before = mesh.hexes.size();
+  // the Euler characteristic of the solid (1 for a ball): half the surface's
+  const long solid_euler = internal::solid_euler_characteristic(surface.quads, surface.points.size());
   std::vector<int> map;
   if (options.surface_node_map) map = *options.surface_node_map;
   else {
@@ -932,19 +937,19 @@ inline Result<Resolve_report> resolve_degeneracies(Hex_mesh& mesh, const Quad_su
       std::size_t n = 0;
       if (options.group_meets) {
         std::size_t g;
-        internal::Topology_defects cur = internal::topology_defects(mesh);
+        internal::Topology_defects cur = internal::topology_defects(mesh, solid_euler);
         while ((g = internal::rd_grouped_meets(mesh, options, budget, cur, progress)) > 0) {
           n += g;
           rep.grouped_pillows += g;
         }
       }
-      n += internal::rd_one_by_one(mesh, true, options, budget, progress);
+      n += internal::rd_one_by_one(mesh, true, options, budget, progress, solid_euler);
       rep.pillows += n;
       if (n) changed = true;
     }
     // (4) non-distinct sup-cells
     if (!find_non_distinct_sup_cells(mesh).empty()) {
-      const std::size_t n = internal::rd_one_by_one(mesh, false, options, budget, progress);
+      const std::size_t n = internal::rd_one_by_one(mesh, false, options, budget, progress, solid_euler);
       rep.pillows += n;
       if (n) changed = true;
     }
@@ -954,7 +959,7 @@ inline Result<Resolve_report> resolve_degeneracies(Hex_mesh& mesh, const Quad_su
                         static_cast<int>(rep.boundary_layers) >= options.max_boundary_layers);
     // (5) overfull faces, when no pillow helped any more: un-identification
     if (!clean && !changed && options.separate_overfull_faces) {
-      const std::size_t n = internal::rd_separate_overfull_faces(mesh);
+      const std::size_t n = internal::rd_separate_overfull_faces(mesh, solid_euler);
       rep.separated_faces += n;
       if (n) changed = true;
     }
@@ -965,6 +970,7 @@ inline Result<Resolve_report> resolve_degeneracies(Hex_mesh& mesh, const Quad_su
   rep.non_simplicial_meets.remaining = find_non_simplicial_meets(mesh).size();
   rep.non_distinct_sup_cells.remaining = find_non_distinct_sup_cells(mesh).size();
   rep.hexes_after = mesh.hexes.size();
+  rep.surface_node_map = map;
   const Validity_report v = check_hex_mesh(mesh, &surface, true);
   rep.valid = v.valid;
   if (!v.valid) rep.notes = v.problems;

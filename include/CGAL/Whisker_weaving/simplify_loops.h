@@ -471,6 +471,46 @@ class Loop_simplifier {
 
   Loop_simplifier(Quad_surface& s, const Simplify_options& o) : s_(s), opt_(o) {}
 
+  /// Leaves `quads` (each with its node order) and the nodes `nodes[v] != 0`
+  /// as they are: no collapse merges or moves such a node, no pillow takes
+  /// such a quad, smoothing skips the nodes (the two copies of a cut disc,
+  /// handles.h). Other quads may gain or lose frozen nodes as corners.
+  void freeze(const std::vector<char>& nodes, const std::vector<std::array<int, 4>>& quads,
+              const std::vector<std::pair<int, int>>& twins = {}) {
+    frozen_ = nodes;
+    frozen_quads_ = quads;
+    twin_.assign(s_.points.size(), -1);
+    for (const auto& tw : twins) {
+      twin_[std::size_t(tw.first)] = tw.second;
+      twin_[std::size_t(tw.second)] = tw.first;
+    }
+    disc_node_.assign(s_.points.size(), 0);
+    for (const auto& q : quads)
+      for (int v : q) disc_node_[std::size_t(v)] = 1;
+    {
+      std::vector<char> in_surface(s_.points.size(), 0);
+      std::vector<std::array<int, 4>> fq = quads;
+      std::sort(fq.begin(), fq.end());
+      for (const auto& q : s_.quads)
+        if (!std::binary_search(fq.begin(), fq.end(), q))
+          for (int v : q) in_surface[std::size_t(v)] = 1;
+      // a disc node also in a quad of the solid's surface: a loop node
+      for (std::size_t v = 0; v < disc_node_.size(); ++v)
+        if (disc_node_[v] && in_surface[v]) disc_node_[v] = 2;
+    }
+    frozen_points_.clear();
+    for (std::size_t v = 0; v < frozen_.size() && v < s_.points.size(); ++v)
+      if (frozen_[v]) frozen_points_.push_back({v, s_.points[v]});
+  }
+  /// accept a closed surface of genus > 0 (its loops made simple; the
+  /// quad count may stay odd)
+  void allow_handles() { allow_handles_ = true; }
+  /// after `run()`: the final index of each input node (-1: removed)
+  const std::vector<int>& node_map() const { return node_map_; }
+  /// after `run()`: the frozen quads as they are now (input numbering:
+  /// apply `node_map()`); mirrored collapses remove some
+  const std::vector<std::array<int, 4>>& frozen_quads() const { return frozen_quads_; }
+
   Result<Simplify_report> run() {
     const auto t0 = std::chrono::steady_clock::now();
     Simplify_report rep;
@@ -485,7 +525,8 @@ class Loop_simplifier {
                                                         std::to_string(adj.number_of_nonmanifold_edges) +
                                                         " non-manifold edges");
       const long long chi = count_used_vertices() - adj.number_of_edges + (long long)s_.quads.size();
-      if (chi != 2)
+      chi_ = chi;
+      if (chi != 2 && !(allow_handles_ && chi < 2))
         return Error(Error_kind::genus_not_zero,
                      "simplify_loops: Euler characteristic " + std::to_string(chi) + " (a sphere has 2)");
     }
@@ -500,6 +541,8 @@ class Loop_simplifier {
       r.quads = s_.quads.size();
       r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     };
+    node_map_.resize(s_.points.size());
+    for (std::size_t v = 0; v < node_map_.size(); ++v) node_map_[v] = int(v);
     if (stc.self_intersection_quads.empty() && s_.quads.size() % 2 == 0 && doublet_nodes(s_).empty()) {
       rep.self_intersection_quads_after = 0;
       rep.loops_after = rep.loops_before;
@@ -518,6 +561,8 @@ class Loop_simplifier {
     }
     inc_ = vertex_incidences(s_);
     rep.doublets = remove_doublets();
+    if (!frozen_intact())
+      return Error(Error_kind::cannot_mesh, "simplify_loops: a node in only two quads next to a frozen region");
     if (rep.doublets > 0) {
       rep.modified = true;
       stc = compute_surface_stc(s_, false);
@@ -525,6 +570,7 @@ class Loop_simplifier {
     const int cap = opt_.max_iterations > 0 ? opt_.max_iterations
                                             : int(stc.self_intersection_quads.size()) + 16;
     int previous = int(stc.self_intersection_quads.size());
+    int previous_frozen = frozen_self_intersections(stc);
     for (int iter = 0;; ++iter) {
       if (stc.self_intersection_quads.empty()) break;
       if (iter >= cap)
@@ -535,16 +581,18 @@ class Loop_simplifier {
       if (!step(stc)) return Error(Error_kind::cannot_mesh, "simplify_loops: no collapsible self-intersection quad");
       rep.modified = true;
       stc = compute_surface_stc(s_, false);
-      const int now = int(stc.self_intersection_quads.size());
-      if (now >= previous)
+      const int now = int(stc.self_intersection_quads.size()), now_frozen = frozen_self_intersections(stc);
+      if (now > previous || (now == previous && now_frozen >= previous_frozen))
         return Error(Error_kind::internal, "simplify_loops: a collapse did not reduce the self-intersections (" +
                                                std::to_string(previous) + " -> " + std::to_string(now) + ")");
       previous = now;
+      previous_frozen = now_frozen;
     }
     smooth();
     // compact
     {
       std::vector<int> map = compact_points(s_);
+      for (std::size_t v = 0; v < node_map_.size(); ++v) node_map_[v] = map[v];
       std::vector<int> kind(s_.points.size(), 0);
       for (std::size_t v = 0; v < map.size(); ++v)
         if (map[v] >= 0 && v < kind_.size()) kind[map[v]] = kind_[v];
@@ -560,7 +608,7 @@ class Loop_simplifier {
     {
       Quad_adjacency adj = build_quad_adjacency(s_);
       const long long chi = (long long)s_.points.size() - adj.number_of_edges + (long long)s_.quads.size();
-      if (!adj.is_closed_manifold() || !adj.is_consistently_oriented() || chi != 2)
+      if (!adj.is_closed_manifold() || !adj.is_consistently_oriented() || chi != chi_)
         return Error(Error_kind::internal, "simplify_loops: the modified surface is not a closed oriented sphere");
       for (const auto& q : s_.quads)
         for (int i = 0; i < 4; ++i)
@@ -568,7 +616,7 @@ class Loop_simplifier {
             if (q[i] == q[j]) return Error(Error_kind::internal, "simplify_loops: a quad with a repeated node");
       // on a sphere two simple closed loops cross an even number of times, so
       // no self-intersection implies an even quad count
-      if (s_.quads.size() % 2 != 0)
+      if (s_.quads.size() % 2 != 0 && chi_ == 2)
         return Error(Error_kind::internal, "simplify_loops: odd quad count without self-intersections");
     }
     finish(rep);
@@ -639,7 +687,7 @@ class Loop_simplifier {
     inc_ = vertex_incidences(s_);
     std::vector<double> best_cost(s_.quads.size(), 0);
     for (int r : stc.self_intersection_quads) best_cost[r] = std::min(valence_cost(r, 0), valence_cost(r, 1));
-    Candidate best;
+    std::vector<Candidate> candidates;
     for (int q : stc.self_intersection_quads) {
       const int L = stc.quad_loops[q][0];
       const Surface_loop& loop = stc.loops[L];
@@ -673,12 +721,91 @@ class Loop_simplifier {
           }
         }
         const double score = opt_.pillow_penalty * pillows + cost - opt_.split_weight * bonus;
-        if (score < best.score) { best.quad = q; best.diagonal = d; best.pillow_first = pillow_first; best.score = score; }
+        Candidate c;
+        c.quad = q; c.diagonal = d; c.pillow_first = pillow_first; c.score = score;
+        candidates.push_back(c);
       }
     }
-    if (best.quad < 0) return false;
-    perform(best);
-    return true;
+    // the lowest score first (the first of equals)
+    std::stable_sort(candidates.begin(), candidates.end(),
+                     [](const Candidate& a, const Candidate& b) { return a.score < b.score; });
+    if (frozen_points_.empty()) {
+      if (candidates.empty()) return false;
+      perform(candidates.front());
+      return true;
+    }
+    // with a frozen region: the best candidate that leaves it as it is
+    const int before = int(stc.self_intersection_quads.size());
+    const int frozen_before = frozen_self_intersections(stc);
+    for (const Candidate& c : candidates) {
+      const auto Q = s_.quads[c.quad];
+      const int A = Q[c.diagonal], C = Q[(c.diagonal + 2) % 4];
+      const bool disc_quad = is_frozen_quad(Q);
+      // a collapse may merge a node into a frozen one (which stays in
+      // place), never two frozen ones, never a frozen into another; a disc
+      // quad only with its twin on the other copy (mirrored)
+      if (!disc_quad && ((is_frozen(A) && is_frozen(C)) || (c.pillow_first && (is_frozen(A) || is_frozen(C))))) {
+        continue;
+      }
+      const State saved = save();
+      bool ok = disc_quad ? perform_mirrored(c) : (perform(c), true);
+      ok = ok && frozen_intact();
+      if (ok && disc_quad) {
+        // fewer self-intersections, or as many with fewer on the discs (a
+        // crossing moved off the discs, where the other collapses reach it)
+        const Surface_stc now = compute_surface_stc(s_, false);
+        const int after = int(now.self_intersection_quads.size());
+        ok = after < before || (after == before && frozen_self_intersections(now) < frozen_before);
+      }
+      if (ok) return true;
+      restore(saved);
+    }
+    return false;
+  }
+
+  // ---- the frozen region (handles.h: the two copies of a cut disc)
+  int frozen_self_intersections(const Surface_stc& stc) const {
+    int n = 0;
+    for (int q : stc.self_intersection_quads) n += is_frozen_quad(s_.quads[std::size_t(q)]) ? 1 : 0;
+    return n;
+  }
+  bool is_frozen(int v) const { return v >= 0 && std::size_t(v) < frozen_.size() && frozen_[std::size_t(v)]; }
+  bool is_frozen_quad(const std::array<int, 4>& q) const {
+    return is_frozen(q[0]) && is_frozen(q[1]) && is_frozen(q[2]) && is_frozen(q[3]) &&
+           std::find(frozen_quads_.begin(), frozen_quads_.end(), q) != frozen_quads_.end();
+  }
+  // every frozen quad still there, every frozen node still in place
+  bool frozen_intact() const {
+    if (frozen_points_.empty()) return true;
+    for (const auto& vp : frozen_points_)
+      if (!(s_.points[vp.first] == vp.second)) return false;
+    std::vector<std::array<int, 4>> now = s_.quads, want = frozen_quads_;
+    std::sort(now.begin(), now.end());
+    std::sort(want.begin(), want.end());
+    return std::includes(now.begin(), now.end(), want.begin(), want.end());
+  }
+  struct State {
+    Quad_surface s;
+    std::vector<int> kind, modified;
+    std::unordered_set<std::uint64_t> features;
+    int collapsed, pillowed_quads, pillows;
+    std::vector<std::array<int, 4>> frozen_quads;
+    std::vector<std::pair<std::size_t, Point_3d>> frozen_points;
+  };
+  State save() const {
+    return State{s_, kind_, modified_, features_, collapsed_, pillowed_quads_, pillows_, frozen_quads_, frozen_points_};
+  }
+  void restore(const State& st) {
+    frozen_quads_ = st.frozen_quads;
+    frozen_points_ = st.frozen_points;
+    s_ = st.s;
+    kind_ = st.kind;
+    modified_ = st.modified;
+    features_ = st.features;
+    collapsed_ = st.collapsed;
+    pillowed_quads_ = st.pillowed_quads;
+    pillows_ = st.pillows;
+    inc_ = vertex_incidences(s_);
   }
 
   // pillow a quad set and carry the attributes to the new nodes
@@ -739,8 +866,9 @@ class Loop_simplifier {
     int A = Q[d], C = Q[(d + 2) % 4];
     const int B = Q[(d + 1) % 4], D = Q[(d + 3) % 4];
     if (kind_[C] > kind_[A]) std::swap(A, C);
+    if (is_frozen(C)) std::swap(A, C);  // a frozen node stays (and in place)
     Point_3d pos;
-    if (kind_[A] != surface_node) pos = s_.points[A];  // a feature node never leaves its place
+    if (kind_[A] != surface_node || is_frozen(A)) pos = s_.points[A];  // a feature node never leaves its place
     else pos = projector_.on_surface(scale(add(s_.points[A], s_.points[C]), 0.5));
     collapse_quad_topology(s_, q, A, C);
     s_.points[A] = pos;
@@ -765,7 +893,70 @@ class Loop_simplifier {
       }
     std::sort(opposite.begin(), opposite.end());
     opposite.erase(std::unique(opposite.begin(), opposite.end()), opposite.end());
-    for (int Y : opposite) pillow_star(Y);
+    for (int Y : opposite)
+      if (!is_frozen(Y)) pillow_star(Y);  // a frozen node's quads stay
+  }
+
+  // A disc quad and its twin on the other copy collapsed alike (the copies
+  // stay the same disc): a loop node is kept where it is, two inner nodes
+  // meet at their midpoint. False when a collapse is not valid.
+  bool perform_mirrored(const Candidate& c) {
+    if (c.pillow_first) return false;
+    const auto Q = s_.quads[c.quad];
+    const int d = c.diagonal;
+    int A = Q[d], C = Q[(d + 2) % 4];
+    const int B = Q[(d + 1) % 4], D = Q[(d + 3) % 4];
+    if (disc_node_[std::size_t(A)] == 2 && disc_node_[std::size_t(C)] == 2) return false;
+    if (disc_node_[std::size_t(C)] == 2) std::swap(A, C);
+    const int tA = twin_[std::size_t(A)], tC = twin_[std::size_t(C)], tB = twin_[std::size_t(B)],
+              tD = twin_[std::size_t(D)];
+    if (tA < 0 || tC < 0 || tB < 0 || tD < 0) return false;
+    const std::array<int, 4> mirror{{tA, tD, tC, tB}};
+    int qm = -1;
+    for (const auto& qc : inc_[std::size_t(tA)]) {
+      const auto& R = s_.quads[qc.first];
+      for (int r = 0; r < 4; ++r)
+        if (R[r] == mirror[0] && R[(r + 1) % 4] == mirror[1] && R[(r + 2) % 4] == mirror[2] && R[(r + 3) % 4] == mirror[3])
+          qm = qc.first;
+    }
+    if (qm < 0 || !collapse_is_valid(s_, inc_, c.quad, d)) return false;
+    int dm = 0;
+    while (s_.quads[std::size_t(qm)][std::size_t(dm)] != tA && s_.quads[std::size_t(qm)][std::size_t(dm)] != tC) ++dm;
+    if (!collapse_is_valid(s_, inc_, qm, dm % 2)) return false;
+    const bool keep_a = disc_node_[std::size_t(A)] == 2;
+    const Point_3d pa = keep_a ? s_.points[A] : scale(add(s_.points[A], s_.points[C]), 0.5);
+    const Point_3d pm = keep_a ? s_.points[tA] : scale(add(s_.points[tA], s_.points[tC]), 0.5);
+    const std::array<int, 4> Qt = s_.quads[c.quad], Mt = s_.quads[std::size_t(qm)];
+    // the first collapse moves the last quad into c.quad: find the twin again after it
+    collapse_quad_topology(s_, c.quad, A, C);
+    int qm2 = -1;
+    for (std::size_t q = 0; q < s_.quads.size(); ++q)
+      if (s_.quads[q] == Mt) qm2 = int(q);
+    if (qm2 < 0) return false;
+    collapse_quad_topology(s_, qm2, tA, tC);
+    s_.points[A] = pa;
+    s_.points[tA] = pm;
+    collapsed_ += 2;
+    // the frozen bookkeeping: the two quads go, C and tC are merged away
+    std::vector<std::array<int, 4>> fq;
+    for (auto q : frozen_quads_) {
+      if (q == Qt || q == Mt) continue;
+      for (int& v : q) v = v == C ? A : (v == tC ? tA : v);
+      fq.push_back(q);
+    }
+    frozen_quads_.swap(fq);
+    std::vector<std::pair<std::size_t, Point_3d>> fp;
+    for (auto vp : frozen_points_) {
+      if (int(vp.first) == C || int(vp.first) == tC) continue;
+      if (int(vp.first) == A) vp.second = pa;
+      if (int(vp.first) == tA) vp.second = pm;
+      fp.push_back(vp);
+    }
+    frozen_points_.swap(fp);
+    inc_ = vertex_incidences(s_);
+    for (int X : {B, D, tB, tD})
+      if (valence(X) == 2) return false;  // a doublet on a disc: not mended here
+    return true;
   }
 
   // constrained smart Laplacian on the modified nodes and their ring
@@ -785,6 +976,7 @@ class Loop_simplifier {
     auto take = [&](int w) {
       if (in[w]) return;
       in[w] = 1;
+      if (is_frozen(w)) return;
       if (surface_only ? kind_[w] == surface_node : kind_[w] != corner_node) nodes.push_back(w);
     };
     for (int v : seeds)
@@ -895,6 +1087,14 @@ class Loop_simplifier {
   std::vector<int> kind_;
   std::vector<std::vector<std::pair<int, int>>> inc_;
   std::vector<int> modified_;
+  std::vector<char> frozen_;
+  std::vector<int> twin_;
+  std::vector<char> disc_node_;  // 1: a disc node inside its loop, 2: a loop node
+  std::vector<std::array<int, 4>> frozen_quads_;
+  std::vector<std::pair<std::size_t, Point_3d>> frozen_points_;
+  std::vector<int> node_map_;
+  bool allow_handles_ = false;
+  long long chi_ = 2;
   Surface_projector projector_;
   int collapsed_ = 0, pillowed_quads_ = 0, pillows_ = 0;
 };
@@ -981,6 +1181,30 @@ inline Result<Simplify_report> simplify_loops(Quad_surface& surface, const Simpl
   internal::Loop_simplifier simplifier(surface, options);
   return simplifier.run();
 }
+
+namespace internal {
+/// `simplify_loops()` leaving the quads `frozen_quads` and the nodes
+/// `frozen_nodes[v] != 0` untouched (handles.h: the two copies of a cut
+/// disc must stay identical); `node_map[v]` receives the final index of
+/// input node v (-1: removed). A self-intersection on a frozen quad is
+/// collapsed together with its twin (`twins`: node pairs of the two copies;
+/// the quad's twin is the reversed quad of the twins), so that the copies
+/// stay alike; `frozen_quads` receives what is left of them (input
+/// numbering). Fails (`cannot_mesh`) when a self-intersection cannot be
+/// removed that way.
+inline Result<Simplify_report> simplify_loops_frozen(Quad_surface& surface, const Simplify_options& options,
+                                                     const std::vector<char>& frozen_nodes,
+                                                     std::vector<std::array<int, 4>>& frozen_quads,
+                                                     const std::vector<std::pair<int, int>>& twins,
+                                                     std::vector<int>& node_map) {
+  Loop_simplifier simplifier(surface, options);
+  simplifier.freeze(frozen_nodes, frozen_quads, twins);
+  Result<Simplify_report> r = simplifier.run();
+  node_map = simplifier.node_map();
+  frozen_quads = simplifier.frozen_quads();
+  return r;
+}
+}  // namespace internal
 
 }  // namespace Whisker_weaving
 }  // namespace CGAL

@@ -9,10 +9,13 @@
 /// solids independently, on the threads, into one mesh with a `block` per
 /// solid.
 ///
-/// What is meshed today: every solid that is a ball (one genus-0 shell
-/// without cavities). A solid with a cavity, a component of genus > 0 and
-/// an inclusion (a shell inside a solid and oriented like it: a region of
-/// its own) are recognised and refused with a message naming them.
+/// What is meshed today: every solid without cavities: a ball (a genus-0
+/// shell) with `make_hex_mesh()`, a solid with through-holes (a shell of
+/// genus g > 0, accepted when the decomposition's `Validation_options` has
+/// `allow_handles`) with `make_hex_mesh_of_handlebody()` (handles.h). A
+/// solid with a cavity and an inclusion (a shell inside a solid and
+/// oriented like it: a region of its own) are recognised and refused with
+/// a message naming them.
 
 #ifndef CGAL_WHISKER_WEAVING_SOLIDS_H
 #define CGAL_WHISKER_WEAVING_SOLIDS_H
@@ -20,6 +23,8 @@
 #include <CGAL/Whisker_weaving/Error.h>
 #include <CGAL/Whisker_weaving/Hex_mesh.h>
 #include <CGAL/Whisker_weaving/Quad_surface.h>
+#include <CGAL/Whisker_weaving/handles.h>
+#include <CGAL/Whisker_weaving/internal/handle_cuts.h>
 #include <CGAL/Whisker_weaving/make_hex_mesh.h>
 #include <CGAL/Whisker_weaving/validate_surface.h>
 
@@ -81,35 +86,6 @@ struct Solid_decomposition {
 };
 
 namespace internal {
-
-/// Solid angle of the triangle (a, b, c) seen from p (Van Oosterom and
-/// Strackee), signed: positive when the triangle is counter-clockwise seen from p.
-inline double solid_angle(const Point_3d& p, const Point_3d& A, const Point_3d& B, const Point_3d& C) {
-  const double a[3] = {A[0] - p[0], A[1] - p[1], A[2] - p[2]};
-  const double b[3] = {B[0] - p[0], B[1] - p[1], B[2] - p[2]};
-  const double c[3] = {C[0] - p[0], C[1] - p[1], C[2] - p[2]};
-  auto dot = [](const double* u, const double* v) { return u[0] * v[0] + u[1] * v[1] + u[2] * v[2]; };
-  const double la = std::sqrt(dot(a, a)), lb = std::sqrt(dot(b, b)), lc = std::sqrt(dot(c, c));
-  const double det = a[0] * (b[1] * c[2] - b[2] * c[1]) - a[1] * (b[0] * c[2] - b[2] * c[0]) +
-                     a[2] * (b[0] * c[1] - b[1] * c[0]);
-  const double den = la * lb * lc + dot(a, b) * lc + dot(a, c) * lb + dot(b, c) * la;
-  return 2 * std::atan2(det, den);
-}
-
-/// Winding number of the closed outward surface `s` around p (1 inside, 0
-/// outside, about 1/2 on it), quads split into two triangles. The sign is
-/// such that an outward surface gives +1 inside.
-inline double winding_number(const Quad_surface& s, const Point_3d& p) {
-  double w = 0;
-  for (const auto& q : s.quads) {
-    const Point_3d &a = s.points[std::size_t(q[0])], &b = s.points[std::size_t(q[1])],
-                   &c = s.points[std::size_t(q[2])], &d = s.points[std::size_t(q[3])];
-    w += solid_angle(p, a, b, c) + solid_angle(p, a, c, d);
-  }
-  // counter-clockwise seen from outside: the normal points away from an
-  // inside point, a positive solid angle
-  return w / (4 * 3.14159265358979323846);
-}
 
 inline std::string shell_name(std::size_t k, const Shell& s) {
   return "component " + std::to_string(k + 1) + " (" + std::to_string(s.faces.size()) +
@@ -319,7 +295,8 @@ struct Make_hex_meshes_result {
 };
 
 /// \ingroup PkgWhiskerWeavingRef
-/// Meshes every solid of `d` with `make_hex_mesh()`, `policy` and `options`
+/// Meshes every solid of `d` with `make_hex_mesh()` (a ball) or
+/// `make_hex_mesh_of_handlebody()` (an outer shell of genus > 0), `policy` and `options`
 /// (`options.finish.threads` threads in all: the solids run side by side,
 /// each on its share of the threads; the mesh does not depend on the
 /// number). Refused (`Error_kind::cannot_mesh`, naming the solid) when a
@@ -362,7 +339,10 @@ Result<Make_hex_meshes_result> make_hex_meshes(Solid_decomposition& d, const Wea
         };
       Weave_visitor_base vis;
       const WeavingPolicy own = policy;
-      results[k] = make_hex_mesh(surfaces[k], own, o, vis);
+      // a solid with through-holes is cut into a ball first (handles.h)
+      const int genus = d.shells[std::size_t(d.solids[k].outer)].report.genus;
+      results[k] = genus > 0 ? make_hex_mesh_of_handlebody(surfaces[k], std::size_t(genus), own, o, vis)
+                             : make_hex_mesh(surfaces[k], own, o, vis);
     }
   };
   if (workers <= 1) {

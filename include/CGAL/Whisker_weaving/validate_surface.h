@@ -34,6 +34,10 @@ struct Validation_options {
   /// `Error_kind::inconsistent_orientation`. A consistently oriented surface
   /// whose quads all face inward is reversed as a whole in both cases.
   bool repair_orientation = true;
+  /// When true, a surface of genus g > 0 (a solid with g through-holes) is
+  /// accepted (`Surface_report::genus` says g); when false (the default) it
+  /// is rejected with `Error_kind::genus_not_zero`.
+  bool allow_handles = false;
 };
 
 /// \ingroup PkgWhiskerWeavingRef
@@ -41,7 +45,7 @@ struct Validation_options {
 struct Surface_report {
   std::size_t quads = 0;              ///< number of quads
   std::size_t vertices = 0;           ///< number of vertices (unused input vertices dropped)
-  int genus = 0;                      ///< genus of the surface (0 once validated)
+  int genus = 0;                      ///< genus of the surface (0 unless `Validation_options::allow_handles`)
   bool even = true;                   ///< whether the number of quads is even (see `check_even()`)
   bool repaired_orientation = false;  ///< whether some quads were reversed to agree with their neighbours
   std::size_t flipped_quads = 0;      ///< how many quads were reversed to agree with their neighbours
@@ -143,9 +147,10 @@ inline std::string quad_vertices(const std::vector<long long>& f) {
 }  // namespace internal
 
 /// \ingroup PkgWhiskerWeavingRef
-/// Checks that `soup` is a closed, manifold, connected, genus-0 quad surface,
-/// and makes its orientation consistent and outward (counter-clockwise seen
-/// from outside, positive enclosed volume).
+/// Checks that `soup` is a closed, manifold, connected, genus-0 quad surface
+/// (of any genus with `Validation_options::allow_handles`), and makes its
+/// orientation consistent and outward (counter-clockwise seen from outside,
+/// positive enclosed volume).
 ///
 /// The checks, in this order, each fail with its own `Error_kind` and a
 /// message naming the defect and where it is (face, vertex indices of the
@@ -157,7 +162,7 @@ inline std::string quad_vertices(const std::vector<long long>& f) {
 /// point, or two quads on the same four vertices), `non_manifold_edge`
 /// (an edge of three or more quads), `open_boundary` (an edge of one quad: a
 /// hole or an unmerged seam), `non_manifold_vertex`, `several_components`,
-/// `genus_not_zero`, `inconsistent_orientation` (a non-orientable surface,
+/// `genus_not_zero` (unless `allow_handles`), `inconsistent_orientation` (a non-orientable surface,
 /// or quads to reverse when `options.repair_orientation` is false), and last
 /// `degenerate_quad` for a surface that encloses no volume (a flat one).
 /// A non-manifold edge is reported before an open boundary elsewhere.
@@ -525,7 +530,7 @@ inline Result<Validated_surface> validate_surface(const Polygon_soup& soup, cons
   const long long V = static_cast<long long>(nv), E = static_cast<long long>(groups.size()),
                   F = static_cast<long long>(nf);
   const long long chi = V - E + F;
-  if (chi != 2) {
+  if (chi != 2 && !(options.allow_handles && chi < 2 && chi % 2 == 0)) {
     long long genus = (2 - chi) / 2;
     return Error(Error_kind::genus_not_zero,
                  "the surface has genus " + std::to_string(genus) + " (V - E + F = " + std::to_string(V) + " - " +
@@ -583,7 +588,7 @@ inline Result<Validated_surface> validate_surface(const Polygon_soup& soup, cons
 
   report.quads = nf;
   report.vertices = nv;
-  report.genus = 0;
+  report.genus = int((2 - chi) / 2);
   report.even = nf % 2 == 0;
   if (!report.even) report.notes.push_back("the number of quads (" + std::to_string(nf) + ") is odd");
   out.surface.points = std::move(points);

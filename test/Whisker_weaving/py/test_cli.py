@@ -61,11 +61,12 @@ with tempfile.TemporaryDirectory() as d:
     check("odd" in err, f"odd_quad_count: message says odd ({err.strip()!r})")
     check(os.listdir(d) == [], "odd_quad_count: no file left behind")
 
-# genus 1: rejected
+# genus 1 with --fixed-surface: the cut solid's loops self-intersect (meshed
+# without --fixed-surface in test_handles.py)
 with tempfile.TemporaryDirectory() as d:
-    rc, out, err = run([os.path.join(DATA, "genus", "torus.off"), "-o", "o.vtk"], d)
-    check(rc == 1 and "genus 1" in err, f"torus: exit 1 naming the genus (got {rc}, {err.strip()!r})")
-    check(os.listdir(d) == [], "torus: no file left behind")
+    rc, out, err = run([os.path.join(DATA, "genus", "torus.off"), "--fixed-surface", "-o", "o.vtk"], d)
+    check(rc == 3 and "fixed surface" in err, f"torus --fixed-surface: exit 3 saying why (got {rc}, {err.strip()!r})")
+    check(os.listdir(d) == [], "torus --fixed-surface: no file left behind")
 
 # usage errors
 with tempfile.TemporaryDirectory() as d:

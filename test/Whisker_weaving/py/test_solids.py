@@ -5,7 +5,7 @@ Several disjoint bodies are meshed independently into one mesh with a
 hexahedra, no inverted one, its boundary is the --surface-out surface, each
 block is one solid, and the report gives the components, solids and the
 quality per block. Cavities and inclusions are recognised and refused by
-name (exit 3); crossing shells and genus > 0 are rejected (exit 1).
+name (exit 3); crossing shells are rejected (exit 1). Genus > 0: test_handles.py.
 """
 import json
 import os
@@ -111,11 +111,6 @@ with tempfile.TemporaryDirectory() as d:
     check(not os.path.exists(os.path.join(d, "m.vtk")), "odd component with --fixed-surface: no mesh written")
     rc, out, err = run([odd, "-o", "m2.vtk", "--quiet"], d)
     check(rc == 0, f"odd component without --fixed-surface: made even and meshed (got {rc}: {err.strip()[-300:]})")
-
-# ---- genus > 0 is still refused, naming the handle
-with tempfile.TemporaryDirectory() as d:
-    rc, out, err = run([os.path.join(DATA, "corpus", "genus", "torus.off"), "-o", "m.vtk"], d)
-    check(rc == 1 and "genus 1" in err, f"torus: exit 1 naming genus 1 (got {rc}: {err.strip()[-300:]})")
 
 if failures:
     print(f"{len(failures)} failure(s)")

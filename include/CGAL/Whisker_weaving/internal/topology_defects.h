@@ -18,6 +18,7 @@
 #include <algorithm>
 #include <array>
 #include <cstddef>
+#include <climits>
 #include <cstdint>
 #include <cstdlib>
 #ifdef CGAL_WHISKER_WEAVING_CHECK_DEFECTS
@@ -137,21 +138,27 @@ void for_each_non_simplicial_meet(const Hex_mesh& mesh, F&& f) {
 }
 
 // Number of topological defects (the checks of check_hex_mesh, counted):
-// used to judge a candidate pillow. 0 for a valid mesh (Euler aside).
+// used to judge a candidate pillow. 0 for a valid mesh.
 struct Topology_defects {
   std::size_t meets = 0, repeated = 0, overfull_faces = 0, bad_edges = 0, bad_boundary_edges = 0, duplicates = 0;
   long euler = 1;
+  /// the Euler characteristic of the solid (a ball 1, a solid torus 0; half
+  /// that of its boundary surface): `euler` differing from it is a defect
+  long expected_euler = 1;
   // the defects no pillow should trade a meet for weigh more
   std::size_t total() const {
     return meets + repeated + 3 * (overfull_faces + bad_edges + bad_boundary_edges + duplicates +
-                                   static_cast<std::size_t>(std::labs(euler - 1)));
+                                   static_cast<std::size_t>(std::labs(euler - expected_euler)));
   }
 };
 
-// true when the counts are those of a valid mesh: no defect, a ball
-inline bool no_defects(const Topology_defects& d) { return d.total() == 0 && d.euler == 1; }
+// true when the counts are those of a valid mesh: no defect, the Euler
+// characteristic of the solid
+inline bool no_defects(const Topology_defects& d) { return d.total() == 0 && d.euler == d.expected_euler; }
 
-inline Topology_defects topology_defects(const Hex_mesh& mesh) {
+/// `expected_euler`: the solid's Euler characteristic; the default
+/// (`LONG_MIN`) takes half that of the mesh's own boundary
+inline Topology_defects topology_defects(const Hex_mesh& mesh, long expected_euler = LONG_MIN) {
   Topology_defects d;
   internal::for_each_non_simplicial_meet(mesh, [&](int, int, const std::vector<int>&) { ++d.meets; });
   for (const auto& h : mesh.hexes)
@@ -215,6 +222,15 @@ inline Topology_defects topology_defects(const Hex_mesh& mesh) {
     for (int v : h) used[static_cast<std::size_t>(v)] = 1;
   const long V = static_cast<long>(std::count(used.begin(), used.end(), 1));
   d.euler = V - static_cast<long>(ehex.size()) + static_cast<long>(fcount.size()) - static_cast<long>(H);
+  if (expected_euler != LONG_MIN) {
+    d.expected_euler = expected_euler;
+  } else {
+    std::vector<std::array<int, 4>> boundary;
+    for (std::size_t h = 0; h < H; ++h)
+      for (int lf = 0; lf < 6; ++lf)
+        if (fcount[static_cast<std::size_t>(hf[h][lf])] == 1) boundary.push_back(hex_face_nodes(mesh.hexes[h], lf));
+    d.expected_euler = solid_euler_characteristic(boundary, mesh.points.size());
+  }
   return d;
 }
 
@@ -251,7 +267,7 @@ inline Topology_defects topology_defects_after(const Hex_mesh& before, const Top
                                                const Hex_mesh& after) {
   const std::size_t Hb = before.hexes.size(), Ha = after.hexes.size();
   if (Ha < Hb || after.points.size() < before.points.size() || nh_before.size() != before.points.size())
-    return topology_defects(after);
+    return topology_defects(after, d_before.expected_euler);
   std::vector<int> key;
   for (std::size_t h = 0; h < Ha; ++h) {
     if (h < Hb && after.hexes[h] == before.hexes[h]) continue;
@@ -270,9 +286,9 @@ inline Topology_defects topology_defects_after(const Hex_mesh& before, const Top
                     nh_before[static_cast<std::size_t>(v)].end());
   std::sort(region.begin(), region.end());
   region.erase(std::unique(region.begin(), region.end()), region.end());
-  const Topology_defects b = topology_defects(rd_sub_mesh(before, region));
+  const Topology_defects b = topology_defects(rd_sub_mesh(before, region), 1);
   for (std::size_t h = Hb; h < Ha; ++h) region.push_back(static_cast<int>(h));
-  const Topology_defects a = topology_defects(rd_sub_mesh(after, region));
+  const Topology_defects a = topology_defects(rd_sub_mesh(after, region), 1);
   auto shift = [](std::size_t whole, std::size_t old_part, std::size_t new_part) {
     return whole - old_part + new_part;  // old_part is a part of whole
   };
@@ -284,6 +300,7 @@ inline Topology_defects topology_defects_after(const Hex_mesh& before, const Top
   d.bad_boundary_edges = shift(d_before.bad_boundary_edges, b.bad_boundary_edges, a.bad_boundary_edges);
   d.duplicates = shift(d_before.duplicates, b.duplicates, a.duplicates);
   d.euler = d_before.euler - b.euler + a.euler;
+  d.expected_euler = d_before.expected_euler;  // a local change keeps the solid
 #ifdef CGAL_WHISKER_WEAVING_CHECK_DEFECTS
   const Topology_defects full = topology_defects(after);
   // a debugging check of the local count against the whole one

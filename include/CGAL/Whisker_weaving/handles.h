@@ -1,0 +1,314 @@
+// Copyright (c) 2026 Whisker Weaving contributors.
+// SPDX-License-Identifier: GPL-3.0-or-later
+#ifndef CGAL_WHISKER_WEAVING_HANDLES_H
+#define CGAL_WHISKER_WEAVING_HANDLES_H
+
+/// \file handles.h
+/// Hex meshes of solids with through-holes (handlebodies of genus g > 0,
+/// paper section 7): the handles are cut along g quad discs until a ball is
+/// left, the ball is meshed with the discs' two copies left as they are,
+/// and the copies are glued back (internal/handle_cuts.h).
+
+#include <CGAL/Whisker_weaving/Error.h>
+#include <CGAL/Whisker_weaving/Hex_mesh.h>
+#include <CGAL/Whisker_weaving/Quad_surface.h>
+#include <CGAL/Whisker_weaving/coordinate_frame.h>
+#include <CGAL/Whisker_weaving/hex_mesh_validity.h>
+#include <CGAL/Whisker_weaving/internal/handle_cuts.h>
+#include <CGAL/Whisker_weaving/make_hex_mesh.h>
+#include <CGAL/Whisker_weaving/quality.h>
+#include <CGAL/Whisker_weaving/resolve_degeneracies.h>
+#include <CGAL/Whisker_weaving/simplify_loops.h>
+#include <CGAL/Whisker_weaving/weave.h>
+
+#include <functional>
+#include <memory>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace CGAL {
+namespace Whisker_weaving {
+
+namespace internal {
+
+/// The ball's mesh with each node glued to its twin (the discs become
+/// interior faces, the loops' nodes boundary nodes again); `ball` is the
+/// (possibly simplified) cut surface, `ball_map` its node map from the cut
+/// surface as made, `mesh_of` the weave's surface node map (a surface node
+/// the weave identified with another maps to that one's mesh node). Gives
+/// the solid's surface (the ball's quads without the discs, each twin pair
+/// one node again) and its node map into the glued mesh. Nodes left unused
+/// stay in the mesh (as the weave leaves them): `drop_unused_nodes()` after.
+inline Status glue_discs(Hex_mesh& mesh, const Cut_solid& cut, const std::vector<std::array<int, 4>>& disc_quads,
+                         const Quad_surface& ball, const std::vector<int>& ball_map, const std::vector<int>& mesh_of, Quad_surface& solid_surface,
+                         std::vector<int>& solid_map) {
+  const std::size_t N = mesh.points.size(), B = ball.points.size();
+  std::vector<int> up(N);
+  for (std::size_t v = 0; v < N; ++v) up[v] = int(v);
+  std::function<int(int)> find = [&](int x) {
+    while (up[std::size_t(x)] != x) x = up[std::size_t(x)] = up[std::size_t(up[std::size_t(x)])];
+    return x;
+  };
+  // per ball node: its twin's ball node (the copy kept), else itself
+  std::vector<int> kept(B);
+  for (std::size_t v = 0; v < B; ++v) kept[v] = int(v);
+  std::vector<Point_3d> where(ball.points);
+  std::vector<char> interior(B, 0);
+  for (const auto& tw : cut.twins) {
+    const int a = ball_map[std::size_t(tw.first)], b = ball_map[std::size_t(tw.second)];
+    if (a < 0 && b < 0) continue;  // both merged away by a mirrored collapse
+    if (a < 0 || b < 0) return Status(Error_kind::internal, "glue_discs: one copy of a disc node was removed");
+    kept[std::size_t(b)] = a;
+    where[std::size_t(a)] = cut.glued_point[std::size_t(tw.first)];
+    interior[std::size_t(a)] = cut.disc_interior[std::size_t(tw.first)];
+    const int ra = find(mesh_of[std::size_t(a)]), rb = find(mesh_of[std::size_t(b)]);
+    if (ra != rb) up[std::size_t((std::max)(ra, rb))] = (std::min)(ra, rb);
+  }
+  for (auto& h : mesh.hexes)
+    for (int& v : h) v = find(v);
+  for (const auto& tw : cut.twins) {
+    const int a = ball_map[std::size_t(tw.first)];
+    if (a < 0) continue;
+    const std::size_t m = std::size_t(find(mesh_of[std::size_t(a)]));
+    mesh.points[m] = where[std::size_t(a)];
+    if (mesh.on_surface.size() == N) mesh.on_surface[m] = interior[std::size_t(a)] ? 0 : 1;
+  }
+  // the solid's surface: the ball's quads but the discs'
+  std::vector<std::array<int, 4>> frozen;
+  for (auto q : disc_quads) {
+    for (int& v : q) v = ball_map[std::size_t(v)];
+    frozen.push_back(q);
+  }
+  std::sort(frozen.begin(), frozen.end());
+  solid_surface = Quad_surface();
+  solid_map.clear();
+  std::vector<int> sid(B, -1);
+  for (const auto& q : ball.quads) {
+    if (std::binary_search(frozen.begin(), frozen.end(), q)) continue;
+    std::array<int, 4> r;
+    for (int i = 0; i < 4; ++i) {
+      const int k = kept[std::size_t(q[i])];
+      if (sid[std::size_t(k)] < 0) {
+        sid[std::size_t(k)] = int(solid_surface.points.size());
+        solid_surface.points.push_back(where[std::size_t(k)]);
+        solid_map.push_back(find(mesh_of[std::size_t(k)]));
+      }
+      r[i] = sid[std::size_t(k)];
+    }
+    solid_surface.quads.push_back(r);
+  }
+  return Status();
+}
+
+/// Removes the nodes no hex uses (renumbering the others in order).
+inline void drop_unused_nodes(Hex_mesh& mesh) {
+  const std::size_t N = mesh.points.size();
+  std::vector<int> id(N, -1);
+  for (const auto& h : mesh.hexes)
+    for (int v : h) id[std::size_t(v)] = 0;
+  std::vector<Point_3d> points;
+  std::vector<char> on;
+  for (std::size_t v = 0; v < N; ++v) {
+    if (id[v] < 0) continue;
+    id[v] = int(points.size());
+    points.push_back(mesh.points[v]);
+    if (mesh.on_surface.size() == N) on.push_back(mesh.on_surface[v]);
+  }
+  for (auto& h : mesh.hexes)
+    for (int& v : h) v = id[std::size_t(v)];
+  mesh.points.swap(points);
+  mesh.on_surface.swap(on);
+}
+
+}  // namespace internal
+
+namespace internal {
+
+/// One try of `make_hex_mesh_of_handlebody()` on the unit-frame `surface`
+/// (its loops already simplified): the cut without the loops `banned`,
+/// the ball meshed with its discs frozen, the discs glued back, the finish.
+/// `cheap` tells, on failure, whether it failed before the weave. On
+/// success `surface` is the solid's mesh boundary and `loops` the cut's.
+template <class WeavingPolicy, class Visitor>
+Result<Make_hex_mesh_result> mesh_cut_solid(Quad_surface& surface, std::size_t genus, const WeavingPolicy& policy,
+                                            const Make_hex_mesh_options& options, Visitor& visitor,
+                                            const std::vector<std::vector<int>>& banned,
+                                            std::vector<std::vector<int>>& loops, bool& cheap) {
+  auto say = [&](const std::string& line) {
+    if (options.finish.progress) options.finish.progress(line);
+  };
+  cheap = true;
+  Make_hex_mesh_result r;
+  Cut_solid cut;
+  std::string why;
+  if (!cut_handles(surface, genus, cut, why, banned)) return Error(Error_kind::cannot_mesh, why);
+  loops = cut.loops;
+  Quad_surface ball = cut.surface;
+  std::vector<int> ball_map(ball.points.size());
+  for (std::size_t v = 0; v < ball_map.size(); ++v) ball_map[v] = int(v);
+  std::vector<std::array<int, 4>> disc_quads = cut.frozen_quads;
+  const Surface_stc stc = compute_surface_stc(ball);
+  if (!stc.self_intersection_quads.empty() || ball.quads.size() % 2 != 0 || !doublet_nodes(ball).empty()) {
+    if (options.fixed_surface)
+      return Error(Error_kind::cannot_mesh, "cannot mesh the fixed surface: the loops of the cut solid "
+                                            "self-intersect or it has a node in only two quads");
+    Result<Simplify_report> s = simplify_loops_frozen(ball, options.simplify, cut.frozen, disc_quads, cut.twins, ball_map);
+    if (!s) return s.error();
+    r.simplify = s.value();
+  }
+  for (std::size_t k = 0; k < cut.cuts.size(); ++k) {
+    Cut_disc c;
+    c.loop_edges = cut.cuts[k].loop_edges;
+    c.disc_quads = cut.cuts[k].disc_quads;
+    c.loop_length = cut.cuts[k].length;
+    c.disc_min_angle_deg = cut.cuts[k].min_angle;
+    r.cuts.push_back(c);
+    say("cut " + std::to_string(k + 1) + ": a loop of " + std::to_string(c.loop_edges) + " edges, a disc of " +
+        std::to_string(c.disc_quads) + " quads\n");
+  }
+  cheap = false;
+  Weave_result w = weave(ball, policy, options.weave, visitor);
+  r.weave = w.report;
+  r.degeneracies = w.degeneracies;
+  if (!w.report.complete) return Error(Error_kind::cannot_mesh, "the weave did not complete: " + w.report.message);
+  r.mesh = std::move(w.mesh);
+  // paper section 5 on the ball: its boundary (the discs' copies included)
+  // stays as it is, so the copies still match
+  std::vector<int> mesh_of = w.surface_node_map;
+  if (w.degeneracies.total() > 0) {
+    say("resolving " + std::to_string(w.degeneracies.total()) + " degeneracies of the cut solid\n");
+    Resolve_options ro;
+    ro.surface_node_map = &mesh_of;
+    ro.max_pillows = options.finish.max_pillows;
+    ro.progress = options.finish.progress;
+    Result<Resolve_report> res = resolve_degeneracies(r.mesh, ball, ro);
+    if (!res) return Error(res.error().kind, "resolving the degeneracies of the cut solid: " + res.error().message);
+    if (!res.value().valid)
+      return Error(Error_kind::cannot_mesh, "the degeneracies of the cut solid's weave were not all resolved" +
+                                                (res.value().notes.empty() ? std::string() : ": " + res.value().notes.front()));
+    mesh_of = res.value().surface_node_map;
+  }
+  Quad_surface solid_surface;
+  std::vector<int> solid_map;
+  const Status glued = glue_discs(r.mesh, cut, disc_quads, ball, ball_map, mesh_of, solid_surface, solid_map);
+  if (!glued.ok()) return Error(glued.kind, glued.message);
+  surface = solid_surface;
+  // the finish as after a weave of a ball (its degeneracies decide the
+  // automatic padding; resolving again finds none left)
+  r.finish = finish_hex_mesh(r.mesh, surface, w.degeneracies, solid_map, options.finish);
+  drop_unused_nodes(r.mesh);
+  r.quality = compute_quality(r.mesh);
+  r.validity = check_hex_mesh(r.mesh, &surface, false);
+  return r;
+}
+
+}  // namespace internal
+
+/// \ingroup PkgWhiskerWeavingRef
+/// `make_hex_mesh()` for a solid with `genus` through-holes (a handlebody:
+/// one closed outward surface of genus `genus` > 0, as `validate_surface()`
+/// with `Validation_options::allow_handles` gives it), paper section 7:
+///  1. loop simplification on the solid's own surface (unless `fixed_surface`);
+///  2. `genus` cutting loops (meridians: loops of surface edges bounding a
+///     disc inside the solid, told apart by linking numbers) and a quad disc
+///     on each (`result.cuts`); the solid cut along the discs is a ball;
+///  3. the ball meshed with the discs' two copies frozen (loop
+///     simplification collapses a disc quad only with its twin), the weave
+///     and paper section 5 on it;
+///  4. the copies glued back into interior faces, and `finish_hex_mesh()`
+///     (padding, smoothing, untangling) on the whole solid, the discs' nodes
+///     free.
+/// When a try fails (loops that cannot be simplified away from the discs,
+/// degeneracies left, or a mesh with inverted hexes), the cut is made again
+/// without one of its loops: up to 2 x `genus` cheap tries (failing before
+/// the weave) and 3 full ones; the best mesh (fewest inverted hexes) is
+/// returned. `surface` comes back as the mesh's boundary. Everything is
+/// computed in the surface's unit frame, as in `make_hex_mesh()`.
+///
+/// Fails (`cannot_mesh`) when no set of cutting discs is found or no try
+/// gives a mesh; with `fixed_surface`, unless the cut solid's loops are
+/// simple.
+template <class WeavingPolicy, class Visitor>
+Result<Make_hex_mesh_result> make_hex_mesh_of_handlebody(Quad_surface& surface, std::size_t genus,
+                                                         const WeavingPolicy& policy,
+                                                         const Make_hex_mesh_options& options, Visitor& visitor) {
+  const std::vector<Point_3d> original = surface.points;
+  const Coordinate_frame frame = unit_frame(surface);
+  to_internal(surface, frame);
+  auto fail = [&](const Error& e) {
+    to_user(surface, nullptr, frame, original);
+    return Error(e.kind, "make_hex_mesh_of_handlebody: " + e.message);
+  };
+  auto say = [&](const std::string& line) {
+    if (options.finish.progress) options.finish.progress(line);
+  };
+  // the loops of the solid's own surface made simple first (fewer
+  // self-intersections are left for the cut solid, where the discs are frozen)
+  Simplify_report pre;
+  if (!options.fixed_surface) {
+    internal::Loop_simplifier simplifier(surface, options.simplify);
+    simplifier.allow_handles();
+    Result<Simplify_report> s = simplifier.run();
+    if (!s) return fail(s.error());
+    pre = s.value();
+  }
+  std::vector<std::vector<int>> banned;
+  std::unique_ptr<Make_hex_mesh_result> best;
+  Quad_surface best_surface;
+  Error last;
+  std::size_t cheap_tries = 0, full_tries = 0;
+  for (std::size_t attempt = 0;; ++attempt) {
+    Quad_surface s = surface;
+    std::vector<std::vector<int>> loops;
+    bool cheap = true;
+    Result<Make_hex_mesh_result> r =
+        internal::mesh_cut_solid(s, genus, policy, options, visitor, banned, loops, cheap);
+    if (r && r.value().validity.valid) {
+      best.reset(new Make_hex_mesh_result(std::move(r.value())));
+      best_surface = std::move(s);
+      break;
+    }
+    if (r && (!best || r.value().quality.inverted < best->quality.inverted)) {
+      best.reset(new Make_hex_mesh_result(std::move(r.value())));
+      best_surface = std::move(s);
+    }
+    if (!r) last = r.error();
+    (cheap ? cheap_tries : full_tries) += 1;
+    if (loops.empty() || cheap_tries >= 2 * genus || full_tries >= 3) break;
+    const std::size_t k = attempt % loops.size();
+    say(std::string(r ? "the mesh has inverted hexes" : "the cut solid could not be meshed (" + last.message + ")") +
+        ": cutting again without loop " + std::to_string(k + 1) + "\n");
+    banned.push_back(loops[k]);
+  }
+  if (!best) return fail(last);
+  Make_hex_mesh_result r = std::move(*best);
+  surface = std::move(best_surface);
+  const Simplify_report cut_simplify = r.simplify;
+  r.simplify = pre;
+  if (cut_simplify.modified) {
+    r.simplify.modified = true;
+    r.simplify.quads = cut_simplify.quads;
+    r.simplify.collapsed += cut_simplify.collapsed;
+    r.simplify.pillows += cut_simplify.pillows;
+    r.simplify.pillowed_quads += cut_simplify.pillowed_quads;
+    r.simplify.doublets += cut_simplify.doublets;
+    r.simplify.self_intersection_quads_after = cut_simplify.self_intersection_quads_after;
+    r.simplify.seconds += cut_simplify.seconds;
+  }
+  to_user(surface, &r.mesh, frame, original);
+  return r;
+}
+
+/// \ingroup PkgWhiskerWeavingRef
+/// `make_hex_mesh_of_handlebody()` with the default policy and no visitor.
+inline Result<Make_hex_mesh_result> make_hex_mesh_of_handlebody(Quad_surface& surface, std::size_t genus,
+                                                                const Make_hex_mesh_options& options = {}) {
+  Weave_visitor_base v;
+  return make_hex_mesh_of_handlebody(surface, genus, Default_weaving_policy(), options, v);
+}
+
+}  // namespace Whisker_weaving
+}  // namespace CGAL
+
+#endif  // CGAL_WHISKER_WEAVING_HANDLES_H

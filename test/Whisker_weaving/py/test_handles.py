@@ -1,0 +1,91 @@
+"""Solids with through-holes (handles.h) through whisker_weave.
+
+A solid of genus g is cut along g quad discs into a ball, meshed, and glued
+back. For each part: exit 0; the mesh read by VTK has only hexahedra, none
+inverted (VTK's scaled Jacobian > 0); its boundary is the --surface-out
+surface; its Euler characteristic V - E + F - H, counted here from the
+cells, is 1 - g; the report gives the genus, one cut per handle and the
+mesh's Euler characteristic.
+"""
+import json
+import os
+import subprocess
+import sys
+import tempfile
+
+import numpy as np
+import vtk
+from vtkmodules.util import numpy_support as ns
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from meshcheck import check_mesh  # noqa: E402
+
+BIN = os.path.join(os.environ["WW_BIN_DIR"], "whisker_weave")
+DATA = os.environ["WW_TEST_DATA"]
+failures = []
+
+
+def check(cond, what):
+    if not cond:
+        failures.append(what)
+        print("FAIL:", what)
+
+
+def run(args, cwd):
+    p = subprocess.run([BIN] + args, cwd=cwd, capture_output=True, text=True, timeout=1200)
+    return p.returncode, p.stdout, p.stderr
+
+
+def euler_of(vtk_path):
+    """V - E + F - H of the hexahedra in a legacy VTK file (V: used nodes)."""
+    r = vtk.vtkUnstructuredGridReader()
+    r.SetFileName(vtk_path)
+    r.Update()
+    cells = ns.vtk_to_numpy(r.GetOutput().GetCells().GetData()).reshape(-1, 9)[:, 1:]
+    edges, faces = set(), set()
+    for h in cells:
+        for a, b in ((0, 1), (1, 2), (2, 3), (3, 0), (4, 5), (5, 6), (6, 7), (7, 4), (0, 4), (1, 5), (2, 6), (3, 7)):
+            edges.add((min(h[a], h[b]), max(h[a], h[b])))
+        for f in ((0, 3, 2, 1), (4, 5, 6, 7), (0, 1, 5, 4), (1, 2, 6, 5), (2, 3, 7, 6), (3, 0, 4, 7)):
+            faces.add(tuple(sorted(h[list(f)])))
+    return len(np.unique(cells)) - len(edges) + len(faces) - len(cells)
+
+
+PARTS = [("genus/ring.off", 1), ("corpus/genus/torus.off", 1), ("genus/plate2.off", 2)]
+for rel, genus in PARTS:
+    with tempfile.TemporaryDirectory() as d:
+        rc, out, err = run([os.path.join(DATA, rel), "-o", "m.vtk", "--surface-out", "s.off", "--report", "r.json",
+                            "--quiet"], d)
+        check(rc == 0, f"{rel}: exit 0 (got {rc}: {err.strip()[-400:]})")
+        if rc != 0:
+            continue
+        only_hex, n, boundary_ok, sj_min = check_mesh(os.path.join(d, "m.vtk"), os.path.join(d, "s.off"))
+        check(only_hex and n > 0, f"{rel}: only hexahedra")
+        check(boundary_ok, f"{rel}: the boundary is the --surface-out surface")
+        check(sj_min > 0, f"{rel}: no inverted hex (VTK scaled Jacobian min {sj_min})")
+        e = euler_of(os.path.join(d, "m.vtk"))
+        check(e == 1 - genus, f"{rel}: Euler characteristic {e}, expected {1 - genus}")
+        with open(os.path.join(d, "r.json")) as f:
+            rep = json.load(f)
+        check(rep["input"]["genus"] == [genus], f"{rel}: report input.genus {rep['input']['genus']}")
+        check(len(rep["solids"][0]["cuts"]) == genus, f"{rel}: one cut per handle ({rep['solids'][0]['cuts']})")
+        check(all(c["loop_edges"] % 2 == 0 and c["disc_quads"] > 0 for c in rep["solids"][0]["cuts"]),
+              f"{rel}: even loops, non-empty discs")
+        check(rep["mesh"]["euler_characteristic"] == 1 - genus, f"{rel}: report's Euler characteristic")
+        check(rep["exit_status"] == 0, f"{rel}: report exit status 0")
+        print(f"{rel}: {n} hexes, sj min {sj_min:.3f}, Euler {e}, cuts {rep['solids'][0]['cuts']}")
+
+# Known gap (issue 20): the five-hole plate is cut and glued with the right
+# topology (Euler characteristic -4) but some hexes stay degenerate, so no
+# valid mesh is written (exit 3). This check fails the day it meshes: then
+# move plate5 into PARTS above.
+with tempfile.TemporaryDirectory() as d:
+    rc, out, err = run([os.path.join(DATA, "genus", "plate5.off"), "-o", "m.vtk", "--quiet"], d)
+    check(rc == 3 and not os.path.exists(os.path.join(d, "m.vtk")),
+          f"genus/plate5.off (known gap): exit 3, no file (got {rc}: {err.strip()[-300:]})")
+    print(f"genus/plate5.off: known gap, exit {rc}")
+
+if failures:
+    print(f"{len(failures)} failure(s)")
+    sys.exit(1)
+print("all handle checks passed")

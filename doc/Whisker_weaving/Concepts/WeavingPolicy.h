@@ -36,6 +36,18 @@ are only measured while the geometry rules are on; otherwise they are -1
 `CGAL::Whisker_weaving::Null_weaving_policy`, both rule sets are off from the
 start and there is a single attempt.
 
+<b>Required and optional members.</b> `accept()` is required; a copy
+constructor is required (the engine keeps a copy); `high_valence_threshold()`
+is optional. The engine detects the optional member at compile time (C++17
+detection idiom: is `policy.high_valence_threshold()` well formed on the
+engine's non-`const` copy, and convertible to `int`?): a policy without it
+runs with the high-valence rule off, exactly as if it returned 0.
+`weave()` stops with a `static_assert` naming what is wrong when the policy is
+not a class type, is not copy constructible, has no `accept()` callable with a
+`const Operation_profile&` (or one whose result does not convert to
+`Decision`), or declares a `high_valence_threshold` (a single, non-template
+member) that cannot be called without arguments.
+
 <b>Copies and state.</b> `weave()` takes the policy by `const` reference and
 the engine stores and calls a copy: state kept in the policy object itself
 (counters, logs) is not visible to the caller afterwards. Keep such state
@@ -63,7 +75,7 @@ public:
   /// @{
 
   /*!
-  is asked before every operation of the weave, with the profile `p` of the
+  required: is asked before every operation of the weave, with the profile `p` of the
   operation about to be performed. Returns `Decision::accept()` to let it
   happen, or `Decision::reject(reason)` to veto it.
 
@@ -78,12 +90,17 @@ public:
   CGAL::Whisker_weaving::Decision accept(const CGAL::Whisker_weaving::Operation_profile& p) const;
 
   /*!
-  the threshold of the high-valence rule: front faces plus hexes at a node
-  above which its cell should be collapsed next (0: off).
+  optional: the threshold of the high-valence rule, 0 for off.
 
-  Both models of the package provide it (`Default_weaving_policy::high_valence`,
-  0 for `Null_weaving_policy`), but the present engine does not call it: it is
-  optional, and a policy without it works.
+  The engine calls it (on its own copy) for every cell it considers while
+  shrinking a curve, and does not cache the value: when it is positive and
+  the front faces around the cell's node plus the hexes at that node exceed
+  it, the cell is collapsed next whatever its size (otherwise a cell is
+  collapsed only when it has no more sides than the current size bound).
+  When the member is absent the rule is off, as with 0. Like `accept()`, it
+  may be a member function that is not `const`.
+  `Default_weaving_policy` returns its `high_valence` field (0 by default),
+  `Null_weaving_policy` returns 0.
   */
   int high_valence_threshold() const;
 

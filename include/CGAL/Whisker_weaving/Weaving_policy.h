@@ -99,11 +99,14 @@ struct Decision {
 };
 
 /// \ingroup PkgWhiskerWeavingRef
-/// The pure algorithm: every operation is accepted (`--policy none`).
+/// The pure algorithm: every operation is accepted (`--policy none`). A model
+/// of `WeavingPolicy`; when the policy type is exactly this one, `weave()`
+/// also switches every rule set off and makes a single attempt.
 struct Null_weaving_policy {
   /// accepts every operation
   Decision accept(const Operation_profile&) const { return Decision::accept(); }
-  /// 0: the high-valence rule is off
+  /// 0: the high-valence rule is off (the optional member of `WeavingPolicy`;
+  /// a policy without it behaves the same)
   int high_valence_threshold() const { return 0; }
 };
 
@@ -165,12 +168,16 @@ struct Default_weaving_policy {
     }
     return Decision::accept();
   }
-  /// the high-valence threshold used by the engine: `high_valence`
+  /// the high-valence threshold, `high_valence`: the engine calls it for
+  /// every cell it considers (the optional member of `WeavingPolicy`)
   int high_valence_threshold() const { return high_valence; }
 };
 
 /// \ingroup PkgWhiskerWeavingRef
-/// Visitor of the weave with do-nothing defaults: derive and override what you need.
+/// Visitor of the weave with do-nothing defaults: derive and hide what you
+/// need. Deriving is optional: every member of the concept `WeaveVisitor` is
+/// optional, the engine calls only those a visitor has (an empty class is a
+/// visitor too).
 struct Weave_visitor_base {
   /// called once, before the first curve, with the number of surface quads and of curves (surface loops)
   void on_started(std::size_t /*surface_quads*/, std::size_t /*curves*/) {}
@@ -178,13 +185,16 @@ struct Weave_visitor_base {
   void on_operation_accepted(const Operation_profile&) {}
   /// called for each operation the policy rejected, with the policy's reason
   void on_operation_rejected(const Operation_profile&, const char* /*reason*/) {}
-  /// called when a cell along `curve` is rolled back (one of its operations
-  /// was rejected or could not be performed), with the number of hexes of
-  /// that cell that were removed
+  /// called when a cell along `curve` (the representative surface loop of
+  /// the curve being shrunk) is rolled back (one of its operations was
+  /// rejected or could not be performed), with the number of hexes of that
+  /// cell that were removed; once per `Weave_report::kicked_back_cells`
   void on_kicked_back(int /*curve*/, int /*operations_undone*/) {}
   /// called when the weave is stuck and restarts with fewer rules: `attempt`
   /// is 1 (geometry rules off) or 2 (connectivity rules off too), and the
-  /// `Rule_state` gives the rules in force from now on
+  /// `Rule_state` gives the rules in force from now on; also, with `attempt`
+  /// 0, before a restart that relaxes the stuck curves only
+  /// (`Weave_options::relax_stuck_curves_only`)
   void on_restart(int /*attempt*/, const Rule_state&) {}
   /// called each time a curve has been shrunk, with the curve, the number of
   /// curves done so far in this attempt, the number of curves and the number of hexes so far

@@ -579,7 +579,7 @@ struct Make_hex_mesh_result {
 /// pillows cannot remove or a hex left inverted makes it invalid).
 ///
 /// \tparam WeavingPolicy a model of `WeavingPolicy` (`Default_weaving_policy`, `Null_weaving_policy`, ...)
-/// \tparam Visitor derives from `Weave_visitor_base`
+/// \tparam Visitor a model of `WeaveVisitor` (every member optional; `Weave_visitor_base` is one)
 template <class WeavingPolicy, class Visitor>
 Result<Make_hex_mesh_result> make_hex_mesh(Quad_surface& surface, const WeavingPolicy& policy,
                                            const Make_hex_mesh_options& options, Visitor& visitor) {

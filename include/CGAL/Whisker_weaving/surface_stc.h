@@ -119,7 +119,10 @@ struct Surface_cell {
 };
 
 /// \ingroup PkgWhiskerWeavingRef
-/// The STC of a quad surface; a model of the concept `STCArrangement`.
+/// The STC of a quad surface, following the conventions of `STCArrangement`.
+/// It is the package's one data type for a loop arrangement: no function
+/// takes an arrangement type as a template parameter (`STCArrangement`
+/// documents these members, it is not a requirement on a user's type).
 struct Surface_stc {
   /// the loops; loop ids index this vector
   std::vector<Surface_loop> loops;

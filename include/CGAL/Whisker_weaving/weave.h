@@ -254,12 +254,23 @@ void extract_mesh(W& w, const Quad_surface& S, Weave_result& r) {
 /// `Weave_result::degeneracies`. Every created node gets a position by
 /// parallelogram completion, exact on regular regions.
 ///
-/// \tparam WeavingPolicy has `Decision accept(const Operation_profile&) const`
-/// \tparam Visitor derives from `Weave_visitor_base` or has the same members
+/// \tparam WeavingPolicy a model of `WeavingPolicy`: a copyable class with
+///   `Decision accept(const Operation_profile&) const` (required) and
+///   `int high_valence_threshold() const` (optional: absent is 0, rule off)
+/// \tparam Visitor a model of `WeaveVisitor`: any class; each of its members
+///   `on_started()`, `on_operation_accepted()`, `on_operation_rejected()`,
+///   `on_kicked_back()`, `on_restart()`, `on_curve_done()`, `on_finished()`
+///   is optional and called only when present (derive from
+///   `Weave_visitor_base` if convenient). A wrong type, or a member of one of
+///   these names that cannot be called as documented, stops the compilation
+///   with a `static_assert` naming it.
 template <class WeavingPolicy, class Visitor>
 Weave_result weave(const Quad_surface& surface, const WeavingPolicy& policy,
                    const Weave_options& options, Visitor& visitor) {
+  static_assert(internal::check_weaving_policy<WeavingPolicy>(), "see the assertions above");
+  static_assert(internal::check_weave_visitor<Visitor>(), "see the assertions above");
   auto t0 = std::chrono::steady_clock::now();
+  internal::Visitor_calls<Visitor> notify{visitor};  // calls the members the visitor has
   Weave_result result;
   Weave_report& rep = result.report;
   internal::Weaver<WeavingPolicy, Visitor> w(policy, visitor);  // w.max_hexes: set_level()
@@ -299,7 +310,7 @@ Weave_result weave(const Quad_surface& surface, const WeavingPolicy& policy,
         rep.message = "the surface is not a closed oriented 2-manifold: " + why;
         break;
       }
-      if (level == 0) visitor.on_started(surface.quads.size(), w.number_of_loops);
+      if (level == 0) notify.started(surface.quads.size(), w.number_of_loops);
       rep.curves = w.number_of_loops;
     }
     std::vector<std::size_t> wt = w.curve_weights();
@@ -333,7 +344,7 @@ Weave_result weave(const Quad_surface& surface, const WeavingPolicy& policy,
         done[s] = 1;
         done[l] = 1;
         ++shrunk;
-        visitor.on_curve_done(l, shrunk, w.number_of_loops, w.hn.size());
+        notify.curve_done(l, shrunk, w.number_of_loops, w.hn.size());
         if (w.hn.size() >= budget) break;
       }
 #ifdef CGAL_WHISKER_WEAVING_TRACE
@@ -372,7 +383,7 @@ Weave_result weave(const Quad_surface& surface, const WeavingPolicy& policy,
         }
       if (stepped) {
         ++rep.curve_relaxations;
-        visitor.on_restart(level, level_rules(level));
+        notify.restart(level, level_rules(level));
         fresh = true;
         continue;
       }
@@ -385,7 +396,7 @@ Weave_result weave(const Quad_surface& surface, const WeavingPolicy& policy,
     // hexes woven under stricter rules and only finishes the rest
     fresh = options.restart_from_scratch || w.hn.size() >= budget;
     if (!fresh) set_level(level);
-    visitor.on_restart(level, level_rules(level));
+    notify.restart(level, level_rules(level));
   }
   rep.proposed = w.counters.proposed;
   rep.accepted = w.counters.accepted;
@@ -400,7 +411,7 @@ Weave_result weave(const Quad_surface& surface, const WeavingPolicy& policy,
   w.release_front();  // the extraction needs only nodes and hexes: lowers the peak memory
   if (has_mesh) internal::extract_mesh(w, surface, result);
   rep.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  visitor.on_finished(rep.complete, result.mesh.hexes.size());
+  notify.finished(rep.complete, result.mesh.hexes.size());
   return result;
 }
 

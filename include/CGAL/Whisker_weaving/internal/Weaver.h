@@ -87,14 +87,175 @@ struct Hex_tables {
   }
 };
 
-/// The policy's high-valence threshold when it has one, else 0 (rule off).
+// ---------------------------------------------------------------- concepts
+// What the engine calls on a model of WeavingPolicy and of WeaveVisitor
+// (doc/Whisker_weaving/Concepts), found with the C++17 detection idiom: an
+// optional member that a model does not have is not called. For each member
+// `Calls_*` is the call exactly as the engine makes it (same argument types
+// and value categories, on the engine's non-const object), `Names_*` is true
+// when the class has a (non-overloaded, non-template) member of that name
+// whatever its signature: a member that is named but cannot be called as the
+// engine calls it is a mistake, refused by `check_weaving_policy()` /
+// `check_weave_visitor()` with a readable message instead of being skipped.
+// `Calls_*` calls with the arguments as `Visitor_calls` passes them: lvalues
+// (the Rule_state of on_restart() an xvalue).
+
+template <class Void, template <class...> class Op, class... Args>
+struct Detector : std::false_type {};
+template <template <class...> class Op, class... Args>
+struct Detector<std::void_t<Op<Args...>>, Op, Args...> : std::true_type {};
+/// true when `Op<Args...>` is well formed
+template <template <class...> class Op, class... Args>
+constexpr bool is_detected_v = Detector<void, Op, Args...>::value;
+
+// WeavingPolicy: `accept()` (required), `high_valence_threshold()` (optional)
 template <class P>
-auto high_valence_of(const P& p, int) -> decltype(int(p.high_valence_threshold())) {
-  return p.high_valence_threshold();
+using Calls_accept = decltype(std::declval<P&>().accept(std::declval<const Operation_profile&>()));
+template <class P>
+using Calls_high_valence_threshold = decltype(int(std::declval<P&>().high_valence_threshold()));
+template <class P>
+using Names_high_valence_threshold = decltype(&P::high_valence_threshold);
+
+// WeaveVisitor: every member is optional
+template <class V>
+using Calls_on_started = decltype(std::declval<V&>().on_started(std::declval<std::size_t&>(), std::declval<std::size_t&>()));
+template <class V>
+using Names_on_started = decltype(&V::on_started);
+template <class V>
+using Calls_on_operation_accepted =
+    decltype(std::declval<V&>().on_operation_accepted(std::declval<const Operation_profile&>()));
+template <class V>
+using Names_on_operation_accepted = decltype(&V::on_operation_accepted);
+template <class V>
+using Calls_on_operation_rejected = decltype(std::declval<V&>().on_operation_rejected(
+    std::declval<const Operation_profile&>(), std::declval<const char*&>()));
+template <class V>
+using Names_on_operation_rejected = decltype(&V::on_operation_rejected);
+template <class V>
+using Calls_on_kicked_back = decltype(std::declval<V&>().on_kicked_back(std::declval<int&>(), std::declval<int&>()));
+template <class V>
+using Names_on_kicked_back = decltype(&V::on_kicked_back);
+template <class V>
+using Calls_on_restart = decltype(std::declval<V&>().on_restart(std::declval<int&>(), Rule_state()));
+template <class V>
+using Names_on_restart = decltype(&V::on_restart);
+template <class V>
+using Calls_on_curve_done = decltype(std::declval<V&>().on_curve_done(std::declval<int&>(), std::declval<std::size_t&>(),
+                                                                      std::declval<std::size_t&>(), std::declval<std::size_t&>()));
+template <class V>
+using Names_on_curve_done = decltype(&V::on_curve_done);
+template <class V>
+using Calls_on_finished = decltype(std::declval<V&>().on_finished(std::declval<bool&>(), std::declval<std::size_t&>()));
+template <class V>
+using Names_on_finished = decltype(&V::on_finished);
+
+/// a member named `Names` is either absent or callable as `Calls`
+template <template <class...> class Names, template <class...> class Calls, class T>
+constexpr bool absent_or_callable_v = !is_detected_v<Names, T> || is_detected_v<Calls, T>;
+
+/// The requirements of the concept `WeavingPolicy` on `P`, as static
+/// assertions naming what is missing (instantiated by `weave()`).
+template <class P>
+constexpr bool check_weaving_policy() {
+  static_assert(std::is_class<P>::value,
+                "WeavingPolicy: the policy must be a class with a member "
+                "`Decision accept(const Operation_profile&)` (e.g. Default_weaving_policy)");
+  static_assert(std::is_copy_constructible<P>::value,
+                "WeavingPolicy: the policy must be copy constructible (the engine calls its own copy)");
+  static_assert(is_detected_v<Calls_accept, P>,
+                "WeavingPolicy: the policy has no member `accept(const Operation_profile&)` callable on a "
+                "non-const policy (required: `Decision accept(const Operation_profile& p) const`)");
+  if constexpr (is_detected_v<Calls_accept, P>)
+    static_assert(std::is_convertible<Calls_accept<P>, Decision>::value,
+                  "WeavingPolicy: `accept(const Operation_profile&)` must return a `Decision` "
+                  "(Decision::accept() or Decision::reject(reason))");
+  static_assert(absent_or_callable_v<Names_high_valence_threshold, Calls_high_valence_threshold, P>,
+                "WeavingPolicy: the policy declares `high_valence_threshold` but it cannot be called as "
+                "`int high_valence_threshold() const` (optional: remove it or fix its signature)");
+  return true;
 }
+
+/// `accept()` is callable as the engine calls it and returns a `Decision`
 template <class P>
-int high_valence_of(const P&, long) {
-  return 0;
+constexpr bool policy_accepts_v = [] {
+  if constexpr (is_detected_v<Calls_accept, P>)
+    return std::is_convertible<Calls_accept<P>, Decision>::value;
+  else
+    return false;
+}();
+
+/// The requirements of the concept `WeaveVisitor` on `V` (every member is
+/// optional, but one that is declared must be callable as the engine calls
+/// it), as static assertions naming the member (instantiated by `weave()`).
+template <class V>
+constexpr bool check_weave_visitor() {
+  static_assert(std::is_class<V>::value,
+                "WeaveVisitor: the visitor must be a class (e.g. derived from Weave_visitor_base)");
+  static_assert(!std::is_const<V>::value,
+                "WeaveVisitor: the visitor is passed by non-const reference: its members are called on it "
+                "and it keeps its state; do not pass a const visitor");
+  using W = std::remove_cv_t<V>;
+  static_assert(absent_or_callable_v<Names_on_started, Calls_on_started, W>,
+                "WeaveVisitor: the visitor declares `on_started` but it cannot be called as "
+                "`on_started(std::size_t surface_quads, std::size_t curves)` on a non-const visitor");
+  static_assert(absent_or_callable_v<Names_on_operation_accepted, Calls_on_operation_accepted, W>,
+                "WeaveVisitor: the visitor declares `on_operation_accepted` but it cannot be called as "
+                "`on_operation_accepted(const Operation_profile&)` on a non-const visitor");
+  static_assert(absent_or_callable_v<Names_on_operation_rejected, Calls_on_operation_rejected, W>,
+                "WeaveVisitor: the visitor declares `on_operation_rejected` but it cannot be called as "
+                "`on_operation_rejected(const Operation_profile&, const char* reason)` on a non-const visitor");
+  static_assert(absent_or_callable_v<Names_on_kicked_back, Calls_on_kicked_back, W>,
+                "WeaveVisitor: the visitor declares `on_kicked_back` but it cannot be called as "
+                "`on_kicked_back(int curve, int operations_undone)` on a non-const visitor");
+  static_assert(absent_or_callable_v<Names_on_restart, Calls_on_restart, W>,
+                "WeaveVisitor: the visitor declares `on_restart` but it cannot be called as "
+                "`on_restart(int attempt, const Rule_state&)` on a non-const visitor");
+  static_assert(absent_or_callable_v<Names_on_curve_done, Calls_on_curve_done, W>,
+                "WeaveVisitor: the visitor declares `on_curve_done` but it cannot be called as "
+                "`on_curve_done(int curve, std::size_t curves_done, std::size_t curves, std::size_t hexes)` "
+                "on a non-const visitor");
+  static_assert(absent_or_callable_v<Names_on_finished, Calls_on_finished, W>,
+                "WeaveVisitor: the visitor declares `on_finished` but it cannot be called as "
+                "`on_finished(bool complete, std::size_t hexes)` on a non-const visitor");
+  return true;
+}
+
+/// The calls of the engine on the visitor: each member is called when the
+/// visitor has it (callable as the engine calls it), skipped otherwise.
+template <class V>
+struct Visitor_calls {
+  V& v;
+  void started(std::size_t surface_quads, std::size_t curves) {
+    if constexpr (is_detected_v<Calls_on_started, V>) v.on_started(surface_quads, curves);
+  }
+  void operation_accepted(const Operation_profile& p) {
+    if constexpr (is_detected_v<Calls_on_operation_accepted, V>) v.on_operation_accepted(p);
+  }
+  void operation_rejected(const Operation_profile& p, const char* reason) {
+    if constexpr (is_detected_v<Calls_on_operation_rejected, V>) v.on_operation_rejected(p, reason);
+  }
+  void kicked_back(int curve, int operations_undone) {
+    if constexpr (is_detected_v<Calls_on_kicked_back, V>) v.on_kicked_back(curve, operations_undone);
+  }
+  void restart(int attempt, Rule_state rules) {
+    if constexpr (is_detected_v<Calls_on_restart, V>) v.on_restart(attempt, std::move(rules));
+  }
+  void curve_done(int curve, std::size_t curves_done, std::size_t curves, std::size_t hexes) {
+    if constexpr (is_detected_v<Calls_on_curve_done, V>) v.on_curve_done(curve, curves_done, curves, hexes);
+  }
+  void finished(bool complete, std::size_t hexes) {
+    if constexpr (is_detected_v<Calls_on_finished, V>) v.on_finished(complete, hexes);
+  }
+};
+
+/// The policy's high-valence threshold when it has one (called on the
+/// engine's non-const copy, as `accept()`), else 0 (rule off).
+template <class P>
+int high_valence_of(P& p) {
+  if constexpr (is_detected_v<Calls_high_valence_threshold, P>)
+    return int(p.high_valence_threshold());
+  else
+    return 0;
 }
 
 /// Counters of the weave.
@@ -135,12 +296,12 @@ class Weaver {
 
   Weave_counters counters;
   Policy policy;
-  Visitor& visitor;
+  Visitor_calls<Visitor> visitor;  // the visitor's members, those it has
   Rule_state rules;
   std::size_t max_hexes = 50000000;
   std::size_t surface_surface_glues = 0;
 
-  Weaver(const Policy& p, Visitor& v) : policy(p), visitor(v) {}
+  Weaver(const Policy& p, Visitor& v) : policy(p), visitor{v} {}
 
   // ---------------------------------------------------------------- union-find
   int find(int x) {
@@ -438,15 +599,16 @@ class Weaver {
   }
   bool ask(const Operation_profile& p) {
     ++counters.proposed;
-    Decision d = policy.accept(p);
+    Decision d;  // accepted; without accept(), weave()'s static assertion has already failed
+    if constexpr (policy_accepts_v<Policy>) d = policy.accept(p);
     if (d.accepted) {
       ++counters.accepted;
-      visitor.on_operation_accepted(p);
+      visitor.operation_accepted(p);
       return true;
     }
     ++counters.rejected;
     ++counters.rejected_by_reason[d.reason];
-    visitor.on_operation_rejected(p, d.reason);
+    visitor.operation_rejected(p, d.reason);
     return false;
   }
 
@@ -785,7 +947,7 @@ class Weaver {
       const int undone = int(hn.size() - txn_hexes);
       rollback();
       ++counters.kicked_back_cells;
-      visitor.on_kicked_back(cur_sheet, undone);
+      visitor.kicked_back(cur_sheet, undone);
 #ifdef CGAL_WHISKER_WEAVING_DEBUG_FRONT
       if (int bad = check_front(); bad >= 0) {
         std::fprintf(stderr, "front broken at face %d after rollback (k=%d)\n", bad, k);
@@ -1053,7 +1215,7 @@ class Weaver {
       bool collapsed = false;
       if (cell_at(cursor, f, iv)) {
         int k = valence(f, iv, 4096);
-        const int hv = high_valence_of(policy, 0);
+        const int hv = high_valence_of(policy);
         const bool high = hv > 0 && k + nhex[find(fv[f][iv])] > hv;
         if ((k <= S || high) && one_side(f, iv)) {
           // b: the face of q; direction: is b the rotation successor of a?

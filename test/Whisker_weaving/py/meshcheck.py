@@ -1,9 +1,34 @@
 """Independent checks shared by the py tests (not a test itself): an OFF
-reader and a check of a written legacy-VTK hex mesh against a quad surface,
-with VTK's reader and VTK's Verdict scaled Jacobian."""
+reader, a check of a written legacy-VTK hex mesh against a quad surface,
+with VTK's reader and VTK's Verdict scaled Jacobian, and the tests' common
+helpers (`check()` records a failure, `run_program()` runs a program)."""
+import subprocess
+
 import numpy as np
 import vtk
 from vtkmodules.util import numpy_support as ns
+
+# the failures recorded by check(), in order (a test exits non-zero when any)
+FAILURES = []
+
+
+def check(cond, what):
+    """Records `what` as a failure (and prints it) unless `cond`; returns `cond`."""
+    if not cond:
+        FAILURES.append(what)
+        print("FAIL:", what)
+    return cond
+
+
+def run_program(exe, args, cwd, timeout=600):
+    """(exit status, stdout, stderr) of `exe args` run in `cwd`; (None, "", why) on a timeout."""
+    try:
+        p = subprocess.run([exe] + list(args), cwd=cwd, capture_output=True, text=True, encoding="utf-8",
+                           errors="replace", timeout=timeout)
+    except subprocess.TimeoutExpired:
+        return None, "", "timed out after %s s" % timeout
+    return p.returncode, p.stdout, p.stderr
+
 
 HEX_FACES = ((0, 3, 2, 1), (4, 5, 6, 7), (0, 1, 5, 4), (1, 2, 6, 5), (2, 3, 7, 6), (3, 0, 4, 7))
 

@@ -13,22 +13,15 @@ import tempfile
 import vtk
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from meshcheck import check_mesh, read_off  # noqa: E402  (shared with test_heldout.py)
+from meshcheck import FAILURES, check, check_mesh, read_off, run_program  # noqa: E402  (shared with test_heldout.py)
 
 BIN = os.path.join(os.environ["WW_BIN_DIR"], "whisker_weave")
 DATA = os.path.join(os.environ["WW_TEST_DATA"], "corpus")
-failures = []
+failures = FAILURES  # meshcheck.check() records them
 
 
-def check(cond, what):
-    if not cond:
-        failures.append(what)
-        print("FAIL:", what)
-
-
-def run(args, cwd):
-    p = subprocess.run([BIN] + args, cwd=cwd, capture_output=True, text=True, encoding="utf-8", errors="replace", timeout=600)
-    return p.returncode, p.stdout, p.stderr
+def run(args, cwd, timeout=600):
+    return run_program(BIN, args, cwd, timeout)
 
 
 BAD = {

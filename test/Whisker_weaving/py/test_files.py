@@ -18,29 +18,20 @@ import sys
 import tempfile
 import time
 
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from meshcheck import FAILURES, check, run_program  # noqa: E402
+
 BIN = os.path.join(os.environ["WW_BIN_DIR"], "whisker_weave")
 DATA = os.path.join(os.environ["WW_TEST_DATA"], "corpus")
 BOX = os.path.join(DATA, "good", "box_3x4x5.off")          # 60 hexes, a few ms
 BIG_BOX = os.path.join(DATA, "good", "box_10x10x10.off")   # with --padding 10: 7000 hexes, seconds
 BRACKET = os.path.join(DATA, "good", "l_bracket.off")      # about a minute
 OTHER_BOX = os.path.join(DATA, "good", "box_2x2x2.off")     # the "existing" output: another mesh
-failures = []
-
-
-def check(cond, what):
-    if not cond:
-        failures.append(what)
-        print("FAIL:", what)
-    return cond
+failures = FAILURES  # meshcheck.check() records them
 
 
 def run(args, cwd, timeout=600):
-    try:
-        p = subprocess.run([BIN] + args, cwd=cwd, capture_output=True, text=True, encoding="utf-8",
-                           errors="replace", timeout=timeout)
-    except subprocess.TimeoutExpired:
-        return None, "", "timed out after %s s" % timeout
-    return p.returncode, p.stdout, p.stderr
+    return run_program(BIN, args, cwd, timeout)
 
 
 def temporaries(d):

@@ -9,7 +9,6 @@ mesh's Euler characteristic.
 """
 import json
 import os
-import subprocess
 import sys
 import tempfile
 
@@ -18,22 +17,15 @@ import vtk
 from vtkmodules.util import numpy_support as ns
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from meshcheck import check_mesh  # noqa: E402
+from meshcheck import FAILURES, check, check_mesh, run_program  # noqa: E402
 
 BIN = os.path.join(os.environ["WW_BIN_DIR"], "whisker_weave")
 DATA = os.environ["WW_TEST_DATA"]
-failures = []
+failures = FAILURES  # meshcheck.check() records them
 
 
-def check(cond, what):
-    if not cond:
-        failures.append(what)
-        print("FAIL:", what)
-
-
-def run(args, cwd):
-    p = subprocess.run([BIN] + args, cwd=cwd, capture_output=True, text=True, timeout=1200)
-    return p.returncode, p.stdout, p.stderr
+def run(args, cwd, timeout=1200):
+    return run_program(BIN, args, cwd, timeout)
 
 
 def euler_of(vtk_path):

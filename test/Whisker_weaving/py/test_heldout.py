@@ -19,18 +19,12 @@ import sys
 import tempfile
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from meshcheck import check_mesh  # noqa: E402  (shared with test_cli.py)
+from meshcheck import FAILURES, check, check_mesh  # noqa: E402  (shared with test_cli.py)
 
 BIN = os.path.join(os.environ["WW_BIN_DIR"], "whisker_weave")
 DATA = os.path.join(os.environ["WW_TEST_DATA"], "heldout")
 KNOWN_FAILURES = {}
-failures = []
-
-
-def check(cond, what):
-    if not cond:
-        failures.append(what)
-        print("FAIL:", what)
+failures = FAILURES  # meshcheck.check() records them
 
 
 names = sorted(f[:-4] for f in os.listdir(DATA) if f.endswith(".off"))

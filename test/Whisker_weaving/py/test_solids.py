@@ -9,32 +9,23 @@ name (exit 3); crossing shells are rejected (exit 1). Genus > 0: test_handles.py
 """
 import json
 import os
-import subprocess
 import sys
 import tempfile
 
-import numpy as np
 import vtk
 from vtkmodules.util import numpy_support as ns
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from meshcheck import check_mesh  # noqa: E402
+from meshcheck import FAILURES, check, check_mesh, run_program  # noqa: E402
 
 BIN = os.path.join(os.environ["WW_BIN_DIR"], "whisker_weave")
 DATA = os.environ["WW_TEST_DATA"]
 MULTI = os.path.join(DATA, "multi")
-failures = []
+failures = FAILURES  # meshcheck.check() records them
 
 
-def check(cond, what):
-    if not cond:
-        failures.append(what)
-        print("FAIL:", what)
-
-
-def run(args, cwd):
-    p = subprocess.run([BIN] + args, cwd=cwd, capture_output=True, text=True, timeout=900)
-    return p.returncode, p.stdout, p.stderr
+def run(args, cwd, timeout=900):
+    return run_program(BIN, args, cwd, timeout)
 
 
 def blocks_of(path):

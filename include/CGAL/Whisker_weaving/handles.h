@@ -21,6 +21,7 @@
 #include <CGAL/Whisker_weaving/simplify_loops.h>
 #include <CGAL/Whisker_weaving/weave.h>
 
+#include <cmath>
 #include <functional>
 #include <memory>
 #include <string>
@@ -221,9 +222,9 @@ Result<Make_hex_mesh_result> mesh_cut_solid(Quad_surface& surface, std::size_t g
 ///     free.
 /// When a try fails (loops that cannot be simplified away from the discs,
 /// degeneracies left, or a mesh with inverted hexes), the cut is made again
-/// without one of its loops: up to 2 x `genus` cheap tries (failing before
-/// the weave) and 3 full ones; the best mesh (fewest inverted hexes) is
-/// returned. `surface` comes back as the mesh's boundary. Everything is
+/// without one of its loops (the one nearest to the inverted hexes, else
+/// each in turn): up to 2 x `genus` cheap tries (failing before the weave)
+/// and 3 full ones; the best mesh (fewest inverted hexes) is returned. `surface` comes back as the mesh's boundary. Everything is
 /// computed in the surface's unit frame, as in `make_hex_mesh()`.
 ///
 /// Fails (`cannot_mesh`) when no set of cutting discs is found or no try
@@ -276,7 +277,26 @@ Result<Make_hex_mesh_result> make_hex_mesh_of_handlebody(Quad_surface& surface, 
     if (!r) last = r.error();
     (cheap ? cheap_tries : full_tries) += 1;
     if (loops.empty() || cheap_tries >= 2 * genus || full_tries >= 3) break;
-    const std::size_t k = attempt % loops.size();
+    std::size_t k = attempt % loops.size();
+    if (r) {
+      // the loop nearest to the inverted hexes goes
+      const std::vector<int> bad = inverted_hexes(r.value().mesh);
+      Point_3d c{{0, 0, 0}};
+      for (int h : bad)
+        for (int v : r.value().mesh.hexes[std::size_t(h)]) c = internal::add(c, r.value().mesh.points[std::size_t(v)]);
+      if (!bad.empty()) {
+        c = internal::scale(c, 1.0 / (8.0 * double(bad.size())));
+        double best_d = HUGE_VAL;
+        for (std::size_t i = 0; i < loops.size(); ++i)
+          for (int v : loops[i]) {
+            const double dd = internal::norm(internal::sub(surface.points[std::size_t(v)], c));
+            if (dd < best_d) {
+              best_d = dd;
+              k = i;
+            }
+          }
+      }
+    }
     say(std::string(r ? "the mesh has inverted hexes" : "the cut solid could not be meshed (" + last.message + ")") +
         ": cutting again without loop " + std::to_string(k + 1) + "\n");
     banned.push_back(loops[k]);

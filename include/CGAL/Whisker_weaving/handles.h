@@ -122,10 +122,6 @@ inline void drop_unused_nodes(Hex_mesh& mesh) {
   mesh.on_surface.swap(on);
 }
 
-}  // namespace internal
-
-namespace internal {
-
 /// One try of `make_hex_mesh_of_handlebody()` on the unit-frame `surface`
 /// (its loops already simplified): the cut without the loops `banned`,
 /// the ball meshed with its discs frozen, the discs glued back, the finish.
@@ -158,16 +154,10 @@ Result<Make_hex_mesh_result> mesh_cut_solid(Quad_surface& surface, std::size_t g
     if (!s) return s.error();
     r.simplify = s.value();
   }
-  for (std::size_t k = 0; k < cut.cuts.size(); ++k) {
-    Cut_disc c;
-    c.loop_edges = cut.cuts[k].loop_edges;
-    c.disc_quads = cut.cuts[k].disc_quads;
-    c.loop_length = cut.cuts[k].length;
-    c.disc_min_angle_deg = cut.cuts[k].min_angle;
-    r.cuts.push_back(c);
-    say("cut " + std::to_string(k + 1) + ": a loop of " + std::to_string(c.loop_edges) + " edges, a disc of " +
-        std::to_string(c.disc_quads) + " quads\n");
-  }
+  r.cuts = cut.cuts;
+  for (std::size_t k = 0; k < r.cuts.size(); ++k)
+    say("cut " + std::to_string(k + 1) + ": a loop of " + std::to_string(r.cuts[k].loop_edges) + " edges, a disc of " +
+        std::to_string(r.cuts[k].disc_quads) + " quads\n");
   cheap = false;
   Weave_result w = weave(ball, policy, options.weave, visitor);
   r.weave = w.report;

@@ -24,7 +24,9 @@
 // glues them back.
 
 #include <CGAL/Whisker_weaving/Quad_surface.h>
+#include <CGAL/Whisker_weaving/make_hex_mesh.h>
 #include <CGAL/Whisker_weaving/internal/vec3.h>
+#include <CGAL/Whisker_weaving/simplify_loops.h>
 #include <CGAL/Whisker_weaving/surface_stc.h>
 
 #include <algorithm>
@@ -93,7 +95,7 @@ struct Surface_graph {
     spacing.assign(N, 0.0);
     for (std::size_t q = 0; q < s.quads.size(); ++q) {
       const auto& Q = s.quads[q];
-      const Point_3d nq = cross(sub(s.points[Q[2]], s.points[Q[0]]), sub(s.points[Q[3]], s.points[Q[1]]));
+      const Point_3d nq = quad_normal(s, Q);
       for (int i = 0; i < 4; ++i) {
         const int a = Q[i], b = Q[(i + 1) % 4];
         auto ins = edge_of.emplace(edge_key(a, b), int(edges.size()));
@@ -122,6 +124,21 @@ struct Surface_graph {
     return it == edge_of.end() ? -1 : it->second;
   }
 };
+
+/// The loop closed by one more edge (u, w) with a tree (`parent[v]`: v's
+/// parent, -1 at the root): the tree path from u up to the lowest common
+/// node, then down to w (the common node once).
+inline std::vector<int> tree_loop(const std::vector<int>& parent, int u, int w) {
+  std::vector<int> a, b;
+  for (int v = u; v >= 0; v = parent[std::size_t(v)]) a.push_back(v);
+  for (int v = w; v >= 0; v = parent[std::size_t(v)]) b.push_back(v);
+  while (a.size() > 1 && b.size() > 1 && a[a.size() - 2] == b[b.size() - 2]) {
+    a.pop_back();
+    b.pop_back();
+  }
+  for (std::size_t i = b.size() - 1; i-- > 0;) a.push_back(b[i]);
+  return a;
+}
 
 /// A tree-cotree basis of the first homology of a closed surface (Eppstein
 /// 2003): a breadth-first spanning tree of the nodes, a spanning tree of the
@@ -166,24 +183,9 @@ inline std::vector<std::vector<int>> homology_basis(const Quad_surface& s, const
       qs.push(o);
     }
   }
-  auto path_to_root = [&](int v) {
-    std::vector<int> p;
-    for (; v >= 0; v = parent[std::size_t(v)]) p.push_back(v);
-    return p;
-  };
   std::vector<std::vector<int>> loops;
-  for (std::size_t e = 0; e < E; ++e) {
-    if (in_tree[e] || in_cotree[e]) continue;
-    std::vector<int> a = path_to_root(g.edges[e][0]), b = path_to_root(g.edges[e][1]);
-    // drop the common part towards the root (keep the lowest common node once)
-    while (a.size() > 1 && b.size() > 1 && a[a.size() - 2] == b[b.size() - 2]) {
-      a.pop_back();
-      b.pop_back();
-    }
-    std::vector<int> loop(a.begin(), a.end());  // u ... lca
-    for (std::size_t i = b.size() - 1; i-- > 0;) loop.push_back(b[i]);  // ... w (lca not repeated)
-    loops.push_back(loop);
-  }
+  for (std::size_t e = 0; e < E; ++e)
+    if (!in_tree[e] && !in_cotree[e]) loops.push_back(tree_loop(parent, g.edges[e][0], g.edges[e][1]));
   return loops;
 }
 
@@ -315,17 +317,8 @@ inline std::vector<Cutting_loop> meridian_candidates(const Quad_surface& s, cons
     std::size_t kept = 0;
     for (const Found& f : found) {
       if (kept >= per_source) break;
-      const int u = g.edges[std::size_t(f.edge)][0], w = g.edges[std::size_t(f.edge)][1];
-      std::vector<int> a, b;
-      for (int v = u; v >= 0; v = parent[std::size_t(v)]) a.push_back(v);
-      for (int v = w; v >= 0; v = parent[std::size_t(v)]) b.push_back(v);
-      while (a.size() > 1 && b.size() > 1 && a[a.size() - 2] == b[b.size() - 2]) {
-        a.pop_back();
-        b.pop_back();
-      }
       Cutting_loop c;
-      c.nodes.assign(a.begin(), a.end());
-      for (std::size_t i = b.size() - 1; i-- > 0;) c.nodes.push_back(b[i]);
+      c.nodes = tree_loop(parent, g.edges[std::size_t(f.edge)][0], g.edges[std::size_t(f.edge)][1]);
       if (c.nodes.size() % 2 != 0 || c.nodes.size() < 4) continue;
       std::vector<int> sorted = c.nodes;
       std::sort(sorted.begin(), sorted.end());
@@ -406,20 +399,16 @@ inline double winding_number(const Quad_surface& s, const Point_3d& p) {
 
 // ---------------------------------------------------------------- quad discs
 
-/// A quad disc on a loop: nodes 0..L-1 are the loop's, in order, the others
-/// inside; each quad contains the loop edge (i, i+1) in that direction when
-/// it has one.
-struct Quad_disc {
-  std::vector<Point_3d> points;
-  std::vector<std::array<int, 4>> quads;
-};
+// A quad disc on a loop is a Quad_surface with a boundary: nodes 0..L-1
+// are the loop's, in order, the others inside; each quad contains the loop
+// edge (i, i+1) in that direction when it has one.
 
 /// The disc of a loop of even length L >= 4 (`corner`: the loop node at the
 /// first corner of the inner grid): one quad (L = 4), two (L = 6), else an
 /// O-grid: a ring of L quads inside the loop around an a x b grid (a + b =
 /// L / 2), the inner nodes smoothed (Laplacian, the loop fixed).
-inline Quad_disc quad_disc(const std::vector<Point_3d>& loop, std::size_t corner = 0, int width = 0) {
-  Quad_disc d;
+inline Quad_surface quad_disc(const std::vector<Point_3d>& loop, std::size_t corner = 0, int width = 0) {
+  Quad_surface d;
   const int L = int(loop.size());
   d.points = loop;
   if (L == 4) {
@@ -481,11 +470,9 @@ inline Quad_disc quad_disc(const std::vector<Point_3d>& loop, std::size_t corner
 
 /// the smallest corner angle (degrees) of a disc's quads, and whether every
 /// quad turns the same way as the loop (no fold)
-inline double disc_min_angle(const Quad_disc& d) {
+inline double disc_min_angle(const Quad_surface& d) {
   Point_3d nd{{0, 0, 0}};
-  for (const auto& q : d.quads)
-    nd = add(nd, cross(sub(d.points[std::size_t(q[2])], d.points[std::size_t(q[0])]),
-                       sub(d.points[std::size_t(q[3])], d.points[std::size_t(q[1])])));
+  for (const auto& q : d.quads) nd = add(nd, quad_normal(d, q));
   double worst = 180;
   for (const auto& q : d.quads)
     for (int i = 0; i < 4; ++i) {
@@ -521,24 +508,20 @@ struct Cut_solid {
   /// per node: true for a disc node inside its loop (interior after gluing)
   std::vector<char> disc_interior;
   /// per cut: loop edges, disc quads (one copy), loop length, smallest disc angle
-  struct Cut {
-    std::size_t loop_edges = 0, disc_quads = 0;
-    double length = 0, min_angle = 0;
-  };
-  std::vector<Cut> cuts;
+  std::vector<Cut_disc> cuts;
   std::vector<std::vector<int>> loops;  // the cutting loops (nodes of the input)
   std::size_t input_quads = 0;  // the first quads of `surface` are the input's
 };
 
 /// The disc of `loop` with the best smallest angle over the corner choices,
 /// and whether its inner nodes and quad centres are inside the solid.
-inline bool best_disc(const Quad_surface& s, const std::vector<int>& loop, Quad_disc& best, double& best_angle) {
+inline bool best_disc(const Quad_surface& s, const std::vector<int>& loop, Quad_surface& best, double& best_angle) {
   std::vector<Point_3d> P;
   for (int v : loop) P.push_back(s.points[std::size_t(v)]);
   best_angle = -1;
   const std::size_t tries = loop.size() == 4 ? 1 : (std::min)(loop.size(), std::size_t(8));
   for (std::size_t c = 0; c < tries; ++c) {
-    Quad_disc d = quad_disc(P, c * (loop.size() / tries));
+    Quad_surface d = quad_disc(P, c * (loop.size() / tries));
     const double a = disc_min_angle(d);
     if (a > best_angle) {
       best_angle = a;
@@ -556,8 +539,9 @@ inline bool best_disc(const Quad_surface& s, const std::vector<int>& loop, Quad_
   return true;
 }
 
-inline bool build_cut(const Quad_surface& s, const std::vector<std::vector<int>>& loops,
-                      const std::vector<Quad_disc>& discs, double lens, Cut_solid& out, std::string& message);
+inline bool build_cut(const Quad_surface& s, const std::vector<std::vector<int>>& node_quads,
+                      const std::vector<std::vector<int>>& loops, const std::vector<Quad_surface>& discs, double lens,
+                      Cut_solid& out, std::string& message);
 
 /// Finds `genus` cutting loops of the closed outward surface `s` (genus
 /// `genus`) and cuts the solid along quad discs on them into a ball.
@@ -581,7 +565,7 @@ inline bool cut_handles(const Quad_surface& s, std::size_t genus, Cut_solid& out
     for (int v : s.quads[q]) node_quads[std::size_t(v)].push_back(int(q));
   std::vector<std::vector<double>> classes;
   std::vector<std::vector<int>> loops;
-  std::vector<Quad_disc> discs;
+  std::vector<Quad_surface> discs;
   for (const Cutting_loop& c : cand) {
     if (loops.size() == genus) break;
     if (std::find(banned.begin(), banned.end(), c.nodes) != banned.end()) continue;
@@ -591,17 +575,17 @@ inline bool cut_handles(const Quad_surface& s, std::size_t genus, Cut_solid& out
     std::vector<std::vector<double>> with = classes;
     with.push_back(std::vector<double>(c.outer.begin(), c.outer.end()));
     if (vector_rank(with) != with.size()) continue;
-    Quad_disc d;
+    Quad_surface d;
     double angle = 0;
     if (!best_disc(s, c.nodes, d, angle)) continue;
     classes = with;
     loops.push_back(c.nodes);
     discs.push_back(d);
-    Cut_solid::Cut cut;
+    Cut_disc cut;
     cut.loop_edges = c.nodes.size();
     cut.disc_quads = d.quads.size();
-    cut.length = c.length;
-    cut.min_angle = angle;
+    cut.loop_length = c.length;
+    cut.disc_min_angle_deg = angle;
     out.cuts.push_back(cut);
     for (int v : c.nodes)
       for (int q : node_quads[std::size_t(v)])
@@ -614,7 +598,7 @@ inline bool cut_handles(const Quad_surface& s, std::size_t genus, Cut_solid& out
               "have a quad disc inside the solid)";
     return false;
   }
-  if (!build_cut(s, loops, discs, lens, out, message)) return false;
+  if (!build_cut(s, node_quads, loops, discs, lens, out, message)) return false;
   out.loops = loops;
   // Each disc quad is a crossing of two dual chords; where both belong to
   // one loop of the ball, it is a self-intersection that loop
@@ -634,19 +618,19 @@ inline bool cut_handles(const Quad_surface& s, std::size_t genus, Cut_solid& out
     for (int v : loops[k]) P.push_back(s.points[std::size_t(v)]);
     const int n = int(P.size()) / 2;
     std::size_t best_x = total;
-    double best_a = out.cuts[k].min_angle;
+    double best_a = out.cuts[k].disc_min_angle_deg;
     for (int width = 1; width < n && best_x > 0; ++width)
       for (std::size_t corner = 0; corner < P.size() && best_x > 0; ++corner) {
-        Quad_disc d = quad_disc(P, corner, width);
+        Quad_surface d = quad_disc(P, corner, width);
         const double a = disc_min_angle(d);
         if (a <= 5.0) continue;
-        std::vector<Quad_disc> trial = discs;
+        std::vector<Quad_surface> trial = discs;
         trial[k] = d;
         Cut_solid c;
         c.cuts = out.cuts;
         c.loops = out.loops;
         std::string m;
-        if (!build_cut(s, loops, trial, lens, c, m)) continue;
+        if (!build_cut(s, node_quads, loops, trial, lens, c, m)) continue;
         const std::size_t x = frozen_crossings(c);
         if (x < best_x || (x == best_x && a > best_a)) {
           bool inside = true;
@@ -656,7 +640,7 @@ inline bool cut_handles(const Quad_surface& s, std::size_t genus, Cut_solid& out
           best_a = a;
           discs = trial;
           c.cuts[k].disc_quads = d.quads.size();
-          c.cuts[k].min_angle = a;
+          c.cuts[k].disc_min_angle_deg = a;
           out = std::move(c);
         }
       }
@@ -665,12 +649,11 @@ inline bool cut_handles(const Quad_surface& s, std::size_t genus, Cut_solid& out
   return true;
 }
 
-/// The cut of `s` along `loops` and `discs` (handle_cuts.h, top).
-inline bool build_cut(const Quad_surface& s, const std::vector<std::vector<int>>& loops,
-                      const std::vector<Quad_disc>& discs, double lens, Cut_solid& out, std::string& message) {
-  std::vector<std::vector<int>> node_quads(s.points.size());
-  for (std::size_t q = 0; q < s.quads.size(); ++q)
-    for (int v : s.quads[q]) node_quads[std::size_t(v)].push_back(int(q));
+/// The cut of `s` along `loops` and `discs` (handle_cuts.h, top);
+/// `node_quads[v]`: the quads of node v of `s`.
+inline bool build_cut(const Quad_surface& s, const std::vector<std::vector<int>>& node_quads,
+                      const std::vector<std::vector<int>>& loops, const std::vector<Quad_surface>& discs, double lens,
+                      Cut_solid& out, std::string& message) {
   Quad_surface& cs = out.surface;
   out.twins.clear();
   out.frozen_quads.clear();
@@ -754,7 +737,7 @@ inline bool build_cut(const Quad_surface& s, const std::vector<std::vector<int>>
     // the two copies of the disc: the left one reversed on the loop's own
     // nodes, the right one as built on the copies; both moved apart by the
     // lens so that the ball does not touch itself
-    const Quad_disc& d = discs[k];
+    const Quad_surface& d = discs[k];
     std::vector<int> left_id(d.points.size()), right_id(d.points.size());
     for (std::size_t i = 0; i < n; ++i) {
       left_id[i] = loop[i];

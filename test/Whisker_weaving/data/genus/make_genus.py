@@ -9,10 +9,10 @@ OpenCASCADE kernel), meshing only dimension 2: Frontal-Delaunay
 shape (except inside the cavity of solid_in_cavity, see inner_size), picked
 from the surface area and adjusted until the quad count is within 25 % of the
 shape's target; then nudged by 1.5 % steps (a few tries) until the quad count
-of every solid is even and no quad has a corner angle over MAX_ANGLE or a
-fold (angle between its two triangles, best diagonal) over MAX_FOLD; if none
-does, the best size tried is kept.  Exception: grille3 has a fixed size
-(grille3.size, chosen for determinism, see there).
+of every solid and of every component is even and no quad has a corner angle
+over MAX_ANGLE or a fold (angle between its two triangles, best diagonal) over
+MAX_FOLD; if none does, the best size tried is kept.  Exception: grille3 has
+a fixed size (grille3.size, chosen for determinism, see there).
 
 Writes for each shape NAME: NAME.off (via quadsurf.py convert: quads only,
 each component oriented outward on its own, i.e. positive signed volume) and
@@ -27,8 +27,8 @@ an odd number of other components (a cavity wall) gets negative signed
 volume, i.e. its normals point into the cavity (toward its centre), away
 from the solid; a component at even depth (an outer boundary, or a ball
 lying in a cavity) gets positive volume.  So do NOT run quadsurf.py convert
-again on hollow_sphere.off or solid_in_cavity.off: it would flip the cavity
-walls back.
+again on hollow_sphere.off, solid_in_cavity.off, box_cavity.off or
+tank_two_cavities.off: it would flip the cavity walls back.
 
 Run:  QUADSURF=/path/to/quadsurf.py /usr/bin/python3 make_genus.py [NAME ...]
 (needs Debian's python3-gmsh; the tests read the .off files, not Gmsh)
@@ -170,8 +170,31 @@ flange4.target, flange4.genus, flange4.chi = 1500, [5], -4
 grille3.target, grille3.genus, grille3.chi = 1500, [3], -2
 tube_handle.target, tube_handle.genus, tube_handle.chi = 1800, [1], 0
 
+# ---- added 24 Dec 2026, HELD OUT (see README): box_cavity, tank_two_cavities
+
+def box_cavity():
+    # box 4 x 3 x 2 with one box-shaped cavity 2 x 1.4 x 0.9 centred inside
+    # (0.9, 0.8 and 0.55 of material on the x, y and z sides)
+    a = occ.addBox(0, 0, 0, 4, 3, 2)
+    b = occ.addBox(1.0, 0.8, 0.55, 2.0, 1.4, 0.9)
+    occ.cut([(3, a)], [(3, b)])
+
+
+def tank_two_cavities():
+    # closed cylinder r 1.5, height 4, axis z, with two separate spherical
+    # cavities r 0.6 centred on the axis at z = 1.1 and z = 2.9 (0.5 to the
+    # end faces, 0.6 between the cavities, 0.9 to the side wall)
+    a = occ.addCylinder(0, 0, 0, 0, 0, 4.0, 1.5)
+    b = [occ.addSphere(0, 0, z, 0.6) for z in (1.1, 2.9)]
+    occ.cut([(3, a)], [(3, t) for t in b])
+
+
+box_cavity.target, box_cavity.genus, box_cavity.chi = 1500, [0, 0], 2
+tank_two_cavities.target, tank_two_cavities.genus, tank_two_cavities.chi = 1500, [0, 0, 0], 3
+
 SHAPES = [block_hole, ring, plate2, plate5, bracket_holes, hollow_sphere,
-          solid_in_cavity, flange4, grille3, tube_handle]
+          solid_in_cavity, flange4, grille3, tube_handle, box_cavity,
+          tank_two_cavities]
 
 
 # ---------------------------------------------------------------- gmsh
@@ -442,7 +465,8 @@ def main():
                     break
                 q = info.get("quads", 0)
                 if abs(q - fn.target) <= 0.25 * fn.target:
-                    even = all(s["even_quad_count"] for s in info["solids"])
+                    even = (all(s["even_quad_count"] for s in info["solids"])
+                            and all(c["even_quad_count"] for c in info["per_component"]))
                     good = (info["quality"]["max_angle"] <= MAX_ANGLE
                             and info["quality"]["max_fold"] <= MAX_FOLD)
                     cands.append(((even, good, -info["quality"]["max_angle"]), h))
@@ -470,7 +494,7 @@ def main():
                   and info["boundary_edges"] == 0 and info["nonmanifold_edges"] == 0
                   and [c["genus"] for c in per] == fn.genus
                   and all(c["boundary_edges"] == 0 and c["nonmanifold_edges"] == 0
-                          for c in per)
+                          and c["even_quad_count"] for c in per)
                   and all((c["signed_volume"] < 0) == (c["depth"] % 2 == 1) for c in per))
             summary[name] = ok
             print("%-16s vols=%d h=%.4f quads=%s comps=%s genus=%s depth=%s vol=%s "

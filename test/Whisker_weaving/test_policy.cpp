@@ -121,7 +121,7 @@ TEST_CASE("connectivity rules: a join may not make two hexes share two faces", "
 TEST_CASE("the engine flags a join that would glue two faces of hexes already glued", "[policy]") {
   // On random pillowed surfaces, every operation the engine marks same_hex is
   // refused by the default policy, and the weave still completes by relaxing rules.
-  std::size_t flagged = 0, surfaces = 0;
+  std::size_t flagged = 0;
   for (std::uint32_t seed = 0; seed < 100; ++seed) {
     std::vector<std::pair<Operation_profile, Decision>> log;
     Recording pol{Default_weaving_policy(), &log};
@@ -136,10 +136,9 @@ TEST_CASE("the engine flags a join that would glue two faces of hexes already gl
           e.first.kind != Operation_kind::auto_join && e.first.min_normal_angle_deg < 40)
         REQUIRE_FALSE(e.second.accepted);
     }
-    ++surfaces;
   }
-  REQUIRE(surfaces == 100);
-  INFO("operations flagged same_hex: " << flagged);
+  // the rule was exercised: some operations were flagged (and refused)
+  CHECK(flagged > 0);
 }
 
 TEST_CASE("the restart schedule switches geometry, then connectivity rules off", "[policy]") {
@@ -195,7 +194,7 @@ TEST_CASE("node-valence cap: the engine counts the hexes at the busiest node, th
   p.kind = Operation_kind::cross;
   p.node_hexes_after = 9;
   CHECK_FALSE(capped.accept(p).accepted);
-  CHECK(capped.accept(p).reason == "a node would be in too many hexes");
+  CHECK(std::string(capped.accept(p).reason) == "a node would be in too many hexes");
   p.rules.node_valence = false;
   CHECK(capped.accept(p).accepted);
   p.rules.node_valence = true;

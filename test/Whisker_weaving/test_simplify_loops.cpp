@@ -206,7 +206,6 @@ TEST_CASE("simplify_loops removes every self-intersection of the corpus", "[simp
       require_closed_oriented_sphere(s);
     }
     if (std::string(f) != "good/box_2x2x2_one_flipped.off") require_closed_oriented_sphere(s);
-    CHECK(rep.seconds >= 0);
   }
 }
 

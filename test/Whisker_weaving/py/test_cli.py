@@ -197,20 +197,11 @@ for rel, args, extra_layers in (("good/box_2x2x2.off", ["--padding", "2"], 2),
         if rel == "good/box_2x2x2.off" and extra_layers == 2:
             check(n == 8 + 2 * 24, f"box_2x2x2 --padding 2: 8 + 2 x 24 hexes (got {n})")
 
-# every other good/ and small/ surface is accepted (exit 0, or 3 while §5 is missing) and never crashes
+# every good/ and small/ surface is one of the above (a new file must be given its expectation)
 for sub in ("good", "small"):
     for f in sorted(os.listdir(os.path.join(DATA, sub))):
         rel = sub + "/" + f
-        if rel in MUST or rel in MUST_MODIFIED:
-            continue
-        with tempfile.TemporaryDirectory() as d:
-            rc, out, err = run([os.path.join(DATA, rel), "-o", "o.vtk", "--report", "r.json"], d)
-            check(rc in (0, 3), f"{rel}: accepted (exit 0 or 3, got {rc}: {err.strip()[:200]})")
-            if rc == 3:
-                check(not os.path.exists(os.path.join(d, "o.vtk")), f"{rel}: exit 3 leaves no mesh")
-                print(f"{rel}: exit 3 (known: not yet meshed validly): {err.strip()[:200]}")
-            else:
-                print(f"{rel}: exit {rc}")
+        check(rel in MUST or rel in MUST_MODIFIED, f"{rel}: listed in MUST or MUST_MODIFIED")
 
 # untangle_mesh on a mesh no node motion can untangle: the l_bracket topology of
 # an earlier version (6 hexes inverted around an interior edge of valence 15).
@@ -242,15 +233,16 @@ with tempfile.TemporaryDirectory() as d:
         print(f"untangle_mesh --split-edges: {g.GetNumberOfCells()} hexes, sj min {min(sj):.3f}")
 
 # a surface with reflex quad corners (make_random_simple_surface(140)): the
-# report counts them, and when hexes stay inverted on such a quad the message
-# names it (exit 3, no file); a valid mesh would be fine too
+# report counts them, and as hexes stay inverted on such a quad the message
+# names it (exit 3, no file). KNOWN GAP: no valid mesh of it yet; when one
+# comes, this check fails and should then expect exit 0.
 with tempfile.TemporaryDirectory() as d:
     src = os.path.join(os.environ["WW_TEST_DATA"], "random_pillowed_140.off")
     rc, out, err = run([src, "--report", "r.json"], d)
     rep = json.load(open(os.path.join(d, "r.json")))
     check(rep["surface"].get("reflex_corners", 0) == 3,
           f"random_pillowed_140: 3 reflex quad corners counted (report: {rep['surface'].get('reflex_corners')})")
-    check(rc in (0, 3), f"random_pillowed_140: exit 0 or 3 (got {rc}: {err.strip()[:200]})")
+    check(rc == 3, f"random_pillowed_140: exit 3, the known gap (got {rc}: {err.strip()[:200]})")
     if rc == 3:
         check("reflex corner" in err and "quad 23" in err and not os.path.exists(os.path.join(d, "random_pillowed_140.vtk")),
               f"random_pillowed_140: the message names the reflex quad, no file written ({err.strip()[-300:]})")

@@ -12,6 +12,7 @@
 
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 
@@ -156,6 +157,38 @@ TEST_CASE("the cut of the ring is a ball; simplification keeps the discs' copies
     found += std::binary_search(now.begin(), now.end(), mapped) && std::binary_search(now.begin(), now.end(), mirror);
   }
   CHECK(found == disc.size());
+}
+
+TEST_CASE("a cut away from the place of a banned loop", "[handles]") {
+  // handles.h retries with the places of failed loops banned: the new cut
+  // has no node in a quad around a node of the banned loop
+  const Validated_surface v = read_with_handles(data + "/genus/ring.off");
+  const Quad_surface& s = v.surface;
+  internal::Cut_solid first;
+  std::string why;
+  REQUIRE(internal::cut_handles(s, 1, first, why));
+  REQUIRE(first.loops.size() == 1);
+  internal::Cut_solid second;
+  REQUIRE(internal::cut_handles(s, 1, second, why, {}, 0.15, first.loops));
+  REQUIRE(second.loops.size() == 1);
+  std::vector<char> near(s.points.size(), 0);
+  for (int x : first.loops[0])
+    for (const auto& q : s.quads)
+      if (std::find(q.begin(), q.end(), x) != q.end())
+        for (int w : q) near[std::size_t(w)] = 1;
+  bool apart = true;
+  for (int x : second.loops[0]) apart = apart && !near[std::size_t(x)];
+  CHECK(apart);
+  CHECK(second.cuts.size() == 1);
+  // banning the exact loop only may give a loop next to it; banning every
+  // candidate's place leaves no cut
+  const internal::Surface_graph g(s);
+  const auto basis = internal::homology_basis(s, g);
+  const auto cand = internal::meridian_candidates(s, g, internal::edge_linking(s, g, basis), 1);
+  std::vector<std::vector<int>> all;
+  for (const auto& c : cand) all.push_back(c.nodes);
+  internal::Cut_solid none;
+  CHECK_FALSE(internal::cut_handles(s, 1, none, why, {}, 0.15, all));
 }
 
 TEST_CASE("solids with through-holes: valid meshes of genus 1 and 2", "[handles][slow]") {

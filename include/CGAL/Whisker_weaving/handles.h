@@ -21,7 +21,9 @@
 #include <CGAL/Whisker_weaving/simplify_loops.h>
 #include <CGAL/Whisker_weaving/weave.h>
 
+#include <algorithm>
 #include <cmath>
+#include <deque>
 #include <functional>
 #include <memory>
 #include <string>
@@ -131,7 +133,9 @@ template <class WeavingPolicy, class Visitor>
 Result<Make_hex_mesh_result> mesh_cut_solid(Quad_surface& surface, std::size_t genus, const WeavingPolicy& policy,
                                             const Make_hex_mesh_options& options, Visitor& visitor,
                                             const std::vector<std::vector<int>>& banned,
-                                            std::vector<std::vector<int>>& loops, bool& cheap) {
+                                            std::vector<std::vector<int>>& loops, bool& cheap,
+                                            const std::vector<std::vector<int>>& banned_near = {},
+                                            std::vector<std::vector<std::vector<int>>>* tried = nullptr) {
   auto say = [&](const std::string& line) {
     if (options.finish.progress) options.finish.progress(line);
   };
@@ -139,8 +143,16 @@ Result<Make_hex_mesh_result> mesh_cut_solid(Quad_surface& surface, std::size_t g
   Make_hex_mesh_result r;
   Cut_solid cut;
   std::string why;
-  if (!cut_handles(surface, genus, cut, why, banned)) return Error(Error_kind::cannot_mesh, why);
+  if (!cut_handles(surface, genus, cut, why, banned, 0.15, banned_near)) return Error(Error_kind::cannot_mesh, why);
   loops = cut.loops;
+  if (tried) {
+    // the same set of loops as an earlier try fails as it did
+    std::vector<std::vector<int>> key = loops;
+    std::sort(key.begin(), key.end());
+    if (std::find(tried->begin(), tried->end(), key) != tried->end())
+      return Error(Error_kind::cannot_mesh, "the same cutting loops as an earlier try");
+    tried->push_back(key);
+  }
   Quad_surface ball = cut.surface;
   std::vector<int> ball_map(ball.points.size());
   for (std::size_t v = 0; v < ball_map.size(); ++v) ball_map[v] = int(v);
@@ -212,10 +224,15 @@ Result<Make_hex_mesh_result> mesh_cut_solid(Quad_surface& surface, std::size_t g
 ///     free.
 /// When a try fails (loops that cannot be simplified away from the discs,
 /// degeneracies left, or a mesh with inverted hexes), the cut is made again
-/// without one of its loops (the one nearest to the inverted hexes, else
-/// each in turn): up to 2 x `genus` cheap tries (failing before the weave)
-/// and 3 full ones; the best mesh (fewest inverted hexes) is returned. `surface` comes back as the mesh's boundary. Everything is
-/// computed in the surface's unit frame, as in `make_hex_mesh()`.
+/// away from the place of one of its loops (no loop through the quads
+/// around its nodes; the loop nearest to the inverted hexes first, then
+/// each other one, breadth first over the sets of places left out): up to
+/// 4 x `genus` cheap tries (failing before the weave) and 3 full ones. When
+/// none is valid and the surface was simplified in step 1, a second round
+/// (2 x `genus` cheap tries, 1 full) cuts the surface as it was given. The
+/// best mesh (fewest inverted hexes) is returned. `surface` comes back as
+/// the mesh's boundary. Everything is computed in the surface's unit
+/// frame, as in `make_hex_mesh()`.
 ///
 /// Fails (`cannot_mesh`) when no set of cutting discs is found or no try
 /// gives a mesh; with `fixed_surface`, unless the cut solid's loops are
@@ -236,6 +253,7 @@ Result<Make_hex_mesh_result> make_hex_mesh_of_handlebody(Quad_surface& surface, 
   };
   // the loops of the solid's own surface made simple first (fewer
   // self-intersections are left for the cut solid, where the discs are frozen)
+  const Quad_surface raw = surface;
   Simplify_report pre;
   if (!options.fixed_surface) {
     internal::Loop_simplifier simplifier(surface, options.simplify);
@@ -244,58 +262,102 @@ Result<Make_hex_mesh_result> make_hex_mesh_of_handlebody(Quad_surface& surface, 
     if (!s) return fail(s.error());
     pre = s.value();
   }
-  std::vector<std::vector<int>> banned;
+  // Tries: each bans the places of some loops of earlier tries (no
+  // candidate loop through a quad around their nodes), and the greedy cut
+  // chooses a whole new set of loops around them. A try that fails before
+  // the weave (the cut solid's loops cannot be simplified away from the
+  // discs) or with a mesh that is not valid is followed by the tries
+  // banning one more of its loops each (breadth first: few bans, sets
+  // close to the shortest loops; the loop nearest to the inverted hexes
+  // first). Up to 4 x `genus` cheap tries (failing before the weave) and 3
+  // full ones. When none gives a valid mesh and the solid's surface was
+  // simplified first, a second round (2 x `genus` cheap tries, 1 full)
+  // cuts the surface as it was, its self-intersections left to the
+  // simplification of the cut solid (the first simplification's pillows
+  // and collapses can leave a surface that the ball's mesh cannot follow).
   std::unique_ptr<Make_hex_mesh_result> best;
   Quad_surface best_surface;
+  bool best_pre = true;
   Error last;
-  std::size_t cheap_tries = 0, full_tries = 0;
-  for (std::size_t attempt = 0;; ++attempt) {
-    Quad_surface s = surface;
-    std::vector<std::vector<int>> loops;
-    bool cheap = true;
-    Result<Make_hex_mesh_result> r =
-        internal::mesh_cut_solid(s, genus, policy, options, visitor, banned, loops, cheap);
-    if (r && r.value().validity.valid) {
-      best.reset(new Make_hex_mesh_result(std::move(r.value())));
-      best_surface = std::move(s);
-      break;
-    }
-    if (r && (!best || r.value().quality.inverted < best->quality.inverted)) {
-      best.reset(new Make_hex_mesh_result(std::move(r.value())));
-      best_surface = std::move(s);
-    }
-    if (!r) last = r.error();
-    (cheap ? cheap_tries : full_tries) += 1;
-    if (loops.empty() || cheap_tries >= 2 * genus || full_tries >= 3) break;
-    std::size_t k = attempt % loops.size();
-    if (r) {
-      // the loop nearest to the inverted hexes goes
-      const std::vector<int> bad = inverted_hexes(r.value().mesh);
-      Point_3d c{{0, 0, 0}};
+  for (int round = 0; round < 2 && !(best && best->validity.valid); ++round) {
+    if (round == 1 && !pre.modified) break;
+    const Quad_surface& work = round == 0 ? surface : raw;
+    const std::size_t max_cheap = round == 0 ? 4 * genus : 2 * genus, max_full = round == 0 ? 3 : 1;
+    std::size_t cheap_tries = 0, full_tries = 0;
+    std::deque<std::vector<std::vector<int>>> plans(1);
+    std::vector<std::vector<std::vector<int>>> planned(1), tried;
+    auto plan_with = [&](const std::vector<std::vector<int>>& plan, const std::vector<int>& loop) {
+      std::vector<std::vector<int>> p = plan;
+      p.push_back(loop);
+      std::vector<std::vector<int>> key = p;
+      std::sort(key.begin(), key.end());
+      if (std::find(planned.begin(), planned.end(), key) != planned.end()) return;
+      planned.push_back(key);
+      plans.push_back(p);
+    };
+    if (round == 1) say("no valid mesh: cutting the solid's surface as it was, before its simplification\n");
+    for (std::size_t attempt = 0; !plans.empty() && attempt < 8 * genus + 8; ++attempt) {
+      const std::vector<std::vector<int>> plan = plans.front();
+      plans.pop_front();
+      Quad_surface s = work;
+      std::vector<std::vector<int>> loops;
+      bool cheap = true;
+      Result<Make_hex_mesh_result> r =
+          internal::mesh_cut_solid(s, genus, policy, options, visitor, {}, loops, cheap, plan, &tried);
+      if (r && r.value().validity.valid) {
+        best.reset(new Make_hex_mesh_result(std::move(r.value())));
+        best_surface = std::move(s);
+        best_pre = round == 0;
+        break;
+      }
+      // the centre of the inverted hexes (before the mesh is kept as the best)
+      const std::vector<int> bad = r ? inverted_hexes(r.value().mesh) : std::vector<int>();
+      Point_3d bad_centre{{0, 0, 0}};
       for (int h : bad)
-        for (int v : r.value().mesh.hexes[std::size_t(h)]) c = internal::add(c, r.value().mesh.points[std::size_t(v)]);
+        for (int v : r.value().mesh.hexes[std::size_t(h)])
+          bad_centre = internal::add(bad_centre, r.value().mesh.points[std::size_t(v)]);
+      if (!bad.empty()) bad_centre = internal::scale(bad_centre, 1.0 / (8.0 * double(bad.size())));
+      if (r && (!best || r.value().quality.inverted < best->quality.inverted)) {
+        best.reset(new Make_hex_mesh_result(std::move(r.value())));
+        best_surface = std::move(s);
+        best_pre = round == 0;
+      }
+      if (!r && (!best || r.error().message != "the same cutting loops as an earlier try")) last = r.error();
+      if (loops.empty() || (!r && r.error().message == "the same cutting loops as an earlier try")) continue;
+      (cheap ? cheap_tries : full_tries) += 1;
+      if (cheap_tries >= max_cheap || full_tries >= max_full) break;
+      // the loop nearest to the inverted hexes first
+      std::size_t k = loops.size();
       if (!bad.empty()) {
-        c = internal::scale(c, 1.0 / (8.0 * double(bad.size())));
         double best_d = HUGE_VAL;
         for (std::size_t i = 0; i < loops.size(); ++i)
           for (int v : loops[i]) {
-            const double dd = internal::norm(internal::sub(surface.points[std::size_t(v)], c));
+            const double dd = internal::norm(internal::sub(work.points[std::size_t(v)], bad_centre));
             if (dd < best_d) {
               best_d = dd;
               k = i;
             }
           }
       }
+      say(std::string(r ? "the mesh has inverted hexes" : "the cut solid could not be meshed (" + last.message + ")") +
+          (k < loops.size() ? ": cutting again away from loop " + std::to_string(k + 1) + ", then each other loop"
+                            : ": cutting again away from each loop in turn") + "\n");
+      if (k < loops.size()) plan_with(plan, loops[k]);
+      for (std::size_t i = 0; i < loops.size(); ++i)
+        if (i != k) plan_with(plan, loops[i]);
     }
-    say(std::string(r ? "the mesh has inverted hexes" : "the cut solid could not be meshed (" + last.message + ")") +
-        ": cutting again without loop " + std::to_string(k + 1) + "\n");
-    banned.push_back(loops[k]);
   }
   if (!best) return fail(last);
   Make_hex_mesh_result r = std::move(*best);
   surface = std::move(best_surface);
   const Simplify_report cut_simplify = r.simplify;
   r.simplify = pre;
+  if (!best_pre) {
+    // the second round: the solid's surface was not simplified first
+    r.simplify = Simplify_report();
+    r.simplify.quads_before = raw.quads.size();
+    r.simplify.quads = raw.quads.size();
+  }
   if (cut_simplify.modified) {
     r.simplify.modified = true;
     r.simplify.quads = cut_simplify.quads;

@@ -43,7 +43,7 @@ def euler_of(vtk_path):
     return len(np.unique(cells)) - len(edges) + len(faces) - len(cells)
 
 
-PARTS = [("genus/ring.off", 1), ("corpus/genus/torus.off", 1), ("genus/plate2.off", 2)]
+PARTS = [("genus/ring.off", 1), ("corpus/genus/torus.off", 1), ("genus/plate2.off", 2), ("genus/plate5.off", 5)]
 for rel, genus in PARTS:
     with tempfile.TemporaryDirectory() as d:
         rc, out, err = run([os.path.join(DATA, rel), "-o", "m.vtk", "--surface-out", "s.off", "--report", "r.json",
@@ -66,16 +66,6 @@ for rel, genus in PARTS:
         check(rep["mesh"]["euler_characteristic"] == 1 - genus, f"{rel}: report's Euler characteristic")
         check(rep["exit_status"] == 0, f"{rel}: report exit status 0")
         print(f"{rel}: {n} hexes, sj min {sj_min:.3f}, Euler {e}, cuts {rep['solids'][0]['cuts']}")
-
-# Known gap (issue 20): the five-hole plate is cut and glued with the right
-# topology (Euler characteristic -4) but some hexes stay degenerate, so no
-# valid mesh is written (exit 3). This check fails the day it meshes: then
-# move plate5 into PARTS above.
-with tempfile.TemporaryDirectory() as d:
-    rc, out, err = run([os.path.join(DATA, "genus", "plate5.off"), "-o", "m.vtk", "--quiet"], d)
-    check(rc == 3 and not os.path.exists(os.path.join(d, "m.vtk")),
-          f"genus/plate5.off (known gap): exit 3, no file (got {rc}: {err.strip()[-300:]})")
-    print(f"genus/plate5.off: known gap, exit {rc}")
 
 if failures:
     print(f"{len(failures)} failure(s)")

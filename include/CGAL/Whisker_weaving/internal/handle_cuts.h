@@ -545,9 +545,13 @@ inline bool build_cut(const Quad_surface& s, const std::vector<std::vector<int>>
 
 /// Finds `genus` cutting loops of the closed outward surface `s` (genus
 /// `genus`) and cuts the solid along quad discs on them into a ball.
-/// `message` says why when it fails (returns false).
+/// `message` says why when it fails (returns false). The candidates in
+/// `banned` are not used, nor any candidate with a node in a quad around
+/// a node of a loop in `banned_near` (the whole place of that loop: a
+/// loop shifted by one edge is most often as bad as the loop itself).
 inline bool cut_handles(const Quad_surface& s, std::size_t genus, Cut_solid& out, std::string& message,
-                        const std::vector<std::vector<int>>& banned = {}, double lens = 0.15) {
+                        const std::vector<std::vector<int>>& banned = {}, double lens = 0.15,
+                        const std::vector<std::vector<int>>& banned_near = {}) {
   const Surface_graph g(s);
   const std::vector<std::vector<int>> basis = homology_basis(s, g);
   if (basis.size() != 2 * genus) {
@@ -563,6 +567,12 @@ inline bool cut_handles(const Quad_surface& s, std::size_t genus, Cut_solid& out
   std::vector<std::vector<int>> node_quads(s.points.size());
   for (std::size_t q = 0; q < s.quads.size(); ++q)
     for (int v : s.quads[q]) node_quads[std::size_t(v)].push_back(int(q));
+  std::vector<char> near(s.points.size(), 0);
+  for (const auto& loop : banned_near)
+    for (int v : loop)
+      if (v >= 0 && std::size_t(v) < s.points.size())
+        for (int q : node_quads[std::size_t(v)])
+          for (int w : s.quads[std::size_t(q)]) near[std::size_t(w)] = 1;
   std::vector<std::vector<double>> classes;
   std::vector<std::vector<int>> loops;
   std::vector<Quad_surface> discs;
@@ -570,7 +580,7 @@ inline bool cut_handles(const Quad_surface& s, std::size_t genus, Cut_solid& out
     if (loops.size() == genus) break;
     if (std::find(banned.begin(), banned.end(), c.nodes) != banned.end()) continue;
     bool apart = true;
-    for (int v : c.nodes) apart = apart && !blocked[std::size_t(v)];
+    for (int v : c.nodes) apart = apart && !blocked[std::size_t(v)] && !near[std::size_t(v)];
     if (!apart) continue;
     std::vector<std::vector<double>> with = classes;
     with.push_back(std::vector<double>(c.outer.begin(), c.outer.end()));

@@ -678,12 +678,13 @@ int main(int argc, char** argv) {
         }
         char buf[1024];
         std::snprintf(buf, sizeof buf,
-                      "{\"block\": %zu, \"quads\": %zu, \"genus\": %d, \"cuts\": [%s], \"surface_modified\": %s, "
+                      "{\"block\": %zu, \"quads\": %zu, \"genus\": %d, \"cavities\": %zu, \"cuts\": [%s], "
+                      "\"surface_modified\": %s, "
                       "\"hexes\": %zu, \"valid\": %s, "
                       "\"padding_layers\": %d, \"sj_min\": %.10g, \"sj_mean\": %.10g, \"inverted\": %zu, "
                       "\"condition_max\": %.10g}",
                       k + 1, d.shells[std::size_t(d.solids[k].outer)].surface.quads.size(),
-                      d.shells[std::size_t(d.solids[k].outer)].report.genus, cuts.c_str(),
+                      d.shells[std::size_t(d.solids[k].outer)].report.genus, d.solids[k].cavities.size(), cuts.c_str(),
                       r.simplify.modified ? "true" : "false", hexes, r.validity.valid ? "true" : "false",
                       r.finish.padding_layers, r.quality.sj_min, r.quality.sj_mean, r.quality.inverted,
                       r.quality.condition_max);

@@ -100,7 +100,7 @@ TEST_CASE("the corpus' two separate cubes are two solids now", "[solids]") {
   CHECK(r.value().mesh.hexes.size() == 2);
 }
 
-TEST_CASE("a hollow box: the inner shell facing into its space is a cavity; meshing it is refused by name",
+TEST_CASE("a hollow box: the inner shell facing into its space is a cavity; the solid is meshed with Euler 2",
           "[solids]") {
   const Polygon_soup soup = soup_of({box(4, 4, 4, 1, {{0, 0, 0}}), box(2, 2, 2, 0.5, {{1.5, 1.5, 1.5}}, true)});
   Result<Solid_decomposition> d = decompose_into_solids(soup);
@@ -109,11 +109,31 @@ TEST_CASE("a hollow box: the inner shell facing into its space is a cavity; mesh
   REQUIRE(d.value().solids[0].cavities == std::vector<int>{1});
   CHECK(d.value().shells[1].role == Shell::cavity);
   CHECK(d.value().shells[1].parent == 0);
+  Make_hex_mesh_options o;
+  o.finish.threads = 1;
+  Result<Make_hex_meshes_result> r = make_hex_meshes(d.value(), o);
+  INFO((r ? std::string() : r.error().message));
+  REQUIRE(r);
+  CHECK(r.value().valid);
+  CHECK(r.value().solids[0].validity.euler_characteristic == 2);
+  CHECK(r.value().quality.inverted == 0);
+  // the mesh's boundary: both shells (96 + 24 quads when the surface was not modified)
+  if (!r.value().solids[0].simplify.modified) CHECK(r.value().surface.quads.size() == 96 + 24);
+}
+
+TEST_CASE("two cavities in one solid are refused by name", "[solids]") {
+  const Polygon_soup soup = soup_of({box(6, 4, 4, 1, {{0, 0, 0}}), box(1, 1, 1, 1, {{1.5, 1.5, 1.5}}, true),
+                                     box(1, 1, 1, 1, {{3.5, 1.5, 1.5}}, true)});
+  Result<Solid_decomposition> d = decompose_into_solids(soup);
+  REQUIRE(d);
+  REQUIRE(d.value().solids.size() == 1);
+  REQUIRE(d.value().solids[0].cavities.size() == 2);
   Result<Make_hex_meshes_result> r = make_hex_meshes(d.value());
   REQUIRE_FALSE(r);
   CHECK(r.error().kind == Error_kind::cannot_mesh);
   CHECK(r.error().message.find("solid 1") != std::string::npos);
-  CHECK(r.error().message.find("1 cavity (first: component 2 (24 quads") != std::string::npos);
+  CHECK(r.error().message.find("2 cavities (first: component 2 (6 quads") != std::string::npos);
+  CHECK(r.error().message.find("more than one cavity") != std::string::npos);
 }
 
 TEST_CASE("an inner shell oriented like its container is an inclusion: refused, not flipped into a cavity",

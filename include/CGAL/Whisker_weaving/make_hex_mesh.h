@@ -536,9 +536,11 @@ struct Make_hex_mesh_options {
 /// \ingroup PkgWhiskerWeavingRef
 /// One cut of a solid with through-holes (`make_hex_mesh_of_handlebody()`):
 /// a loop of surface edges bounding a disc inside the solid, and the quad
-/// disc on it, whose two copies are glued back into interior faces.
+/// disc on it, whose two copies are glued back into interior faces. For the
+/// cut of a solid with a cavity into two balls, the annulus: its two loops
+/// (on the outer shell and on the cavity's wall) together.
 struct Cut_disc {
-  std::size_t loop_edges = 0;     ///< edges of the loop (even)
+  std::size_t loop_edges = 0;     ///< edges of the loop (even; for an annulus: of both loops)
   std::size_t disc_quads = 0;     ///< quads of the disc (interior faces of the mesh)
   double loop_length = 0;         ///< length of the loop (unit frame: the surface's bounding box diagonal is 1)
   double disc_min_angle_deg = 0;  ///< smallest corner angle of the disc's quads as made
@@ -555,7 +557,8 @@ struct Make_hex_mesh_result {
   Quality_report quality;        ///< scaled Jacobians of `mesh`
   Validity_report validity;      ///< `check_hex_mesh(mesh, &surface)`: `validity.valid` says whether the mesh is usable
   /// the discs along which a solid with through-holes was cut
-  /// (`make_hex_mesh_of_handlebody()`; empty for a ball)
+  /// (`make_hex_mesh_of_handlebody()`), or the annulus of a solid with a
+  /// cavity; empty for a ball
   std::vector<Cut_disc> cuts;
 };
 

@@ -9,13 +9,15 @@
 /// solids independently, on the threads, into one mesh with a `block` per
 /// solid.
 ///
-/// What is meshed today: every solid without cavities: a ball (a genus-0
-/// shell) with `make_hex_mesh()`, a solid with through-holes (a shell of
-/// genus g > 0, accepted when the decomposition's `Validation_options` has
-/// `allow_handles`) with `make_hex_mesh_of_handlebody()` (handles.h). A
-/// solid with a cavity and an inclusion (a shell inside a solid and
-/// oriented like it: a region of its own) are recognised and refused with
-/// a message naming them.
+/// What is meshed today: a ball (a genus-0 shell) with `make_hex_mesh()`, a
+/// solid with through-holes (a shell of genus g > 0, accepted when the
+/// decomposition's `Validation_options` has `allow_handles`) with
+/// `make_hex_mesh_of_handlebody()` (handles.h), a genus-0 shell with one
+/// genus-0 cavity by a cut into two balls along an annulus
+/// (internal/cavity_cut.h). A solid with several cavities, or with a cavity
+/// and through-holes, and an inclusion (a shell inside a solid and oriented
+/// like it: a region of its own) are recognised and refused with a message
+/// naming them.
 
 #ifndef CGAL_WHISKER_WEAVING_SOLIDS_H
 #define CGAL_WHISKER_WEAVING_SOLIDS_H
@@ -24,6 +26,7 @@
 #include <CGAL/Whisker_weaving/Hex_mesh.h>
 #include <CGAL/Whisker_weaving/Quad_surface.h>
 #include <CGAL/Whisker_weaving/handles.h>
+#include <CGAL/Whisker_weaving/internal/cavity_cut.h>
 #include <CGAL/Whisker_weaving/internal/handle_cuts.h>
 #include <CGAL/Whisker_weaving/make_hex_mesh.h>
 #include <CGAL/Whisker_weaving/validate_surface.h>
@@ -90,6 +93,26 @@ namespace internal {
 inline std::string shell_name(std::size_t k, const Shell& s) {
   return "component " + std::to_string(k + 1) + " (" + std::to_string(s.faces.size()) +
          " quads, input faces from " + std::to_string(s.faces.front()) + ")";
+}
+
+/// The boundary of solid `s` as one surface: its outer shell facing away
+/// from the solid, then its cavities' walls, each facing into its cavity
+/// (away from the solid: a negative enclosed volume).
+inline Quad_surface solid_surface(const Solid_decomposition& d, const Solid& s) {
+  Quad_surface out = d.shells[std::size_t(s.outer)].surface;
+  for (int c : s.cavities) {
+    const Quad_surface& w = d.shells[std::size_t(c)].surface;
+    std::size_t one = 1;
+    const bool faces_out = component_volumes6(w, std::vector<int>(w.quads.size(), 0), one)[0] > 0;
+    const int off = int(out.points.size());
+    out.points.insert(out.points.end(), w.points.begin(), w.points.end());
+    for (auto q : w.quads) {
+      for (int& v : q) v += off;
+      if (faces_out) std::swap(q[1], q[3]);
+      out.quads.push_back(q);
+    }
+  }
+  return out;
 }
 
 }  // namespace internal
@@ -295,12 +318,13 @@ struct Make_hex_meshes_result {
 };
 
 /// \ingroup PkgWhiskerWeavingRef
-/// Meshes every solid of `d` with `make_hex_mesh()` (a ball) or
-/// `make_hex_mesh_of_handlebody()` (an outer shell of genus > 0), `policy` and `options`
+/// Meshes every solid of `d` with `make_hex_mesh()` (a ball),
+/// `make_hex_mesh_of_handlebody()` (an outer shell of genus > 0) or a cut
+/// into two balls along an annulus (one cavity, internal/cavity_cut.h), `policy` and `options`
 /// (`options.finish.threads` threads in all: the solids run side by side,
 /// each on its share of the threads; the mesh does not depend on the
 /// number). Refused (`Error_kind::cannot_mesh`, naming the solid) when a
-/// solid has a cavity. When a solid's `make_hex_mesh()` fails, that error
+/// solid has more than one cavity, or a cavity and through-holes. When a solid's `make_hex_mesh()` fails, that error
 /// is returned, prefixed with the solid. `options.finish.progress` lines are
 /// prefixed with "[solid k] " when there are several solids.
 ///
@@ -309,17 +333,22 @@ template <class WeavingPolicy>
 Result<Make_hex_meshes_result> make_hex_meshes(Solid_decomposition& d, const WeavingPolicy& policy,
                                                const Make_hex_mesh_options& options) {
   const std::size_t n = d.solids.size();
-  for (std::size_t k = 0; k < n; ++k)
-    if (!d.solids[k].cavities.empty()) {
-      const Solid& s = d.solids[k];
-      const std::size_t c = std::size_t(s.cavities.front());
-      return Error(Error_kind::cannot_mesh,
-                   "solid " + std::to_string(k + 1) + " (outer shell: " +
-                       internal::shell_name(std::size_t(s.outer), d.shells[std::size_t(s.outer)]) + ") has " +
-                       std::to_string(s.cavities.size()) + " cavit" + (s.cavities.size() == 1 ? "y" : "ies") +
-                       " (first: " + internal::shell_name(c, d.shells[c]) +
-                       "); solids with cavities are not supported yet (they must be cut into balls first)");
-    }
+  for (std::size_t k = 0; k < n; ++k) {
+    const Solid& s = d.solids[k];
+    if (s.cavities.empty()) continue;
+    // a solid with one cavity is cut into two balls (internal/cavity_cut.h)
+    const std::size_t c = std::size_t(s.cavities.front()), o = std::size_t(s.outer);
+    std::string why;
+    if (s.cavities.size() > 1)
+      why = "has " + std::to_string(s.cavities.size()) + " cavities (first: " + internal::shell_name(c, d.shells[c]) +
+            "); a solid with more than one cavity is not supported yet";
+    else if (d.shells[o].report.genus > 0 || d.shells[c].report.genus > 0)
+      why = "has a cavity (" + internal::shell_name(c, d.shells[c]) +
+            ") and through-holes; a solid with both is not supported yet";
+    if (!why.empty())
+      return Error(Error_kind::cannot_mesh, "solid " + std::to_string(k + 1) + " (outer shell: " +
+                                                internal::shell_name(o, d.shells[o]) + ") " + why);
+  }
   const int T = internal::hex_geometry::thread_count(options.finish.threads);
   const int workers = int((std::min)(std::size_t(T), (std::max)(n, std::size_t(1))));
   const int per_solid = (std::max)(1, T / (std::max)(workers, 1));
@@ -329,7 +358,7 @@ Result<Make_hex_meshes_result> make_hex_meshes(Solid_decomposition& d, const Wea
   std::atomic<std::size_t> next{0};
   auto work = [&]() {
     for (std::size_t k = next++; k < n; k = next++) {
-      surfaces[k] = d.shells[std::size_t(d.solids[k].outer)].surface;
+      surfaces[k] = internal::solid_surface(d, d.solids[k]);
       Make_hex_mesh_options o = options;
       o.finish.threads = per_solid;
       if (options.finish.progress && n > 1)
@@ -341,8 +370,10 @@ Result<Make_hex_meshes_result> make_hex_meshes(Solid_decomposition& d, const Wea
       const WeavingPolicy own = policy;
       // a solid with through-holes is cut into a ball first (handles.h)
       const int genus = d.shells[std::size_t(d.solids[k].outer)].report.genus;
-      results[k] = genus > 0 ? make_hex_mesh_of_handlebody(surfaces[k], std::size_t(genus), own, o, vis)
-                             : make_hex_mesh(surfaces[k], own, o, vis);
+      // and a solid with a cavity is cut into two (internal/cavity_cut.h)
+      results[k] = !d.solids[k].cavities.empty() ? internal::mesh_solid_with_cavity(surfaces[k], own, o, vis)
+                   : genus > 0                   ? make_hex_mesh_of_handlebody(surfaces[k], std::size_t(genus), own, o, vis)
+                                                 : make_hex_mesh(surfaces[k], own, o, vis);
     }
   };
   if (workers <= 1) {

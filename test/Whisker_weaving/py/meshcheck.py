@@ -79,3 +79,18 @@ def check_mesh(vtk_path, off_path):
     q.Update()
     sj = ns.vtk_to_numpy(q.GetOutput().GetCellData().GetArray("Quality"))
     return True, n, bnd == surf and -1 not in m, float(sj.min())
+
+
+def euler_of(vtk_path):
+    """V - E + F - H of the hexahedra in a legacy VTK file (V: used nodes)."""
+    r = vtk.vtkUnstructuredGridReader()
+    r.SetFileName(vtk_path)
+    r.Update()
+    cells = ns.vtk_to_numpy(r.GetOutput().GetCells().GetData()).reshape(-1, 9)[:, 1:]
+    edges, faces = set(), set()
+    for h in cells:
+        for a, b in ((0, 1), (1, 2), (2, 3), (3, 0), (4, 5), (5, 6), (6, 7), (7, 4), (0, 4), (1, 5), (2, 6), (3, 7)):
+            edges.add((min(h[a], h[b]), max(h[a], h[b])))
+        for f in ((0, 3, 2, 1), (4, 5, 6, 7), (0, 1, 5, 4), (1, 2, 6, 5), (2, 3, 7, 6), (3, 0, 4, 7)):
+            faces.add(tuple(sorted(h[list(f)])))
+    return len(np.unique(cells)) - len(edges) + len(faces) - len(cells)

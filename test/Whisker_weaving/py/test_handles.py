@@ -12,12 +12,8 @@ import os
 import sys
 import tempfile
 
-import numpy as np
-import vtk
-from vtkmodules.util import numpy_support as ns
-
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from meshcheck import FAILURES, check, check_mesh, run_program  # noqa: E402
+from meshcheck import FAILURES, check, check_mesh, euler_of, run_program  # noqa: E402
 
 BIN = os.path.join(os.environ["WW_BIN_DIR"], "whisker_weave")
 DATA = os.environ["WW_TEST_DATA"]
@@ -26,21 +22,6 @@ failures = FAILURES  # meshcheck.check() records them
 
 def run(args, cwd, timeout=1200):
     return run_program(BIN, args, cwd, timeout)
-
-
-def euler_of(vtk_path):
-    """V - E + F - H of the hexahedra in a legacy VTK file (V: used nodes)."""
-    r = vtk.vtkUnstructuredGridReader()
-    r.SetFileName(vtk_path)
-    r.Update()
-    cells = ns.vtk_to_numpy(r.GetOutput().GetCells().GetData()).reshape(-1, 9)[:, 1:]
-    edges, faces = set(), set()
-    for h in cells:
-        for a, b in ((0, 1), (1, 2), (2, 3), (3, 0), (4, 5), (5, 6), (6, 7), (7, 4), (0, 4), (1, 5), (2, 6), (3, 7)):
-            edges.add((min(h[a], h[b]), max(h[a], h[b])))
-        for f in ((0, 3, 2, 1), (4, 5, 6, 7), (0, 1, 5, 4), (1, 2, 6, 5), (2, 3, 7, 6), (3, 0, 4, 7)):
-            faces.add(tuple(sorted(h[list(f)])))
-    return len(np.unique(cells)) - len(edges) + len(faces) - len(cells)
 
 
 PARTS = [("genus/ring.off", 1), ("corpus/genus/torus.off", 1), ("genus/plate2.off", 2), ("genus/plate5.off", 5)]

@@ -4,8 +4,10 @@ Several disjoint bodies are meshed independently into one mesh with a
 `block` cell array (1, 2, ...) per solid: the mesh read by VTK has only
 hexahedra, no inverted one, its boundary is the --surface-out surface, each
 block is one solid, and the report gives the components, solids and the
-quality per block. Cavities and inclusions are recognised and refused by
-name (exit 3); crossing shells are rejected (exit 1). Genus > 0: test_handles.py.
+quality per block. A solid with one cavity is cut into two balls and
+meshed (Euler characteristic 2); inclusions are recognised and refused by
+name (exit 3); crossing shells are rejected (exit 1). Genus > 0 and the
+Gmsh parts with cavities: test_handles.py.
 """
 import json
 import os
@@ -65,9 +67,23 @@ for name, solids in [("two_components.off", 2), ("two_parts.off", 2)]:
         print(f"{name}: {cells} hexes in {solids} blocks, sj min {sj_min:.3f}, "
               f"per solid {[(s['hexes'], round(s['sj_min'], 3)) for s in rep['solids']]}")
 
+# ---- a solid with a cavity: cut into two balls along an annulus, Euler characteristic 2
+with tempfile.TemporaryDirectory() as d:
+    rc, out, err = run([os.path.join(MULTI, "hollow_box.off"), "-o", "m.vtk", "--surface-out", "s.off", "--report",
+                        "r.json", "--quiet"], d)
+    check(rc == 0, f"hollow_box.off: exit 0 (got {rc}: {err.strip()[-400:]})")
+    if rc == 0:
+        rep = json.load(open(os.path.join(d, "r.json")))
+        check(rep["input"]["solids"] == 1 and rep["input"]["cavities"] == 1, f"hollow_box.off: report: 1 solid, 1 cavity")
+        check(rep["mesh"]["valid"] and rep["mesh"]["euler_characteristic"] == 2,
+              f"hollow_box.off: valid, Euler characteristic 2 ({rep['mesh']})")
+        only_hexes, cells, conforms, sj_min = check_mesh(os.path.join(d, "m.vtk"), os.path.join(d, "s.off"))
+        check(only_hexes and conforms and sj_min > 0,
+              f"hollow_box.off: hexahedra only, boundary = the surface written, sj min {sj_min} > 0")
+        print(f"hollow_box.off: {cells} hexes, sj min {sj_min:.3f}")
+
 # ---- recognised and refused by name
 for name, code, needles in [
-        ("hollow_box.off", 3, ["solid 1", "1 cavity", "component 2 (24 quads"]),
         ("inclusion.off", 3, ["component 2 (24 quads", "lies inside component 1", "inclusion"]),
         ("crossing.off", 1, ["component 1 (24 quads", "component 2 (24 quads", "cross each other"])]:
     with tempfile.TemporaryDirectory() as d:

@@ -92,16 +92,16 @@ TEST_CASE("cavity cut: the plane z = 3 cuts the box into two closed halves along
 TEST_CASE("cavity cut: a surface that is not one shell and one cavity is refused", "[cavity_cut]") {
   Weave_visitor_base vis;
   Quad_surface one = make_box_surface(2, 2, 2);
-  Result<Make_hex_mesh_result> r = internal::mesh_solid_with_cavity(one, Default_weaving_policy(), {}, vis);
+  Result<Make_hex_mesh_result> r = internal::mesh_solid_with_cavities(one, Default_weaving_policy(), {}, vis);
   REQUIRE_FALSE(r);
   CHECK(r.error().kind == Error_kind::cannot_mesh);
-  CHECK(r.error().message.find("two components") != std::string::npos);
+  CHECK(r.error().message.find("one outer shell") != std::string::npos);
   // the cavity's wall facing out of the cavity (two positive volumes)
   Quad_surface s = box_with_cavity();
   for (std::size_t k = 6 * 36; k < s.quads.size(); ++k) std::swap(s.quads[k][1], s.quads[k][3]);
-  r = internal::mesh_solid_with_cavity(s, Default_weaving_policy(), {}, vis);
+  r = internal::mesh_solid_with_cavities(s, Default_weaving_policy(), {}, vis);
   REQUIRE_FALSE(r);
-  CHECK(r.error().message.find("a cavity (negative)") != std::string::npos);
+  CHECK(r.error().message.find("cavities (negative ones)") != std::string::npos);
 }
 
 TEST_CASE("cavity cut: the box with a cavity gets a valid mesh of Euler characteristic 2", "[cavity_cut]") {
@@ -110,7 +110,7 @@ TEST_CASE("cavity cut: the box with a cavity gets a valid mesh of Euler characte
   Make_hex_mesh_options o;
   o.finish.threads = 1;
   Weave_visitor_base vis;
-  Result<Make_hex_mesh_result> r = internal::mesh_solid_with_cavity(s, Default_weaving_policy(), o, vis);
+  Result<Make_hex_mesh_result> r = internal::mesh_solid_with_cavities(s, Default_weaving_policy(), o, vis);
   REQUIRE(r);
   CHECK(r.value().validity.valid);
   CHECK(r.value().validity.euler_characteristic == 2);

@@ -121,19 +121,22 @@ TEST_CASE("a hollow box: the inner shell facing into its space is a cavity; the 
   if (!r.value().solids[0].simplify.modified) CHECK(r.value().surface.quads.size() == 96 + 24);
 }
 
-TEST_CASE("two cavities in one solid are refused by name", "[solids]") {
-  const Polygon_soup soup = soup_of({box(6, 4, 4, 1, {{0, 0, 0}}), box(1, 1, 1, 1, {{1.5, 1.5, 1.5}}, true),
-                                     box(1, 1, 1, 1, {{3.5, 1.5, 1.5}}, true)});
+TEST_CASE("two cavities in one solid: cut by two parallel planes into three balls, Euler 3", "[solids]") {
+  // side by side along x: a plane across z or y through one meets the other
+  const Polygon_soup soup = soup_of({box(8, 4, 4, 1, {{0, 0, 0}}), box(2, 2, 2, 0.5, {{1.5, 1.5, 1.5}}, true),
+                                     box(2, 2, 2, 0.5, {{5.5, 1.5, 1.5}}, true)});
   Result<Solid_decomposition> d = decompose_into_solids(soup);
   REQUIRE(d);
   REQUIRE(d.value().solids.size() == 1);
   REQUIRE(d.value().solids[0].cavities.size() == 2);
-  Result<Make_hex_meshes_result> r = make_hex_meshes(d.value());
-  REQUIRE_FALSE(r);
-  CHECK(r.error().kind == Error_kind::cannot_mesh);
-  CHECK(r.error().message.find("solid 1") != std::string::npos);
-  CHECK(r.error().message.find("2 cavities (first: component 2 (6 quads") != std::string::npos);
-  CHECK(r.error().message.find("more than one cavity") != std::string::npos);
+  Make_hex_mesh_options o;
+  o.finish.threads = 1;
+  Result<Make_hex_meshes_result> r = make_hex_meshes(d.value(), o);
+  INFO((r ? std::string() : r.error().message));
+  REQUIRE(r);
+  CHECK(r.value().valid);
+  CHECK(r.value().solids[0].validity.euler_characteristic == 3);
+  CHECK(r.value().solids[0].cuts.size() == 2);
 }
 
 TEST_CASE("an inner shell oriented like its container is an inclusion: refused, not flipped into a cavity",

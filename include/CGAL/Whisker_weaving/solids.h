@@ -12,12 +12,11 @@
 /// What is meshed today: a ball (a genus-0 shell) with `make_hex_mesh()`, a
 /// solid with through-holes (a shell of genus g > 0, accepted when the
 /// decomposition's `Validation_options` has `allow_handles`) with
-/// `make_hex_mesh_of_handlebody()` (handles.h), a genus-0 shell with one
-/// genus-0 cavity by a cut into two balls along an annulus
-/// (internal/cavity_cut.h). A solid with several cavities, or with a cavity
-/// and through-holes, and an inclusion (a shell inside a solid and oriented
-/// like it: a region of its own) are recognised and refused with a message
-/// naming them.
+/// `make_hex_mesh_of_handlebody()` (handles.h), a genus-0 shell with
+/// genus-0 cavities by cuts into balls along annuli, one plane through each
+/// cavity (internal/cavity_cut.h). A solid with a cavity and through-holes,
+/// and an inclusion (a shell inside a solid and oriented like it: a region
+/// of its own) are recognised and refused with a message naming them.
 
 #ifndef CGAL_WHISKER_WEAVING_SOLIDS_H
 #define CGAL_WHISKER_WEAVING_SOLIDS_H
@@ -319,12 +318,12 @@ struct Make_hex_meshes_result {
 
 /// \ingroup PkgWhiskerWeavingRef
 /// Meshes every solid of `d` with `make_hex_mesh()` (a ball),
-/// `make_hex_mesh_of_handlebody()` (an outer shell of genus > 0) or a cut
-/// into two balls along an annulus (one cavity, internal/cavity_cut.h), `policy` and `options`
+/// `make_hex_mesh_of_handlebody()` (an outer shell of genus > 0) or cuts
+/// into balls along annuli (cavities, internal/cavity_cut.h), `policy` and `options`
 /// (`options.finish.threads` threads in all: the solids run side by side,
 /// each on its share of the threads; the mesh does not depend on the
 /// number). Refused (`Error_kind::cannot_mesh`, naming the solid) when a
-/// solid has more than one cavity, or a cavity and through-holes. When a solid's `make_hex_mesh()` fails, that error
+/// solid has a cavity and through-holes. When a solid's `make_hex_mesh()` fails, that error
 /// is returned, prefixed with the solid. `options.finish.progress` lines are
 /// prefixed with "[solid k] " when there are several solids.
 ///
@@ -336,18 +335,15 @@ Result<Make_hex_meshes_result> make_hex_meshes(Solid_decomposition& d, const Wea
   for (std::size_t k = 0; k < n; ++k) {
     const Solid& s = d.solids[k];
     if (s.cavities.empty()) continue;
-    // a solid with one cavity is cut into two balls (internal/cavity_cut.h)
-    const std::size_t c = std::size_t(s.cavities.front()), o = std::size_t(s.outer);
-    std::string why;
-    if (s.cavities.size() > 1)
-      why = "has " + std::to_string(s.cavities.size()) + " cavities (first: " + internal::shell_name(c, d.shells[c]) +
-            "); a solid with more than one cavity is not supported yet";
-    else if (d.shells[o].report.genus > 0 || d.shells[c].report.genus > 0)
-      why = "has a cavity (" + internal::shell_name(c, d.shells[c]) +
-            ") and through-holes; a solid with both is not supported yet";
-    if (!why.empty())
-      return Error(Error_kind::cannot_mesh, "solid " + std::to_string(k + 1) + " (outer shell: " +
-                                                internal::shell_name(o, d.shells[o]) + ") " + why);
+    // a solid with cavities is cut into balls (internal/cavity_cut.h)
+    for (int c : s.cavities)
+      if (d.shells[std::size_t(s.outer)].report.genus > 0 || d.shells[std::size_t(c)].report.genus > 0) {
+        const std::size_t o = std::size_t(s.outer), a = std::size_t(c);
+        return Error(Error_kind::cannot_mesh,
+                     "solid " + std::to_string(k + 1) + " (outer shell: " + internal::shell_name(o, d.shells[o]) +
+                         ") has a cavity (" + internal::shell_name(a, d.shells[a]) +
+                         ") and through-holes; a solid with both is not supported yet");
+      }
   }
   const int T = internal::hex_geometry::thread_count(options.finish.threads);
   const int workers = int((std::min)(std::size_t(T), (std::max)(n, std::size_t(1))));
@@ -370,8 +366,8 @@ Result<Make_hex_meshes_result> make_hex_meshes(Solid_decomposition& d, const Wea
       const WeavingPolicy own = policy;
       // a solid with through-holes is cut into a ball first (handles.h)
       const int genus = d.shells[std::size_t(d.solids[k].outer)].report.genus;
-      // and a solid with a cavity is cut into two (internal/cavity_cut.h)
-      results[k] = !d.solids[k].cavities.empty() ? internal::mesh_solid_with_cavity(surfaces[k], own, o, vis)
+      // and a solid with cavities is cut into balls (internal/cavity_cut.h)
+      results[k] = !d.solids[k].cavities.empty() ? internal::mesh_solid_with_cavities(surfaces[k], own, o, vis)
                    : genus > 0                   ? make_hex_mesh_of_handlebody(surfaces[k], std::size_t(genus), own, o, vis)
                                                  : make_hex_mesh(surfaces[k], own, o, vis);
     }

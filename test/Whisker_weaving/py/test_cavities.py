@@ -7,8 +7,7 @@ the held-out ones are measured in benchmark/, not here): exit 0; the mesh
 read by VTK has only hexahedra, none inverted; its boundary is the
 --surface-out surface; its Euler characteristic, counted here from the
 cells, is 2 per solid with a cavity plus 1 per ball; one block per solid;
-the report gives the cavities and the annulus cut. A solid with two
-cavities is refused by name (exit 3, no file).
+the report gives the cavities and the annulus cut.
 """
 import json
 import os
@@ -66,13 +65,6 @@ for rel, solids, cavities, chi in PARTS:
         b = blocks_of(os.path.join(d, "m.vtk"))
         check(b is not None and sorted(set(b.tolist())) == list(range(1, solids + 1)), f"{rel}: blocks 1..{solids}")
         print(f"{rel}: {n} hexes, sj min {sj_min:.3f}, Euler {e}, cuts {[s['cuts'] for s in rep['solids']]}")
-
-# two cavities in one solid: not yet (refused by name)
-with tempfile.TemporaryDirectory() as d:
-    rc, out, err = run([os.path.join(DATA, "genus", "tank_two_cavities.off"), "-o", "m.vtk"], d)
-    check(rc == 3 and "2 cavities" in err and "more than one cavity" in err,
-          f"tank_two_cavities: exit 3 naming the two cavities (got {rc}: {err.strip()[-300:]})")
-    check(os.listdir(d) == [], f"tank_two_cavities: no file written ({os.listdir(d)})")
 
 if failures:
     print(f"{len(failures)} failure(s)")

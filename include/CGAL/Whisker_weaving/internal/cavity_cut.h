@@ -3,30 +3,33 @@
 #ifndef CGAL_WHISKER_WEAVING_INTERNAL_CAVITY_CUT_H
 #define CGAL_WHISKER_WEAVING_INTERNAL_CAVITY_CUT_H
 
-// A solid with one cavity, cut into two balls (paper section 7: "cut the
+// A solid with cavities, cut into balls (paper section 7: "cut the
 // geometry until only balls remain"). A cut surface joining the outer shell
-// and the cavity's wall must be an annulus (a disc has one boundary loop,
-// on one shell); a plane through the cavity gives one:
+// and a cavity's wall must be an annulus (a disc has one boundary loop, on
+// one shell); a plane through the cavity gives one:
 //  1. on each shell, the loop of edges between the quads whose centres lie
 //     above the plane and the others (one simple loop on each, or the plane
 //     is refused);
 //  2. a quad annulus between the two loops, of lengths k <= m (k + m even):
 //     a first row of k cells, (m - k) / 2 of them 3-to-1 transition
-//     templates (4 quads: 3 edges on the outer side, 1 on the inner), then
-//     rows of m quads up to the long loop, one row per edge length;
-//  3. the two balls: the quads above the plane and the annulus, the quads
-//     below and the annulus reversed. Each is meshed (loop simplification,
-//     the weave, paper section 5) with the annulus frozen (left as it is),
-//     so the two meshes meet on the same quads; their nodes are identified
-//     and the whole solid is finished (padding, smoothing, untangling) with
-//     the annulus's inner nodes free.
-// An earlier try joined the cavity to the outer shell by a tube (a column of
-// hexes) and wove the solid without it, one ball: its sheets must be discs
-// bounded by one loop each, so every sheet that would cross the shell as an
-// annulus around the cavity must fold around it, and the weave's meshes of
-// a structured box with a cavity kept inverted hexes. The halves of a cut
-// shell are bowls, whose natural sheets are discs (the layers along the
-// walls, and sheets across the wall through the rim).
+//     templates (4 quads: 3 edges on the outer side, 1 on the inner), placed
+//     where they leave no self-intersection of the loops on the annulus,
+//     then rows of m quads up to the long loop, one row per edge length;
+//  3. with several cavities, parallel planes, one through each cavity and
+//     meeting no other, cut the solid into slabs: piece r holds the quads
+//     above r planes and the annuli of the planes on either side of it. Each
+//     piece is a ball (a bowl, or a slab with dents) and is meshed (loop
+//     simplification, the weave, paper section 5) with its annuli frozen
+//     (left as they are), so neighbouring pieces meet on the same quads;
+//     their nodes are identified and the whole solid is finished (padding,
+//     smoothing, untangling) with the annuli's inner nodes free.
+// An earlier try joined each cavity to the outer shell by a tube (a column
+// of hexes) and wove the solid without it, one ball: its sheets must be
+// discs bounded by one loop each, so every sheet that would cross the shell
+// as an annulus around the cavity must fold around it, and the weave's
+// meshes of a structured box with a cavity kept inverted hexes. The pieces
+// of a cut shell are bowls, whose natural sheets are discs (the layers
+// along the walls, and sheets across the wall through the rim).
 
 #include <CGAL/Whisker_weaving/Error.h>
 #include <CGAL/Whisker_weaving/Hex_mesh.h>
@@ -134,6 +137,7 @@ struct Cavity_cut {
   std::vector<char> above;                  // per quad of the solid's surface
   std::size_t outer_loop = 0, cavity_loop = 0, rows = 0, transitions = 0;
   std::array<std::vector<int>, 2> loop_nodes;  // the loops on the outer shell and on the cavity's wall
+  Point_3d plane_point{{0, 0, 0}};             // the plane: through this point, normal n
 };
 
 /// The annulus between `P` (the short loop, k nodes) and `Q` (m nodes),
@@ -224,14 +228,11 @@ inline bool annulus_between(const std::vector<int>& P, const std::vector<int>& Q
   return true;
 }
 
-/// The cut of the solid `s` (outer shell `outer`, cavity `cavity`: its
-/// components) by the plane with normal `n` through the cavity's centre
-/// (its nodes' mean) moved by `shift` times the cavity's half extent along n:
-/// false (with `why`) when the plane does not split both shells along one
-/// simple loop each, or the loops' lengths cannot be joined.
-inline bool cut_cavity(const Quad_surface& s, const std::vector<int>& comp, int outer, int cavity, const Point_3d& n,
-                       double shift, Cavity_cut& cut, std::string& why) {
-  cut = Cavity_cut();
+/// The point of the cutting plane with normal `n` of cavity `cavity` (a
+/// component of `s`): its nodes' mean, moved by `shift` times its half
+/// extent along n.
+inline Point_3d cavity_plane_point(const Quad_surface& s, const std::vector<int>& comp, int cavity, const Point_3d& n,
+                                   double shift) {
   Point_3d c{{0, 0, 0}};
   std::size_t cn = 0;
   std::vector<char> seen(s.points.size(), 0);
@@ -244,14 +245,25 @@ inline bool cut_cavity(const Quad_surface& s, const std::vector<int>& comp, int 
           ++cn;
         }
   c = scale(c, 1.0 / double(cn));
-  // the plane: through the centre moved by `shift` half extents of the cavity along n
   double lo = HUGE_VAL, hi = -HUGE_VAL;
   for (std::size_t v = 0; v < s.points.size(); ++v)
     if (seen[v]) {
       lo = (std::min)(lo, dot(sub(s.points[v], c), n));
       hi = (std::max)(hi, dot(sub(s.points[v], c), n));
     }
-  c = add(c, scale(n, shift * (hi - lo) / 2));
+  return add(c, scale(n, shift * (hi - lo) / 2));
+}
+
+/// The cut of the solid `s` (outer shell `outer`, cavity `cavity`: its
+/// components) by the plane with normal `n` through the cavity's centre
+/// (its nodes' mean) moved by `shift` times the cavity's half extent along n:
+/// false (with `why`) when the plane does not split both shells along one
+/// simple loop each, or the loops' lengths cannot be joined.
+inline bool cut_cavity(const Quad_surface& s, const std::vector<int>& comp, int outer, int cavity, const Point_3d& n,
+                       double shift, Cavity_cut& cut, std::string& why) {
+  cut = Cavity_cut();
+  const Point_3d c = cavity_plane_point(s, comp, cavity, n, shift);
+  cut.plane_point = c;
   cut.above.assign(s.quads.size(), 0);
   double h = 0;
   std::size_t he = 0;
@@ -322,11 +334,7 @@ inline bool cut_cavity(const Quad_surface& s, const std::vector<int>& comp, int 
       }
     }
     Cavity_cut t = cut;
-    if (!annulus_between(P, Q, c, n, t.rows, pattern, t.points, t.annulus, t.transitions)) {
-      why = "no annulus joins the plane's loops (" + std::to_string(L.size()) + " and " + std::to_string(S.size()) +
-            " edges)";
-      return false;
-    }
+    if (!annulus_between(P, Q, c, n, t.rows, pattern, t.points, t.annulus, t.transitions)) continue;
     // the above half's boundary holds each loop edge once each way
     bool same = false;  // the annulus holds L[0] -> L[1], as the above quads do: reverse it
     for (const auto& q : t.annulus)
@@ -353,6 +361,11 @@ inline bool cut_cavity(const Quad_surface& s, const std::vector<int>& comp, int 
       best = std::move(t);
     }
     if (best_score[0] == 0 || d == 0) break;
+  }
+  if (best.annulus.empty()) {
+    why = "no annulus joins the plane's loops (" + std::to_string(L.size()) + " and " + std::to_string(S.size()) +
+          " edges)";
+    return false;
   }
   cut = std::move(best);
   std::map<std::pair<int, int>, int> directed;
@@ -382,15 +395,131 @@ inline bool cut_cavity(const Quad_surface& s, const std::vector<int>& comp, int 
   return true;
 }
 
-/// One ball of the cut meshed with the annulus frozen: its surface (as
-/// simplified), the node map from the ball as made, the mesh and its
+/// A solid with cavities cut by parallel planes, one through each cavity
+/// (and no other), into pieces: piece r holds the quads above r planes,
+/// the annulus of the plane below it (as its boundary there) and that of
+/// the plane above it reversed. Annulus j lies between pieces j and j + 1.
+struct Slab_cut {
+  std::vector<Point_3d> points;  // the solid's surface nodes, then the annuli's inner nodes
+  std::size_t surface_nodes = 0;
+  std::vector<int> piece;        // per quad of the solid's surface
+  std::vector<std::vector<std::array<int, 4>>> annuli;
+  std::vector<Cut_disc> cuts;    // per annulus: both loops' edges and length, its quads, its smallest angle
+  std::vector<std::size_t> rows;
+};
+
+/// The planes with normal `n` through the cavities (`shift`: see
+/// `cut_cavity()`), sorted along n: false (with `why`) when a plane meets
+/// another cavity or a piece is not a closed sphere.
+inline bool cut_into_slabs(const Quad_surface& s, const std::vector<int>& comp, int outer, std::vector<int> cavities,
+                           const Point_3d& n, double shift, Slab_cut& out, std::string& why) {
+  out = Slab_cut();
+  std::vector<Point_3d> at;
+  for (int c : cavities) at.push_back(cavity_plane_point(s, comp, c, n, shift));
+  // every other cavity on one side of each plane
+  for (std::size_t j = 0; j < cavities.size(); ++j)
+    for (std::size_t i = 0; i < cavities.size(); ++i) {
+      if (i == j) continue;
+      bool up = false, down = false;
+      for (std::size_t k = 0; k < s.quads.size(); ++k)
+        if (comp[k] == cavities[i])
+          for (int v : s.quads[k]) {
+            const double h = dot(sub(s.points[std::size_t(v)], at[j]), n);
+            up = up || h >= 0;
+            down = down || h <= 0;
+          }
+      if (up && down) {
+        why = "the plane through cavity (component " + std::to_string(cavities[j] + 1) + ") also meets cavity (component " +
+              std::to_string(cavities[i] + 1) + ")";
+        return false;
+      }
+    }
+  std::vector<Cavity_cut> planes;
+  for (int c : cavities) {
+    Cavity_cut cut;
+    if (!cut_cavity(s, comp, outer, c, n, shift, cut, why)) return false;
+    planes.push_back(std::move(cut));
+  }
+  // along n
+  std::vector<std::size_t> order(planes.size());
+  std::iota(order.begin(), order.end(), 0);
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+    return dot(planes[a].plane_point, n) < dot(planes[b].plane_point, n);
+  });
+  const std::size_t N = s.points.size();
+  out.points = s.points;
+  out.surface_nodes = N;
+  out.piece.assign(s.quads.size(), 0);
+  for (std::size_t o : order) {
+    const Cavity_cut& c = planes[o];
+    const int off = int(out.points.size()) - int(N);
+    out.points.insert(out.points.end(), c.points.begin() + std::ptrdiff_t(N), c.points.end());
+    std::vector<std::array<int, 4>> ann = c.annulus;
+    for (auto& q : ann)
+      for (int& v : q)
+        if (v >= int(N)) v += off;
+    out.annuli.push_back(ann);
+    for (std::size_t k = 0; k < s.quads.size(); ++k) out.piece[k] += c.above[k] ? 1 : 0;
+    Cut_disc d;
+    d.loop_edges = c.outer_loop + c.cavity_loop;
+    d.disc_quads = c.annulus.size();
+    Quad_surface a;
+    a.points = c.points;
+    a.quads = c.annulus;
+    for (const std::vector<int>& L : c.loop_nodes)
+      for (std::size_t j = 0; j < L.size(); ++j)
+        d.loop_length += norm(sub(c.points[std::size_t(L[(j + 1) % L.size()])], c.points[std::size_t(L[j])]));
+    d.disc_min_angle_deg = disc_min_angle(a);
+    out.cuts.push_back(d);
+    out.rows.push_back(c.rows);
+  }
+  // every piece a closed sphere
+  for (std::size_t r = 0; r <= out.annuli.size(); ++r) {
+    std::map<std::pair<int, int>, int> directed;
+    std::vector<char> used(out.points.size(), 0);
+    auto add_quad = [&](const std::array<int, 4>& q) {
+      for (int i = 0; i < 4; ++i) {
+        ++directed[{q[std::size_t(i)], q[std::size_t((i + 1) % 4)]}];
+        used[std::size_t(q[std::size_t(i)])] = 1;
+      }
+    };
+    std::size_t F = 0;
+    for (std::size_t k = 0; k < s.quads.size(); ++k)
+      if (std::size_t(out.piece[k]) == r) {
+        add_quad(s.quads[k]);
+        ++F;
+      }
+    if (r > 0)
+      for (const auto& q : out.annuli[r - 1]) {
+        add_quad(q);
+        ++F;
+      }
+    if (r < out.annuli.size())
+      for (auto q : out.annuli[r]) {
+        std::swap(q[1], q[3]);
+        add_quad(q);
+        ++F;
+      }
+    bool closed = F > 0;
+    for (const auto& e : directed) closed = closed && e.second == 1 && directed.count({e.first.second, e.first.first});
+    const long V = long(std::count(used.begin(), used.end(), char(1)));
+    if (!closed || V - long(directed.size() / 2) + long(F) != 2) {
+      why = "the planes do not cut the solid into balls (piece " + std::to_string(r + 1) + ")";
+      return false;
+    }
+  }
+  return true;
+}
+
+/// One piece of the cut meshed with its annuli frozen: its surface (as
+/// simplified), the node map from the piece as made, the mesh and its
 /// surface node map.
 struct Meshed_ball {
   Quad_surface ball;
-  std::vector<int> local;     // per node of the cut: its node in the ball as made (-1: not in it)
-  std::vector<int> ball_map;  // ball as made -> simplified ball
-  std::vector<int> mesh_of;   // simplified ball -> mesh node
-  std::vector<std::array<int, 4>> annulus;  // the frozen quads (simplified ball's numbering)
+  std::vector<int> local;     // per node of the cut: its node in the piece as made (-1: not in it)
+  std::vector<int> ball_map;  // piece as made -> simplified piece
+  std::vector<int> mesh_of;   // simplified piece -> mesh node
+  std::vector<std::array<int, 4>> annulus;  // the frozen quads (the piece's numbering as made)
   Hex_mesh mesh;
   Degeneracy_report degeneracies;
   Simplify_report simplify;
@@ -398,8 +527,8 @@ struct Meshed_ball {
 };
 
 template <class WeavingPolicy, class Visitor>
-Result<Meshed_ball> mesh_half(const Quad_surface& s, const Cavity_cut& cut, bool upper, const WeavingPolicy& policy,
-                              const Make_hex_mesh_options& options, Visitor& visitor, bool& cheap) {
+Result<Meshed_ball> mesh_piece(const Quad_surface& s, const Slab_cut& cut, std::size_t r, const WeavingPolicy& policy,
+                               const Make_hex_mesh_options& options, Visitor& visitor, bool& cheap) {
   Meshed_ball b;
   b.local.assign(cut.points.size(), -1);
   auto id = [&](int v) {
@@ -410,93 +539,100 @@ Result<Meshed_ball> mesh_half(const Quad_surface& s, const Cavity_cut& cut, bool
     return b.local[std::size_t(v)];
   };
   for (std::size_t k = 0; k < s.quads.size(); ++k)
-    if (bool(cut.above[k]) == upper) {
+    if (std::size_t(cut.piece[k]) == r) {
       std::array<int, 4> q;
       for (int i = 0; i < 4; ++i) q[std::size_t(i)] = id(s.quads[k][std::size_t(i)]);
       b.ball.quads.push_back(q);
     }
-  std::vector<char> frozen;
-  for (auto q : cut.annulus) {
-    if (!upper) std::swap(q[1], q[3]);
-    for (int& v : q) v = id(v);
-    b.ball.quads.push_back(q);
-    b.annulus.push_back(q);
-  }
-  frozen.assign(b.ball.points.size(), 0);
+  auto add_annulus = [&](const std::vector<std::array<int, 4>>& ann, bool reversed) {
+    for (auto q : ann) {
+      if (reversed) std::swap(q[1], q[3]);
+      for (int& v : q) v = id(v);
+      b.ball.quads.push_back(q);
+      b.annulus.push_back(q);
+    }
+  };
+  if (r > 0) add_annulus(cut.annuli[r - 1], false);
+  if (r < cut.annuli.size()) add_annulus(cut.annuli[r], true);
+  std::vector<char> frozen(b.ball.points.size(), 0);
   for (const auto& q : b.annulus)
     for (int v : q) frozen[std::size_t(v)] = 1;
   b.ball_map.resize(b.ball.points.size());
   std::iota(b.ball_map.begin(), b.ball_map.end(), 0);
-  const std::string half = upper ? "the half above the cut" : "the half below the cut";
+  const std::string piece = "piece " + std::to_string(r + 1) + " of the cut";
   const Surface_stc stc = compute_surface_stc(b.ball);
   if (!stc.self_intersection_quads.empty() || b.ball.quads.size() % 2 != 0 || !doublet_nodes(b.ball).empty()) {
     if (options.fixed_surface)
-      return Error(Error_kind::cannot_mesh, "cannot mesh the fixed surface: the loops of " + half +
+      return Error(Error_kind::cannot_mesh, "cannot mesh the fixed surface: the loops of " + piece +
                                                 " self-intersect, its quad count is odd or it has a node in only two quads");
-    Result<Simplify_report> r = simplify_loops_frozen(b.ball, options.simplify, frozen, b.annulus, {}, b.ball_map);
-    if (!r) return Error(r.error().kind, half + ": " + r.error().message);
-    b.simplify = r.value();
+    std::vector<std::array<int, 4>> frozen_quads = b.annulus;
+    Result<Simplify_report> sr = simplify_loops_frozen(b.ball, options.simplify, frozen, frozen_quads, {}, b.ball_map);
+    if (!sr) return Error(sr.error().kind, piece + ": " + sr.error().message);
+    b.simplify = sr.value();
   }
   cheap = false;
   Weave_result w = weave(b.ball, policy, options.weave, visitor);
   b.weave = w.report;
   b.degeneracies = w.degeneracies;
-  if (!w.report.complete) return Error(Error_kind::cannot_mesh, "the weave of " + half + " did not complete: " + w.report.message);
+  if (!w.report.complete) return Error(Error_kind::cannot_mesh, "the weave of " + piece + " did not complete: " + w.report.message);
   b.mesh = std::move(w.mesh);
   b.mesh_of = w.surface_node_map;
   if (w.degeneracies.total() > 0) {
     if (options.finish.progress)
-      options.finish.progress("resolving " + std::to_string(w.degeneracies.total()) + " degeneracies of " + half + "\n");
+      options.finish.progress("resolving " + std::to_string(w.degeneracies.total()) + " degeneracies of " + piece + "\n");
     Resolve_options ro;
     ro.surface_node_map = &b.mesh_of;
     ro.max_pillows = options.finish.max_pillows;
     ro.progress = options.finish.progress;
     Result<Resolve_report> res = resolve_degeneracies(b.mesh, b.ball, ro);
-    if (!res) return Error(res.error().kind, "resolving the degeneracies of " + half + ": " + res.error().message);
+    if (!res) return Error(res.error().kind, "resolving the degeneracies of " + piece + ": " + res.error().message);
     if (!res.value().valid)
-      return Error(Error_kind::cannot_mesh, "the degeneracies of " + half + " were not all resolved" +
+      return Error(Error_kind::cannot_mesh, "the degeneracies of " + piece + " were not all resolved" +
                                                 (res.value().notes.empty() ? std::string() : ": " + res.value().notes.front()));
     b.mesh_of = res.value().surface_node_map;
   }
   return b;
 }
 
-/// One try on the unit-frame `surface` (outer shell and one cavity) with
-/// the cutting plane's normal `n`: the two halves meshed, identified on
-/// the annulus, finished. On success `surface` is the mesh's boundary.
+/// One try on the unit-frame `surface` (an outer shell and its cavities)
+/// with the cutting planes' normal `n`: the pieces meshed, identified on the
+/// annuli, finished. On success `surface` is the mesh's boundary.
 template <class WeavingPolicy, class Visitor>
-Result<Make_hex_mesh_result> mesh_cut_cavity(Quad_surface& surface, const std::vector<int>& comp, int outer, int cavity,
-                                             const Point_3d& n, double shift, const WeavingPolicy& policy,
-                                             const Make_hex_mesh_options& options, Visitor& visitor, bool& cheap) {
+Result<Make_hex_mesh_result> mesh_slabs(Quad_surface& surface, const std::vector<int>& comp, int outer,
+                                        const std::vector<int>& cavities, const Point_3d& n, double shift,
+                                        const WeavingPolicy& policy, const Make_hex_mesh_options& options,
+                                        Visitor& visitor, bool& cheap) {
   auto say = [&](const std::string& line) {
     if (options.finish.progress) options.finish.progress(line);
   };
   cheap = true;
-  Cavity_cut cut;
+  Slab_cut cut;
   std::string why;
-  if (!cut_cavity(surface, comp, outer, cavity, n, shift, cut, why)) return Error(Error_kind::cannot_mesh, why);
-  say("cut along an annulus: loops of " + std::to_string(cut.outer_loop) + " and " + std::to_string(cut.cavity_loop) +
-      " edges, " + std::to_string(cut.annulus.size()) + " quads in " + std::to_string(cut.rows) + " rows\n");
-  std::array<Result<Meshed_ball>, 2> half{{Error(), Error()}};
-  for (int u = 0; u < 2; ++u) {
-    half[std::size_t(u)] = mesh_half(surface, cut, u == 0, policy, options, visitor, cheap);
-    if (!half[std::size_t(u)]) return half[std::size_t(u)].error();
+  if (!cut_into_slabs(surface, comp, outer, cavities, n, shift, cut, why)) return Error(Error_kind::cannot_mesh, why);
+  for (std::size_t j = 0; j < cut.annuli.size(); ++j)
+    say("cut along an annulus: loops of " + std::to_string(cut.cuts[j].loop_edges) + " edges in all, " +
+        std::to_string(cut.annuli[j].size()) + " quads in " + std::to_string(cut.rows[j]) + " rows\n");
+  std::vector<Meshed_ball> pieces;
+  for (std::size_t r = 0; r <= cut.annuli.size(); ++r) {
+    Result<Meshed_ball> m = mesh_piece(surface, cut, r, policy, options, visitor, cheap);
+    if (!m) return m.error();
+    pieces.push_back(std::move(m.value()));
   }
-  Meshed_ball &A = half[0].value(), &B = half[1].value();
-  // one mesh: B's nodes after A's, the annulus's copies identified
+  // one mesh: the pieces' nodes in turn, each annulus's two copies identified
   Make_hex_mesh_result r;
   Hex_mesh& mesh = r.mesh;
-  mesh = A.mesh;
-  const int off = int(mesh.points.size());
-  mesh.points.insert(mesh.points.end(), B.mesh.points.begin(), B.mesh.points.end());
-  const bool flags = A.mesh.on_surface.size() == A.mesh.points.size() && B.mesh.on_surface.size() == B.mesh.points.size();
-  if (flags)
-    mesh.on_surface.insert(mesh.on_surface.end(), B.mesh.on_surface.begin(), B.mesh.on_surface.end());
-  else
-    mesh.on_surface.clear();
-  for (auto h : B.mesh.hexes) {
-    for (int& v : h) v += off;
-    mesh.hexes.push_back(h);
+  std::vector<int> first;
+  bool flags = true;
+  for (const Meshed_ball& b : pieces) flags = flags && b.mesh.on_surface.size() == b.mesh.points.size();
+  for (const Meshed_ball& b : pieces) {
+    const int off = int(mesh.points.size());
+    first.push_back(off);
+    mesh.points.insert(mesh.points.end(), b.mesh.points.begin(), b.mesh.points.end());
+    if (flags) mesh.on_surface.insert(mesh.on_surface.end(), b.mesh.on_surface.begin(), b.mesh.on_surface.end());
+    for (auto h : b.mesh.hexes) {
+      for (int& v : h) v += off;
+      mesh.hexes.push_back(h);
+    }
   }
   std::vector<int> up(mesh.points.size());
   std::iota(up.begin(), up.end(), 0);
@@ -504,31 +640,38 @@ Result<Make_hex_mesh_result> mesh_cut_cavity(Quad_surface& surface, const std::v
     while (up[std::size_t(x)] != x) x = up[std::size_t(x)] = up[std::size_t(up[std::size_t(x)])];
     return x;
   };
-  auto node_in = [&](const Meshed_ball& b, int v) {
+  // the node of cut node v in piece p's mesh (-1: not there)
+  auto node_in = [&](std::size_t p, int v) {
+    const Meshed_ball& b = pieces[p];
     const int l = b.local[std::size_t(v)];
     if (l < 0) return -1;
-    const int s = b.ball_map[std::size_t(l)];
-    return s < 0 ? -1 : b.mesh_of[std::size_t(s)];
+    const int sn = b.ball_map[std::size_t(l)];
+    return sn < 0 ? -1 : b.mesh_of[std::size_t(sn)] + first[p];
   };
-  std::vector<char> in_annulus(cut.points.size(), 0);
-  for (const auto& q : cut.annulus)
-    for (int v : q) in_annulus[std::size_t(v)] = 1;
-  for (std::size_t v = 0; v < cut.points.size(); ++v) {
-    if (!in_annulus[v]) continue;
-    const int a = node_in(A, int(v)), b = node_in(B, int(v));
-    if (a < 0 || b < 0) return Error(Error_kind::internal, "mesh_cut_cavity: a node of the annulus was removed");
-    const int ra = find(a), rb = find(b + off);
-    if (ra != rb) up[std::size_t((std::max)(ra, rb))] = (std::min)(ra, rb);
+  for (std::size_t j = 0; j < cut.annuli.size(); ++j) {
+    std::vector<char> in(cut.points.size(), 0);
+    for (const auto& q : cut.annuli[j])
+      for (int v : q) in[std::size_t(v)] = 1;
+    for (std::size_t v = 0; v < in.size(); ++v) {
+      if (!in[v]) continue;
+      const int a = node_in(j, int(v)), b = node_in(j + 1, int(v));
+      if (a < 0 || b < 0) return Error(Error_kind::internal, "mesh_slabs: a node of an annulus was removed");
+      const int ra = find(a), rb = find(b);
+      if (ra != rb) up[std::size_t((std::max)(ra, rb))] = (std::min)(ra, rb);
+    }
   }
   for (auto& h : mesh.hexes)
     for (int& v : h) v = find(v);
-  for (std::size_t v = cut.surface_nodes; v < cut.points.size(); ++v)
-    if (flags) mesh.on_surface[std::size_t(find(node_in(A, int(v))))] = 0;
-  // the solid's surface: both halves' quads but the annulus
+  if (!flags) mesh.on_surface.clear();
+  for (std::size_t j = 0; j < cut.annuli.size() && flags; ++j)
+    for (const auto& q : cut.annuli[j])
+      for (int v : q)
+        if (std::size_t(v) >= cut.surface_nodes) mesh.on_surface[std::size_t(find(node_in(j, v)))] = 0;
+  // the solid's surface: the pieces' quads but the annuli
   Quad_surface solid;
   std::vector<int> solid_map, sid(mesh.points.size(), -1);
-  for (int u = 0; u < 2; ++u) {
-    const Meshed_ball& b = u == 0 ? A : B;
+  for (std::size_t p = 0; p < pieces.size(); ++p) {
+    const Meshed_ball& b = pieces[p];
     std::vector<std::array<int, 4>> ann = b.annulus;
     for (auto& q : ann)
       for (int& v : q) v = b.ball_map[std::size_t(v)];
@@ -537,7 +680,7 @@ Result<Make_hex_mesh_result> mesh_cut_cavity(Quad_surface& surface, const std::v
       if (std::binary_search(ann.begin(), ann.end(), q)) continue;
       std::array<int, 4> o;
       for (int i = 0; i < 4; ++i) {
-        const int m = find(b.mesh_of[std::size_t(q[std::size_t(i)])] + (u == 0 ? 0 : off));
+        const int m = find(b.mesh_of[std::size_t(q[std::size_t(i)])] + first[p]);
         if (sid[std::size_t(m)] < 0) {
           sid[std::size_t(m)] = int(solid.points.size());
           solid.points.push_back(b.ball.points[std::size_t(q[std::size_t(i)])]);
@@ -549,33 +692,25 @@ Result<Make_hex_mesh_result> mesh_cut_cavity(Quad_surface& surface, const std::v
     }
   }
   surface = solid;
-  r.simplify = A.simplify.modified ? A.simplify : B.simplify;
-  if (A.simplify.modified && B.simplify.modified) {
-    r.simplify.collapsed += B.simplify.collapsed;
-    r.simplify.pillows += B.simplify.pillows;
-    r.simplify.pillowed_quads += B.simplify.pillowed_quads;
-    r.simplify.doublets += B.simplify.doublets;
-    r.simplify.seconds += B.simplify.seconds;
+  for (const Meshed_ball& b : pieces) {
+    if (!b.simplify.modified) continue;
+    if (!r.simplify.modified) {
+      r.simplify = b.simplify;
+      continue;
+    }
+    r.simplify.collapsed += b.simplify.collapsed;
+    r.simplify.pillows += b.simplify.pillows;
+    r.simplify.pillowed_quads += b.simplify.pillowed_quads;
+    r.simplify.doublets += b.simplify.doublets;
+    r.simplify.seconds += b.simplify.seconds;
   }
   r.simplify.quads = surface.quads.size();
-  r.weave = A.weave;
-  {
-    Cut_disc c;
-    c.loop_edges = cut.outer_loop + cut.cavity_loop;
-    c.disc_quads = cut.annulus.size();
-    Quad_surface ann;
-    ann.points = cut.points;
-    ann.quads = cut.annulus;
-    for (std::size_t i = 0; i < cut.loop_nodes.size(); ++i) {
-      const std::vector<int>& L = cut.loop_nodes[i];
-      for (std::size_t j = 0; j < L.size(); ++j)
-        c.loop_length += norm(sub(cut.points[std::size_t(L[(j + 1) % L.size()])], cut.points[std::size_t(L[j])]));
-    }
-    c.disc_min_angle_deg = disc_min_angle(ann);
-    r.cuts.push_back(c);
-  }
-  // the padding follows the degeneracies of the half that had more
-  r.degeneracies = A.degeneracies.total() >= B.degeneracies.total() ? A.degeneracies : B.degeneracies;
+  r.weave = pieces.front().weave;
+  r.cuts = cut.cuts;
+  // the padding follows the degeneracies of the piece that had the most
+  r.degeneracies = pieces.front().degeneracies;
+  for (const Meshed_ball& b : pieces)
+    if (b.degeneracies.total() > r.degeneracies.total()) r.degeneracies = b.degeneracies;
   r.finish = finish_hex_mesh(mesh, surface, r.degeneracies, solid_map, options.finish);
   drop_unused_nodes(mesh);
   r.quality = compute_quality(mesh);
@@ -583,49 +718,57 @@ Result<Make_hex_mesh_result> mesh_cut_cavity(Quad_surface& surface, const std::v
   return r;
 }
 
-/// `make_hex_mesh()` for a solid with one cavity: `surface` has two closed
-/// genus-0 components, the outer shell facing away from the solid (a
-/// positive enclosed volume) and the cavity's wall facing into the cavity
-/// (negative), as `decompose_into_solids()` gives a solid's shells. The
-/// solid is cut into two balls by a plane through the cavity's centre, see
-/// above: normal along each coordinate axis of the unit frame in turn, then
-/// the planes moved 0.3 of the cavity's half extent off the centre each way,
-/// until a try gives a valid mesh (at most 3 tries that reach the weave; the
-/// best mesh, fewest inverted hexes, is kept). `surface` comes
-/// back as the mesh's boundary. Everything is computed in the surface's
-/// unit frame, as in `make_hex_mesh()`.
+/// `make_hex_mesh()` for a solid with cavities: `surface` has several
+/// closed genus-0 components, the outer shell facing away from the solid
+/// (a positive enclosed volume) and the cavities' walls facing into their
+/// cavities (negative), as `decompose_into_solids()` gives a solid's shells.
+/// The solid is cut into balls by parallel planes, one through each cavity
+/// and no other (see above): normal along each coordinate axis of the unit
+/// frame in turn, then the planes moved 0.3 of their cavity's half extent
+/// off its centre each way, until a try gives a valid mesh (at most 3 tries
+/// that reach the weave; the best mesh, fewest inverted hexes, is kept).
+/// `surface` comes back as the mesh's boundary. Everything is computed in
+/// the surface's unit frame, as in `make_hex_mesh()`.
 template <class WeavingPolicy, class Visitor>
-Result<Make_hex_mesh_result> mesh_solid_with_cavity(Quad_surface& surface, const WeavingPolicy& policy,
-                                                    const Make_hex_mesh_options& options, Visitor& visitor) {
+Result<Make_hex_mesh_result> mesh_solid_with_cavities(Quad_surface& surface, const WeavingPolicy& policy,
+                                                      const Make_hex_mesh_options& options, Visitor& visitor) {
   const std::vector<Point_3d> original = surface.points;
   const Coordinate_frame frame = unit_frame(surface);
   to_internal(surface, frame);
   auto fail = [&](const Error& e) {
     to_user(surface, nullptr, frame, original);
-    return Error(e.kind, "mesh_solid_with_cavity: " + e.message);
+    return Error(e.kind, "mesh_solid_with_cavities: " + e.message);
   };
   std::size_t count = 0;
   const std::vector<int> comp = quad_components(surface, count);
   const std::vector<double> vol = component_volumes6(surface, comp, count);
-  if (count != 2 || (vol[0] > 0) == (vol[1] > 0))
-    return fail(Error(Error_kind::cannot_mesh, "the surface must have two components, an outer shell (positive "
-                                               "enclosed volume) and a cavity (negative)"));
-  const int outer = vol[0] > 0 ? 0 : 1, cavity = 1 - outer;
+  int outer = -1;
+  std::vector<int> cavities;
+  for (std::size_t c = 0; c < count; ++c) {
+    if (vol[c] > 0 && outer < 0)
+      outer = int(c);
+    else if (vol[c] > 0)
+      outer = -2;
+    else
+      cavities.push_back(int(c));
+  }
+  if (outer < 0 || cavities.empty())
+    return fail(Error(Error_kind::cannot_mesh, "the surface must have one outer shell (a positive enclosed volume) and "
+                                               "cavities (negative ones)"));
   std::unique_ptr<Make_hex_mesh_result> best;
   Quad_surface best_surface;
   Error last;
-  // planes along each axis through the cavity's centre, then moved off it:
-  // a try that fails before the weave (loops that cannot be simplified
-  // away from the frozen annulus) is cheap; at most 3 full tries
+  // planes along each axis through the cavities' centres, then moved off
+  // them: a try that fails before the weave (loops that cannot be simplified
+  // away from the frozen annuli) is cheap; at most 3 full tries
   const Point_3d normals[3] = {{{0, 0, 1}}, {{1, 0, 0}}, {{0, 1, 0}}};
   const double shifts[3] = {0.0, 0.3, -0.3};
   int full = 0;
   for (int k = 0; k < 9 && full < 3; ++k) {
-    const Point_3d& n = normals[k % 3];
-    const double shift = shifts[k / 3];
     Quad_surface s = surface;
     bool cheap = true;
-    Result<Make_hex_mesh_result> r = mesh_cut_cavity(s, comp, outer, cavity, n, shift, policy, options, visitor, cheap);
+    Result<Make_hex_mesh_result> r =
+        mesh_slabs(s, comp, outer, cavities, normals[k % 3], shifts[k / 3], policy, options, visitor, cheap);
     if (!cheap) ++full;
     if (!r) {
       last = r.error();
@@ -638,7 +781,7 @@ Result<Make_hex_mesh_result> mesh_solid_with_cavity(Quad_surface& surface, const
       best_surface = std::move(s);
     }
     if (valid) break;
-    if (options.finish.progress) options.finish.progress("the mesh has inverted hexes: cutting along another plane\n");
+    if (options.finish.progress) options.finish.progress("the mesh has inverted hexes: cutting along other planes\n");
   }
   if (!best) return fail(last);
   Make_hex_mesh_result r = std::move(*best);

@@ -154,6 +154,8 @@ for b in box_1x1x1 box_2x2x2 box_2x2x2_one_flipped box_3x4x5 box_6x2x3 box_10x10
 done
 # a solid with a through-hole: cut along a disc, meshed, glued (handles.h)
 run_weave good ../genus/ring.off 0
+# a solid with a cavity: cut along an annulus into two balls, meshed, joined (internal/cavity_cut.h)
+run_weave good ../multi/hollow_box.off 0
 
 echo "== (c) fuzz smoke of the readers: $ITERATIONS mutants, seed $FUZZ_SEED (waiting for it)"
 set +e

@@ -38,6 +38,15 @@ Polygon_soup soup_of(const std::vector<Quad_surface>& parts) {
   }
   return soup;
 }
+// make_hex_meshes() on one thread; the error's message is shown when it fails
+Result<Make_hex_meshes_result> mesh_on_one_thread(Solid_decomposition& d) {
+  Make_hex_mesh_options o;
+  o.finish.threads = 1;
+  Result<Make_hex_meshes_result> r = make_hex_meshes(d, o);
+  INFO((r ? std::string() : r.error().message));
+  REQUIRE(r);
+  return r;
+}
 }  // namespace
 
 TEST_CASE("one closed component is one solid, as validate_surface gives it", "[solids]") {
@@ -109,11 +118,7 @@ TEST_CASE("a hollow box: the inner shell facing into its space is a cavity; the 
   REQUIRE(d.value().solids[0].cavities == std::vector<int>{1});
   CHECK(d.value().shells[1].role == Shell::cavity);
   CHECK(d.value().shells[1].parent == 0);
-  Make_hex_mesh_options o;
-  o.finish.threads = 1;
-  Result<Make_hex_meshes_result> r = make_hex_meshes(d.value(), o);
-  INFO((r ? std::string() : r.error().message));
-  REQUIRE(r);
+  const Result<Make_hex_meshes_result> r = mesh_on_one_thread(d.value());
   CHECK(r.value().valid);
   CHECK(r.value().solids[0].validity.euler_characteristic == 2);
   CHECK(r.value().quality.inverted == 0);
@@ -129,11 +134,7 @@ TEST_CASE("two cavities in one solid: cut by two parallel planes into three ball
   REQUIRE(d);
   REQUIRE(d.value().solids.size() == 1);
   REQUIRE(d.value().solids[0].cavities.size() == 2);
-  Make_hex_mesh_options o;
-  o.finish.threads = 1;
-  Result<Make_hex_meshes_result> r = make_hex_meshes(d.value(), o);
-  INFO((r ? std::string() : r.error().message));
-  REQUIRE(r);
+  const Result<Make_hex_meshes_result> r = mesh_on_one_thread(d.value());
   CHECK(r.value().valid);
   CHECK(r.value().solids[0].validity.euler_characteristic == 3);
   CHECK(r.value().solids[0].cuts.size() == 2);

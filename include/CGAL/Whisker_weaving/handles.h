@@ -35,6 +35,13 @@ namespace Whisker_weaving {
 
 namespace internal {
 
+/// The error message of a try whose cutting loops were tried before
+/// (`mesh_cut_solid()`); the retries skip it.
+inline const std::string& repeated_cut_message() {
+  static const std::string m = "the same cutting loops as an earlier try";
+  return m;
+}
+
 /// The ball's mesh with each node glued to its twin (the discs become
 /// interior faces, the loops' nodes boundary nodes again); `ball` is the
 /// (possibly simplified) cut surface, `ball_map` its node map from the cut
@@ -124,6 +131,48 @@ inline void drop_unused_nodes(Hex_mesh& mesh) {
   mesh.on_surface.swap(on);
 }
 
+/// A ball woven and its paper section 5 degeneracies resolved, its
+/// boundary left as it is (the frozen discs' copies here, the frozen annuli
+/// of internal/cavity_cut.h): the mesh, the weave's report and
+/// degeneracies, and the surface node map (surface node -> mesh node).
+struct Woven_ball {
+  Hex_mesh mesh;
+  Weave_report weave;
+  Degeneracy_report degeneracies;
+  std::vector<int> mesh_of;
+};
+
+/// `weave()` on `ball`, then `resolve_degeneracies()` when the weave left
+/// any; `what` names the ball in the messages ("the cut solid"). Fails
+/// (`cannot_mesh`) when the weave does not complete or degeneracies are left.
+template <class WeavingPolicy, class Visitor>
+Result<Woven_ball> weave_and_resolve(const Quad_surface& ball, const std::string& what, const WeavingPolicy& policy,
+                                     const Make_hex_mesh_options& options, Visitor& visitor) {
+  Woven_ball b;
+  Weave_result w = weave(ball, policy, options.weave, visitor);
+  b.weave = w.report;
+  b.degeneracies = w.degeneracies;
+  if (!w.report.complete)
+    return Error(Error_kind::cannot_mesh, "the weave of " + what + " did not complete: " + w.report.message);
+  b.mesh = std::move(w.mesh);
+  b.mesh_of = w.surface_node_map;
+  if (w.degeneracies.total() > 0) {
+    if (options.finish.progress)
+      options.finish.progress("resolving " + std::to_string(w.degeneracies.total()) + " degeneracies of " + what + "\n");
+    Resolve_options ro;
+    ro.surface_node_map = &b.mesh_of;
+    ro.max_pillows = options.finish.max_pillows;
+    ro.progress = options.finish.progress;
+    Result<Resolve_report> res = resolve_degeneracies(b.mesh, ball, ro);
+    if (!res) return Error(res.error().kind, "resolving the degeneracies of " + what + ": " + res.error().message);
+    if (!res.value().valid)
+      return Error(Error_kind::cannot_mesh, "the degeneracies of the weave of " + what + " were not all resolved" +
+                                                (res.value().notes.empty() ? std::string() : ": " + res.value().notes.front()));
+    b.mesh_of = res.value().surface_node_map;
+  }
+  return b;
+}
+
 /// One try of `make_hex_mesh_of_handlebody()` on the unit-frame `surface`
 /// (its loops already simplified): the cut without the loops `banned`,
 /// the ball meshed with its discs frozen, the discs glued back, the finish.
@@ -150,7 +199,7 @@ Result<Make_hex_mesh_result> mesh_cut_solid(Quad_surface& surface, std::size_t g
     std::vector<std::vector<int>> key = loops;
     std::sort(key.begin(), key.end());
     if (std::find(tried->begin(), tried->end(), key) != tried->end())
-      return Error(Error_kind::cannot_mesh, "the same cutting loops as an earlier try");
+      return Error(Error_kind::cannot_mesh, repeated_cut_message());
     tried->push_back(key);
   }
   Quad_surface ball = cut.surface;
@@ -171,27 +220,14 @@ Result<Make_hex_mesh_result> mesh_cut_solid(Quad_surface& surface, std::size_t g
     say("cut " + std::to_string(k + 1) + ": a loop of " + std::to_string(r.cuts[k].loop_edges) + " edges, a disc of " +
         std::to_string(r.cuts[k].disc_quads) + " quads\n");
   cheap = false;
-  Weave_result w = weave(ball, policy, options.weave, visitor);
-  r.weave = w.report;
-  r.degeneracies = w.degeneracies;
-  if (!w.report.complete) return Error(Error_kind::cannot_mesh, "the weave did not complete: " + w.report.message);
-  r.mesh = std::move(w.mesh);
   // paper section 5 on the ball: its boundary (the discs' copies included)
   // stays as it is, so the copies still match
-  std::vector<int> mesh_of = w.surface_node_map;
-  if (w.degeneracies.total() > 0) {
-    say("resolving " + std::to_string(w.degeneracies.total()) + " degeneracies of the cut solid\n");
-    Resolve_options ro;
-    ro.surface_node_map = &mesh_of;
-    ro.max_pillows = options.finish.max_pillows;
-    ro.progress = options.finish.progress;
-    Result<Resolve_report> res = resolve_degeneracies(r.mesh, ball, ro);
-    if (!res) return Error(res.error().kind, "resolving the degeneracies of the cut solid: " + res.error().message);
-    if (!res.value().valid)
-      return Error(Error_kind::cannot_mesh, "the degeneracies of the cut solid's weave were not all resolved" +
-                                                (res.value().notes.empty() ? std::string() : ": " + res.value().notes.front()));
-    mesh_of = res.value().surface_node_map;
-  }
+  Result<Woven_ball> woven = weave_and_resolve(ball, "the cut solid", policy, options, visitor);
+  if (!woven) return woven.error();
+  r.weave = woven.value().weave;
+  r.degeneracies = woven.value().degeneracies;
+  r.mesh = std::move(woven.value().mesh);
+  const std::vector<int>& mesh_of = woven.value().mesh_of;
   Quad_surface solid_surface;
   std::vector<int> solid_map;
   const Status glued = glue_discs(r.mesh, cut, disc_quads, ball, ball_map, mesh_of, solid_surface, solid_map);
@@ -199,7 +235,7 @@ Result<Make_hex_mesh_result> mesh_cut_solid(Quad_surface& surface, std::size_t g
   surface = solid_surface;
   // the finish as after a weave of a ball (its degeneracies decide the
   // automatic padding; resolving again finds none left)
-  r.finish = finish_hex_mesh(r.mesh, surface, w.degeneracies, solid_map, options.finish);
+  r.finish = finish_hex_mesh(r.mesh, surface, r.degeneracies, solid_map, options.finish);
   drop_unused_nodes(r.mesh);
   r.quality = compute_quality(r.mesh);
   r.validity = check_hex_mesh(r.mesh, &surface, false);
@@ -322,8 +358,8 @@ Result<Make_hex_mesh_result> make_hex_mesh_of_handlebody(Quad_surface& surface, 
         best_surface = std::move(s);
         best_pre = round == 0;
       }
-      if (!r && (!best || r.error().message != "the same cutting loops as an earlier try")) last = r.error();
-      if (loops.empty() || (!r && r.error().message == "the same cutting loops as an earlier try")) continue;
+      if (!r && (!best || r.error().message != internal::repeated_cut_message())) last = r.error();
+      if (loops.empty() || (!r && r.error().message == internal::repeated_cut_message())) continue;
       (cheap ? cheap_tries : full_tries) += 1;
       if (cheap_tries >= max_cheap || full_tries >= max_full) break;
       // the loop nearest to the inverted hexes first

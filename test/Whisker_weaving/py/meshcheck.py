@@ -2,6 +2,8 @@
 reader, a check of a written legacy-VTK hex mesh against a quad surface,
 with VTK's reader and VTK's Verdict scaled Jacobian, and the tests' common
 helpers (`check()` records a failure, `run_program()` runs a program)."""
+import json
+import os
 import subprocess
 
 import numpy as np
@@ -94,3 +96,30 @@ def euler_of(vtk_path):
         for f in ((0, 3, 2, 1), (4, 5, 6, 7), (0, 1, 5, 4), (1, 2, 6, 5), (2, 3, 7, 6), (3, 0, 4, 7)):
             faces.add(tuple(sorted(h[list(f)])))
     return len(np.unique(cells)) - len(edges) + len(faces) - len(cells)
+
+
+def blocks_of(path):
+    """The CELL_DATA `block` array of a legacy VTK mesh (None when it has none)."""
+    r = vtk.vtkUnstructuredGridReader()
+    r.SetFileName(path)
+    r.ReadAllScalarsOn()
+    r.Update()
+    a = r.GetOutput().GetCellData().GetArray("block")
+    return None if a is None else ns.vtk_to_numpy(a).astype(int).ravel()
+
+
+def check_written_solid(rel, d, chi):
+    """The checks of a mesh written in folder `d` as m.vtk with s.off and r.json
+    (whisker_weave -o m.vtk --surface-out s.off --report r.json): hexahedra
+    only, the boundary is s.off, nothing inverted (VTK's scaled Jacobian),
+    Euler characteristic `chi` counted from the cells. Returns (hexes, sj
+    min, Euler characteristic, the report)."""
+    only_hex, n, boundary_ok, sj_min = check_mesh(os.path.join(d, "m.vtk"), os.path.join(d, "s.off"))
+    check(only_hex and n > 0, f"{rel}: only hexahedra")
+    check(boundary_ok, f"{rel}: the boundary is the --surface-out surface")
+    check(sj_min > 0, f"{rel}: no inverted hex (VTK scaled Jacobian min {sj_min})")
+    e = euler_of(os.path.join(d, "m.vtk"))
+    check(e == chi, f"{rel}: Euler characteristic {e}, expected {chi}")
+    with open(os.path.join(d, "r.json")) as f:
+        rep = json.load(f)
+    return n, sj_min, e, rep

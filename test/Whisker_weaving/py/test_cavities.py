@@ -9,16 +9,13 @@ read by VTK has only hexahedra, none inverted; its boundary is the
 cells, is 2 per solid with a cavity plus 1 per ball; one block per solid;
 the report gives the cavities and the annulus cut.
 """
-import json
 import os
 import sys
 import tempfile
 
-import vtk
-from vtkmodules.util import numpy_support as ns
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from meshcheck import FAILURES, check, check_mesh, euler_of, run_program  # noqa: E402
+from meshcheck import FAILURES, blocks_of, check, check_written_solid, run_program  # noqa: E402
 
 BIN = os.path.join(os.environ["WW_BIN_DIR"], "whisker_weave")
 DATA = os.environ["WW_TEST_DATA"]
@@ -27,15 +24,6 @@ failures = FAILURES  # meshcheck.check() records them
 
 def run(args, cwd, timeout=1200):
     return run_program(BIN, args, cwd, timeout)
-
-
-def blocks_of(path):
-    r = vtk.vtkUnstructuredGridReader()
-    r.SetFileName(path)
-    r.ReadAllScalarsOn()
-    r.Update()
-    a = r.GetOutput().GetCellData().GetArray("block")
-    return None if a is None else ns.vtk_to_numpy(a).astype(int).ravel()
 
 
 # (file, solids, cavities per solid, expected Euler characteristic)
@@ -47,14 +35,7 @@ for rel, solids, cavities, chi in PARTS:
         check(rc == 0, f"{rel}: exit 0 (got {rc}: {err.strip()[-400:]})")
         if rc != 0:
             continue
-        only_hex, n, boundary_ok, sj_min = check_mesh(os.path.join(d, "m.vtk"), os.path.join(d, "s.off"))
-        check(only_hex and n > 0, f"{rel}: only hexahedra")
-        check(boundary_ok, f"{rel}: the boundary is the --surface-out surface")
-        check(sj_min > 0, f"{rel}: no inverted hex (VTK scaled Jacobian min {sj_min})")
-        e = euler_of(os.path.join(d, "m.vtk"))
-        check(e == chi, f"{rel}: Euler characteristic {e}, expected {chi}")
-        with open(os.path.join(d, "r.json")) as f:
-            rep = json.load(f)
+        n, sj_min, e, rep = check_written_solid(rel, d, chi)
         check(rep["input"]["solids"] == solids and rep["input"]["cavities"] == sum(cavities),
               f"{rel}: report: {solids} solids, {sum(cavities)} cavities ({rep['input']})")
         check([s["cavities"] for s in rep["solids"]] == cavities, f"{rel}: cavities per solid")

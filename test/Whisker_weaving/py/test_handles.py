@@ -7,13 +7,12 @@ surface; its Euler characteristic V - E + F - H, counted here from the
 cells, is 1 - g; the report gives the genus, one cut per handle and the
 mesh's Euler characteristic.
 """
-import json
 import os
 import sys
 import tempfile
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from meshcheck import FAILURES, check, check_mesh, euler_of, run_program  # noqa: E402
+from meshcheck import FAILURES, check, check_written_solid, run_program  # noqa: E402
 
 BIN = os.path.join(os.environ["WW_BIN_DIR"], "whisker_weave")
 DATA = os.environ["WW_TEST_DATA"]
@@ -32,14 +31,7 @@ for rel, genus in PARTS:
         check(rc == 0, f"{rel}: exit 0 (got {rc}: {err.strip()[-400:]})")
         if rc != 0:
             continue
-        only_hex, n, boundary_ok, sj_min = check_mesh(os.path.join(d, "m.vtk"), os.path.join(d, "s.off"))
-        check(only_hex and n > 0, f"{rel}: only hexahedra")
-        check(boundary_ok, f"{rel}: the boundary is the --surface-out surface")
-        check(sj_min > 0, f"{rel}: no inverted hex (VTK scaled Jacobian min {sj_min})")
-        e = euler_of(os.path.join(d, "m.vtk"))
-        check(e == 1 - genus, f"{rel}: Euler characteristic {e}, expected {1 - genus}")
-        with open(os.path.join(d, "r.json")) as f:
-            rep = json.load(f)
+        n, sj_min, e, rep = check_written_solid(rel, d, 1 - genus)
         check(rep["input"]["genus"] == [genus], f"{rel}: report input.genus {rep['input']['genus']}")
         check(len(rep["solids"][0]["cuts"]) == genus, f"{rel}: one cut per handle ({rep['solids'][0]['cuts']})")
         check(all(c["loop_edges"] % 2 == 0 and c["disc_quads"] > 0 for c in rep["solids"][0]["cuts"]),

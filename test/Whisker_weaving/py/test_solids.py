@@ -14,11 +14,9 @@ import os
 import sys
 import tempfile
 
-import vtk
-from vtkmodules.util import numpy_support as ns
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from meshcheck import FAILURES, check, check_mesh, run_program  # noqa: E402
+from meshcheck import FAILURES, blocks_of, check, check_mesh, run_program  # noqa: E402
 
 BIN = os.path.join(os.environ["WW_BIN_DIR"], "whisker_weave")
 DATA = os.environ["WW_TEST_DATA"]
@@ -28,15 +26,6 @@ failures = FAILURES  # meshcheck.check() records them
 
 def run(args, cwd, timeout=900):
     return run_program(BIN, args, cwd, timeout)
-
-
-def blocks_of(path):
-    r = vtk.vtkUnstructuredGridReader()
-    r.SetFileName(path)
-    r.ReadAllScalarsOn()
-    r.Update()
-    a = r.GetOutput().GetCellData().GetArray("block")
-    return None if a is None else ns.vtk_to_numpy(a).astype(int).ravel()
 
 
 # ---- several bodies: a mesh with a block each
@@ -74,7 +63,7 @@ with tempfile.TemporaryDirectory() as d:
     check(rc == 0, f"hollow_box.off: exit 0 (got {rc}: {err.strip()[-400:]})")
     if rc == 0:
         rep = json.load(open(os.path.join(d, "r.json")))
-        check(rep["input"]["solids"] == 1 and rep["input"]["cavities"] == 1, f"hollow_box.off: report: 1 solid, 1 cavity")
+        check(rep["input"]["solids"] == 1 and rep["input"]["cavities"] == 1, "hollow_box.off: report: 1 solid, 1 cavity")
         check(rep["mesh"]["valid"] and rep["mesh"]["euler_characteristic"] == 2,
               f"hollow_box.off: valid, Euler characteristic 2 ({rep['mesh']})")
         only_hexes, cells, conforms, sj_min = check_mesh(os.path.join(d, "m.vtk"), os.path.join(d, "s.off"))

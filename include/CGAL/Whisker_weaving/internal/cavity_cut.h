@@ -129,6 +129,25 @@ inline std::vector<int> region_boundary_loop(const Quad_surface& s, const std::v
   return loop;
 }
 
+/// The Euler characteristic V - E + F of the quads, when every directed
+/// edge is in one quad and its reverse in one (closed and consistently
+/// oriented); false when not. V counts the nodes the quads use.
+inline bool closed_oriented_euler(const std::vector<std::array<int, 4>>& quads, long& euler) {
+  std::map<std::pair<int, int>, int> directed;
+  std::vector<int> nodes;
+  for (const auto& q : quads)
+    for (int i = 0; i < 4; ++i) {
+      ++directed[{q[std::size_t(i)], q[std::size_t((i + 1) % 4)]}];
+      nodes.push_back(q[std::size_t(i)]);
+    }
+  for (const auto& e : directed)
+    if (e.second != 1 || directed.count({e.first.second, e.first.first}) == 0) return false;
+  std::sort(nodes.begin(), nodes.end());
+  const long V = long(std::unique(nodes.begin(), nodes.end()) - nodes.begin());
+  euler = V - long(directed.size() / 2) + long(quads.size());
+  return true;
+}
+
 /// A cut of a solid with one cavity into two balls along a quad annulus.
 struct Cavity_cut {
   std::vector<Point_3d> points;  // the solid's surface nodes, then the annulus's inner nodes
@@ -368,17 +387,14 @@ inline bool cut_cavity(const Quad_surface& s, const std::vector<int>& comp, int 
     return false;
   }
   cut = std::move(best);
-  std::map<std::pair<int, int>, int> directed;
+  std::vector<std::array<int, 4>> upper = cut.annulus;
   for (std::size_t k = 0; k < s.quads.size(); ++k)
-    if (cut.above[k])
-      for (int i = 0; i < 4; ++i) ++directed[{s.quads[k][std::size_t(i)], s.quads[k][std::size_t((i + 1) % 4)]}];
-  for (const auto& q : cut.annulus)
-    for (int i = 0; i < 4; ++i) ++directed[{q[std::size_t(i)], q[std::size_t((i + 1) % 4)]}];
-  for (const auto& e : directed)
-    if (e.second != 1 || directed.count({e.first.second, e.first.first}) == 0) {
-      why = "internal: the annulus does not close the half above the plane";
-      return false;
-    }
+    if (cut.above[k]) upper.push_back(s.quads[k]);
+  long euler = 0;
+  if (!closed_oriented_euler(upper, euler)) {
+    why = "internal: the annulus does not close the half above the plane";
+    return false;
+  }
   // the annulus's inner nodes smoothed (Laplacian, its loops fixed)
   std::vector<std::vector<int>> nb(cut.points.size());
   for (const auto& q : cut.annulus)
@@ -475,35 +491,17 @@ inline bool cut_into_slabs(const Quad_surface& s, const std::vector<int>& comp, 
   }
   // every piece a closed sphere
   for (std::size_t r = 0; r <= out.annuli.size(); ++r) {
-    std::map<std::pair<int, int>, int> directed;
-    std::vector<char> used(out.points.size(), 0);
-    auto add_quad = [&](const std::array<int, 4>& q) {
-      for (int i = 0; i < 4; ++i) {
-        ++directed[{q[std::size_t(i)], q[std::size_t((i + 1) % 4)]}];
-        used[std::size_t(q[std::size_t(i)])] = 1;
-      }
-    };
-    std::size_t F = 0;
+    std::vector<std::array<int, 4>> quads;
     for (std::size_t k = 0; k < s.quads.size(); ++k)
-      if (std::size_t(out.piece[k]) == r) {
-        add_quad(s.quads[k]);
-        ++F;
-      }
-    if (r > 0)
-      for (const auto& q : out.annuli[r - 1]) {
-        add_quad(q);
-        ++F;
-      }
+      if (std::size_t(out.piece[k]) == r) quads.push_back(s.quads[k]);
+    if (r > 0) quads.insert(quads.end(), out.annuli[r - 1].begin(), out.annuli[r - 1].end());
     if (r < out.annuli.size())
       for (auto q : out.annuli[r]) {
         std::swap(q[1], q[3]);
-        add_quad(q);
-        ++F;
+        quads.push_back(q);
       }
-    bool closed = F > 0;
-    for (const auto& e : directed) closed = closed && e.second == 1 && directed.count({e.first.second, e.first.first});
-    const long V = long(std::count(used.begin(), used.end(), char(1)));
-    if (!closed || V - long(directed.size() / 2) + long(F) != 2) {
+    long euler = 0;
+    if (quads.empty() || !closed_oriented_euler(quads, euler) || euler != 2) {
       why = "the planes do not cut the solid into balls (piece " + std::to_string(r + 1) + ")";
       return false;
     }
@@ -571,26 +569,12 @@ Result<Meshed_ball> mesh_piece(const Quad_surface& s, const Slab_cut& cut, std::
     b.simplify = sr.value();
   }
   cheap = false;
-  Weave_result w = weave(b.ball, policy, options.weave, visitor);
-  b.weave = w.report;
-  b.degeneracies = w.degeneracies;
-  if (!w.report.complete) return Error(Error_kind::cannot_mesh, "the weave of " + piece + " did not complete: " + w.report.message);
-  b.mesh = std::move(w.mesh);
-  b.mesh_of = w.surface_node_map;
-  if (w.degeneracies.total() > 0) {
-    if (options.finish.progress)
-      options.finish.progress("resolving " + std::to_string(w.degeneracies.total()) + " degeneracies of " + piece + "\n");
-    Resolve_options ro;
-    ro.surface_node_map = &b.mesh_of;
-    ro.max_pillows = options.finish.max_pillows;
-    ro.progress = options.finish.progress;
-    Result<Resolve_report> res = resolve_degeneracies(b.mesh, b.ball, ro);
-    if (!res) return Error(res.error().kind, "resolving the degeneracies of " + piece + ": " + res.error().message);
-    if (!res.value().valid)
-      return Error(Error_kind::cannot_mesh, "the degeneracies of " + piece + " were not all resolved" +
-                                                (res.value().notes.empty() ? std::string() : ": " + res.value().notes.front()));
-    b.mesh_of = res.value().surface_node_map;
-  }
+  Result<Woven_ball> woven = weave_and_resolve(b.ball, piece, policy, options, visitor);
+  if (!woven) return woven.error();
+  b.weave = woven.value().weave;
+  b.degeneracies = woven.value().degeneracies;
+  b.mesh = std::move(woven.value().mesh);
+  b.mesh_of = std::move(woven.value().mesh_of);
   return b;
 }
 

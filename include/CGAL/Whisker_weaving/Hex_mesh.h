@@ -10,10 +10,38 @@
 
 #include <array>
 #include <cstddef>
+#include <cstdint>
 #include <vector>
 
 namespace CGAL {
 namespace Whisker_weaving {
+
+/// \ingroup PkgWhiskerWeavingRef
+/// Where a hex of the final mesh came from (`Hex_mesh::origin`): the stage of
+/// the pipeline that created it. The values are those written as the cell
+/// data `origin` (.vtk, .vtu, .msh) and listed in the manual.
+enum class Hex_origin : std::uint8_t {
+  weave = 1,              ///< the weave of the surface (the paper's §4 core)
+  resolution_pillow = 2,  ///< a pillow of the §5 resolution of degeneracies
+  padding = 3,            ///< a padding (boundary) layer under the surface
+  edge_split = 4,         ///< a pillow splitting an edge of too many hexes
+  inverted_pillow = 5     ///< a pillow around hexes left inverted by the untangling
+};
+
+/// \ingroup PkgWhiskerWeavingRef
+/// The name of an origin, as the manual and the report give it
+/// ("weave", "resolution_pillow", "padding", "edge_split", "inverted_pillow"),
+/// or "unknown".
+inline const char* hex_origin_name(std::uint8_t o) {
+  switch (o) {
+    case 1: return "weave";
+    case 2: return "resolution_pillow";
+    case 3: return "padding";
+    case 4: return "edge_split";
+    case 5: return "inverted_pillow";
+    default: return "unknown";
+  }
+}
 
 /// \ingroup PkgWhiskerWeavingRef
 /// An all-hexahedral mesh.
@@ -48,6 +76,11 @@ struct Hex_mesh {
   /// (.vtk, .vtu), element blocks (Exodus), references (MEDIT) and physical
   /// tags (Gmsh)
   std::vector<int> block;
+  /// `origin[h]` is the `Hex_origin` (as its integer value) of hex h: the
+  /// stage that created it. Either empty (unknown) or of the size of
+  /// `hexes`; `make_hex_mesh()` and `make_hex_meshes()` fill it. The writers
+  /// give it as the cell data `origin` (.vtk, .vtu, .msh).
+  std::vector<std::uint8_t> origin;
 
   /// number of nodes (size of `points`)
   std::size_t number_of_nodes() const { return points.size(); }

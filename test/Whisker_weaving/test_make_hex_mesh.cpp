@@ -51,6 +51,19 @@ TEST_CASE("make_hex_mesh on a real part: a valid mesh whose boundary is the modi
   // the library's own check against the surface it returned, once more
   CHECK(check_hex_mesh(m.mesh, &s, false).valid);
   CHECK(lines > 0);
+  // every hex's origin: the weave's hexes first, then what each stage appended
+  REQUIRE(m.mesh.origin.size() == m.mesh.hexes.size());
+  auto count = [&](Hex_origin o) {
+    return static_cast<std::size_t>(std::count(m.mesh.origin.begin(), m.mesh.origin.end(), static_cast<std::uint8_t>(o)));
+  };
+  CHECK(count(Hex_origin::weave) == m.finish.resolve.hexes_before);
+  CHECK(count(Hex_origin::resolution_pillow) == m.finish.resolve.hexes_after - m.finish.resolve.hexes_before);
+  CHECK(count(Hex_origin::padding) == m.finish.padding_hexes);
+  CHECK((count(Hex_origin::edge_split) > 0) == (m.finish.edge_splits > 0));
+  CHECK((count(Hex_origin::inverted_pillow) > 0) == (m.finish.inverted_pillowed > 0));
+  CHECK(count(Hex_origin::weave) + count(Hex_origin::resolution_pillow) + count(Hex_origin::padding) +
+            count(Hex_origin::edge_split) + count(Hex_origin::inverted_pillow) == m.mesh.hexes.size());
+  CHECK(std::is_sorted(m.mesh.origin.begin(), m.mesh.origin.end()));  // the stages in turn
 }
 
 TEST_CASE("make_hex_mesh on a box gives the structured grid, also with a fixed surface", "[make_hex_mesh]") {

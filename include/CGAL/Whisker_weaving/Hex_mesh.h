@@ -106,6 +106,16 @@ inline const std::array<std::array<int, 4>, 6>& hex_faces() {
 }
 
 namespace internal {
+/// gives the hexes that `mesh.origin` does not cover yet (the ones appended
+/// since it was last filled) the origin `o`; clears `origin` when it has more
+/// entries than there are hexes (then no origin is known)
+inline void tag_new_hexes(Hex_mesh& mesh, Hex_origin o) {
+  if (mesh.origin.size() > mesh.hexes.size())
+    mesh.origin.clear();
+  else
+    mesh.origin.resize(mesh.hexes.size(), static_cast<std::uint8_t>(o));
+}
+
 /// the 4 node indices of local face lf of hex h (outward, `hex_faces()` order)
 inline std::array<int, 4> hex_face_nodes(const std::array<int, 8>& h, int lf) {
   const auto& F = hex_faces()[static_cast<std::size_t>(lf)];

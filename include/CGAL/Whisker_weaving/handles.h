@@ -164,6 +164,7 @@ Result<Woven_ball> weave_and_resolve(const Quad_surface& ball, const std::string
     ro.max_pillows = options.finish.max_pillows;
     ro.progress = options.finish.progress;
     Result<Resolve_report> res = resolve_degeneracies(b.mesh, ball, ro);
+    internal::tag_new_hexes(b.mesh, Hex_origin::resolution_pillow);
     if (!res) return Error(res.error().kind, "resolving the degeneracies of " + what + ": " + res.error().message);
     if (!res.value().valid)
       return Error(Error_kind::cannot_mesh, "the degeneracies of the weave of " + what + " were not all resolved" +

@@ -169,6 +169,9 @@ inline Finish_report finish_hex_mesh(Hex_mesh& mesh, const Quad_surface& surface
     options.progress(buf);
   };
   double t = mhm_now();
+  // `mesh.origin`: what it does not cover is the weave's; each stage below
+  // tags the hexes it appends (every stage appends, none reorders)
+  internal::tag_new_hexes(mesh, Hex_origin::weave);
   // ---------------------------------------------------------------- resolve (paper section 5)
   if (degeneracies.total() > 0) {
     say("resolving %zu degeneracies\n", degeneracies.total());
@@ -177,6 +180,7 @@ inline Finish_report finish_hex_mesh(Hex_mesh& mesh, const Quad_surface& surface
     ro.max_pillows = options.max_pillows;
     ro.progress = options.progress;
     Result<Resolve_report> res = resolve_degeneracies(mesh, surface, ro);
+    internal::tag_new_hexes(mesh, Hex_origin::resolution_pillow);
     if (res) {
       rep.resolve = res.value();
       rep.resolved = true;
@@ -253,6 +257,7 @@ inline Finish_report finish_hex_mesh(Hex_mesh& mesh, const Quad_surface& surface
       int layers = 0;
       for (; layers < wanted; ++layers) {
         const Status st = boundary_layer(mesh);
+        internal::tag_new_hexes(mesh, Hex_origin::padding);
         if (!st.ok()) {
           rep.notes.push_back("padding layer " + std::to_string(layers + 1) + " failed: " + st.message);
           break;
@@ -280,6 +285,7 @@ inline Finish_report finish_hex_mesh(Hex_mesh& mesh, const Quad_surface& surface
         eo.max_splits = 200;
         eo.progress = options.progress;
         const Edge_split_report es = split_high_valence_edges(mesh, eo);
+        internal::tag_new_hexes(mesh, Hex_origin::edge_split);
         rep.edge_splits += es.splits;
         if (es.splits) say("split %zu interior edges of valence up to %zu\n", es.splits, es.max_valence_before);
         split_seconds += mhm_now() - t;
@@ -386,6 +392,7 @@ inline Finish_report finish_hex_mesh(Hex_mesh& mesh, const Quad_surface& surface
         eo.near_hexes = inverted_hexes(mesh);
         eo.progress = options.progress;
         Edge_split_report es = split_high_valence_edges(mesh, eo);
+        internal::tag_new_hexes(mesh, Hex_origin::edge_split);
         if (es.splits == 0) {
           // every split was refused (it would have broken the mesh): the
           // harder pass, skipped above in the hope of a split, runs now
@@ -409,6 +416,7 @@ inline Finish_report finish_hex_mesh(Hex_mesh& mesh, const Quad_surface& surface
         const Hex_mesh before = mesh;
         const std::size_t hexes_before = mesh.hexes.size();
         const std::size_t n = pillow_inverted_hexes(mesh);
+        internal::tag_new_hexes(mesh, Hex_origin::inverted_pillow);
         if (n == 0 || !check_hex_mesh(mesh, &surface, true).valid) {
           if (n > 0)
             rep.notes.push_back("the pillow around " + std::to_string(ur.inverted_after) +

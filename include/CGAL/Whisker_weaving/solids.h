@@ -402,6 +402,9 @@ Result<Make_hex_meshes_result> make_hex_meshes(Solid_decomposition& d, const Wea
       r.mesh.hexes.push_back(h);
       r.mesh.block.push_back(int(k) + 1);
     }
+    // the origins, when every solid's are known
+    if (m.mesh.origin.size() == m.mesh.hexes.size() && r.mesh.origin.size() + m.mesh.hexes.size() == r.mesh.hexes.size())
+      r.mesh.origin.insert(r.mesh.origin.end(), m.mesh.origin.begin(), m.mesh.origin.end());
     r.surface.points.insert(r.surface.points.end(), surfaces[k].points.begin(), surfaces[k].points.end());
     for (auto q : surfaces[k].quads) {
       for (int& v : q) v += soff;
@@ -434,6 +437,7 @@ Result<Make_hex_meshes_result> make_hex_meshes(Solid_decomposition& d, const Wea
     r.solids.push_back(std::move(m));
   }
   Q.sj_mean = in_range ? sum / static_cast<double>(in_range) : 0.0;
+  if (r.mesh.origin.size() != r.mesh.hexes.size()) r.mesh.origin.clear();
   return r;
 }
 

@@ -134,6 +134,7 @@ void extract_mesh(W& w, const Quad_surface& S, Weave_result& r) {
   // the engine's arrays move into the result (the weaver is not used afterwards)
   m.hexes = std::move(w.hn);
   w.hn.clear();
+  m.origin.assign(m.hexes.size(), static_cast<std::uint8_t>(Hex_origin::weave));
   for (std::size_t h = 0; h < m.hexes.size(); ++h)
     for (int k = 0; k < 8; ++k) {
       int rt = w.find(m.hexes[h][k]);

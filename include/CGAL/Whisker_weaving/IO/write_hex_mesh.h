@@ -22,15 +22,56 @@ namespace CGAL {
 namespace Whisker_weaving {
 
 /// \ingroup PkgWhiskerWeavingRef
-/// Options of `write_hex_mesh()`.
+/// Options of `write_hex_mesh()`: which node and cell data go into the file.
+///
+/// The cell data ("fields", one value per hex) are written in every format
+/// that can carry them, always in this order: `scaled_jacobian`,
+/// `condition`, `block`, `origin`:
+///  - `.vtk`: in one `CELL_DATA` section; `scaled_jacobian` as `SCALARS
+///    scaled_jacobian double 1` (the active scalars), the others as the
+///    arrays of one `FIELD FieldData <k>` (`condition` double, `block` int,
+///    `origin` unsigned_char);
+///  - `.vtu`: `<DataArray>`s of one `<CellData>` (`scaled_jacobian` Float64,
+///    the active scalars; `condition` Float64; `block` Int32; `origin` UInt8);
+///  - `.msh`: one `$ElementData` section per field, its string tag the
+///    field's name, time 0, time step 0, 1 component, one line
+///    `<element tag> <value>` per hex in the order of `$Elements`;
+///  - `.exo`, `.e`: `scaled_jacobian`, `condition` and `origin` as element
+///    variables of every element block at one time step (time 0); the
+///    blocks are the element blocks themselves (see `write_exodus()`);
+///  - `.mesh` (MEDIT) carries no cell data: only `block`, as the references.
+///
+/// Real values are written with `max_digits10` significant digits (they read
+/// back exactly), integers as integers; the same mesh and options give the
+/// same bytes.
+///
+/// The library's defaults write what the mesh holds (`block`, `origin`,
+/// `on_surface`) and no quality field, so that files are what they were
+/// before the quality fields existed; the `whisker_weave` program turns
+/// `scaled_jacobian` and `condition` on.
 struct Write_options {
   /// write the node flags `Hex_mesh::on_surface` (when not empty): as the
   /// point data "on_surface" (Int32 0/1) in .vtk and .vtu, as the vertex
   /// reference (0/1) in .mesh; other formats ignore it
   bool on_surface = true;
-  /// write the scaled Jacobian of every hex as the cell data
-  /// "scaled_jacobian" (.vtk and .vtu only)
+  /// write the scaled Jacobian of every hex (`scaled_jacobian()`, Verdict's
+  /// definition and special values, as VTK's `vtkMeshQuality`
+  /// `HexScaledJacobian` and ParaView give it) as the cell data
+  /// "scaled_jacobian" (.vtk, .vtu, .msh, .exo/.e; not .mesh)
   bool scaled_jacobian = false;
+  /// write the condition number of every hex as the cell data "condition"
+  /// (.vtk, .vtu, .msh, .exo/.e; not .mesh): `hex_condition()` (1 for a
+  /// cube, larger the worse), with Verdict's special values, so that it
+  /// equals VTK's `vtkMeshQuality` `HexCondition` and ParaView's "Condition":
+  /// a hex with a corner Jacobian `<= 1e-30` (inverted or degenerate) gets
+  /// `1e30 / 3` (Verdict's `VERDICT_DBL_MAX / 3`, written
+  /// `3.3333333333333331e+29`) and larger values are clamped to `1e30`,
+  /// so the files never hold an infinity
+  bool condition = false;
+  /// write `Hex_mesh::origin` (when not empty) as the cell data "origin"
+  /// (.vtk, .vtu, .msh, .exo/.e; not .mesh): the `Hex_origin` value 1..5 of
+  /// every hex (`hex_origin_name()`)
+  bool origin = true;
 };
 
 namespace internal {

@@ -617,6 +617,10 @@ Result<Make_hex_mesh_result> mesh_slabs(Quad_surface& surface, const std::vector
       for (int& v : h) v += off;
       mesh.hexes.push_back(h);
     }
+    if (b.mesh.origin.size() == b.mesh.hexes.size())
+      mesh.origin.insert(mesh.origin.end(), b.mesh.origin.begin(), b.mesh.origin.end());
+    else
+      mesh.origin.resize(mesh.hexes.size(), static_cast<std::uint8_t>(Hex_origin::weave));
   }
   std::vector<int> up(mesh.points.size());
   std::iota(up.begin(), up.end(), 0);

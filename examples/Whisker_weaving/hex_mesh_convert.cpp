@@ -7,7 +7,7 @@
 // format given by OUT's extension (.vtk .vtu .mesh .msh .exo .e), and prints
 // its scaled Jacobian statistics (Verdict's definition). With --quality-json
 // the per-hex scaled Jacobians and the statistics are also written as JSON.
-// With --with-sj the scaled Jacobian is written as cell data (.vtk, .vtu).
+// With --with-sj the scaled Jacobian is written as cell data (.vtk, .vtu, .msh, Exodus).
 // The blocks of the input (a .vtk cell data array `block`, or MEDIT
 // hexahedron references >= 1) are kept: they are written as the output
 // format carries them (cell data `block`, MEDIT references, Gmsh physical

@@ -55,8 +55,9 @@ const char* usage_text =
     "Meshes the volume inside a closed quadrilateral surface with hexahedra whose\n"
     "boundary is that surface (Folwell & Mitchell, Reliable Whisker Weaving).\n"
     "\n"
-    "INPUT formats: .off .obj .vtk (legacy ASCII polydata or unstructured quads)\n"
-    "               .msh (Gmsh 2.2 / 4.1 ASCII) .mesh (MEDIT)\n"
+    "INPUT formats: .off .obj .vtk (legacy polydata or unstructured quads, ASCII\n"
+    "               or binary) .vtu .vtp (VTK XML: ascii, binary, appended, zlib)\n"
+    "               .msh (Gmsh 2.2 / 4.1, ASCII or binary) .mesh .meshb (MEDIT)\n"
     "\n"
     "options:\n"
     "  -o, --output FILE      hex mesh to write; format by extension: .vtk .vtu .mesh\n"
@@ -541,7 +542,12 @@ int main(int argc, char** argv) {
         files.push_back(std::make_unique<WW::Staged_file>(path));
         return *files.back();
       };
-      WW::Status st = WW::write_hex_mesh(staged(opt.output), mesh);
+      // the quality of every hex goes into the file as cell data (.vtk .vtu
+      // .msh, Exodus element variables), beside the blocks and origins
+      WW::Write_options write_options;
+      write_options.scaled_jacobian = true;
+      write_options.condition = true;
+      WW::Status st = WW::write_hex_mesh(staged(opt.output), mesh, write_options);
       if (!st.ok()) {
         fail(4, "cannot write the mesh: " + st.message);
         return false;

@@ -947,6 +947,21 @@ $Elements
 $EndElements
 )";
 
+// with scaled_jacobian: the same, followed by its $ElementData (issue 25)
+const std::string expected_msh_sj = std::string(expected_msh) + R"($ElementData
+1
+"scaled_jacobian"
+1
+0
+3
+0
+1
+2
+1 0.88962658706614517
+2 1
+$EndElementData
+)";
+
 /// a 1 x 1 x 2 block with a few many-digit coordinates (all nodes on the surface)
 Hex_mesh small_mesh() {
   Hex_mesh m = ww_test::make_block(1, 1, 2);
@@ -1081,7 +1096,7 @@ TEST_CASE("blocks: without blocks the files are byte for byte what they were", "
   for (const Case& c : {Case{".vtk", false, expected_vtk}, Case{".vtk", true, expected_vtk_sj},
                         Case{".vtu", false, expected_vtu}, Case{".vtu", true, expected_vtu_sj},
                         Case{".mesh", false, expected_mesh}, Case{".mesh", true, expected_mesh},
-                        Case{".msh", false, expected_msh}, Case{".msh", true, expected_msh}}) {
+                        Case{".msh", false, expected_msh}, Case{".msh", true, expected_msh_sj.c_str()}}) {
     INFO(c.ext << " scaled_jacobian " << c.sj);
     WW::Write_options o;
     o.scaled_jacobian = c.sj;

@@ -4,7 +4,8 @@
 #define CGAL_WHISKER_WEAVING_IO_READ_HEX_MESH_H
 
 /// \file IO/read_hex_mesh.h
-/// Reading an all-hex mesh, with its blocks (`Hex_mesh::block`), from legacy
+/// Reading an all-hex mesh, with its blocks (`Hex_mesh::block`) and the
+/// origins of its hexes (`Hex_mesh::origin`, legacy VTK only), from legacy
 /// VTK (ASCII unstructured grid) or MEDIT (ASCII `.mesh`) files.
 
 #include <CGAL/Whisker_weaving/Error.h>
@@ -16,6 +17,7 @@
 #include <cerrno>
 #include <cmath>
 #include <cstddef>
+#include <cstdint>
 #include <cstdlib>
 #include <fstream>
 #include <limits>
@@ -203,6 +205,22 @@ inline Result<Hex_mesh> read_legacy_vtk_hex_mesh(const std::string& text, const 
     }
     return true;
   };
+  // the cell data array `origin` (`Hex_origin` values): kept when it is one
+  // component of integers 1..5, one per cell, else ignored (as any other
+  // cell data: files with another `origin` array read as before)
+  bool origin_good = false;
+  auto origin_value = [](const std::string& s, std::uint8_t& o) -> bool {
+    char* end = nullptr;
+    const double v = std::strtod(s.c_str(), &end);
+    if (end == s.c_str() || *end != '\0' || !(v >= 1 && v <= 5) || v != std::floor(v)) return false;
+    o = static_cast<std::uint8_t>(v);
+    return true;
+  };
+  auto is_number = [](const std::string& s) {
+    char* end = nullptr;
+    std::strtod(s.c_str(), &end);
+    return end != s.c_str() && *end == '\0';
+  };
   while (tok.next(t)) {
     if (t == "POINTS") {
       std::size_t n;
@@ -287,6 +305,20 @@ inline Result<Hex_mesh> read_legacy_vtk_hex_mesh(const std::string& text, const 
         tok.next(nt);
       }
       if (name == "block" && !read_blocks(cell_data_count, components)) return tok.error;
+      if (name == "origin") {
+        // its values: the numbers that follow (what the loop would skip), at most one per cell
+        m.origin.clear();
+        origin_good = components == 1;
+        std::string v;
+        std::uint8_t o = 0;
+        while (origin_good && m.origin.size() < cell_data_count && tok.peek(v) && is_number(v)) {
+          tok.next(v);
+          if (origin_value(v, o))
+            m.origin.push_back(o);
+          else
+            origin_good = false;
+        }
+      }
     } else if (t == "FIELD" && section == cell_data) {
       std::string field_name;
       std::size_t arrays;
@@ -310,9 +342,22 @@ inline Result<Hex_mesh> read_legacy_vtk_hex_mesh(const std::string& text, const 
                                                           " tuples of " + std::to_string(components) +
                                                           " components: too many");
           if (!tok.fits(tuples * components, 2, what, "values")) return tok.error;
-          for (std::size_t i = 0; i < tuples * components; ++i)
+          const bool origin = name == "origin";
+          if (origin) {
+            m.origin.clear();
+            origin_good = components == 1;
+          }
+          for (std::size_t i = 0; i < tuples * components; ++i) {
             if (!tok.next(nt))
               return Error(Error_kind::unreadable_file, "'" + path + "' is truncated in FIELD array '" + name + "'");
+            std::uint8_t o = 0;
+            if (origin && origin_good) {
+              if (origin_value(nt, o))
+                m.origin.push_back(o);
+              else
+                origin_good = false;
+            }
+          }
         }
         if (tok.peek(nt) && nt == "METADATA") {
           tok.next(nt);
@@ -359,6 +404,7 @@ inline Result<Hex_mesh> read_legacy_vtk_hex_mesh(const std::string& text, const 
       m.hexes[i][k] = static_cast<int>(v);
     }
   }
+  if (!origin_good || m.origin.size() != m.hexes.size()) m.origin.clear();
   if (!m.block.empty() && m.block.size() != m.hexes.size())
     return Error(Error_kind::unreadable_file, "'" + path + "': the cell data array 'block' has " +
                                                   std::to_string(m.block.size()) + " values for " +
@@ -483,6 +529,14 @@ inline Result<Hex_mesh> read_medit_hex_mesh(const std::string& text, const std::
 ///  - `.mesh`: the hexahedron references are the blocks when every one of
 ///    them is >= 1; when any is 0 or negative (`write_hex_mesh()` writes 0
 ///    without blocks) the references are ignored and `block` stays empty.
+///
+/// Origins (`Hex_mesh::origin`, as `write_hex_mesh()` writes them): in
+/// `.vtk`, the cell data array named `origin` (`SCALARS` or `FIELD` array,
+/// any numeric type) is read into `origin` when it has one component and
+/// one value per cell, each an integer 1..5 (a `Hex_origin`); any other
+/// `origin` array is skipped like other cell data (`origin` stays empty), so
+/// that files of other programs read as they always did. `.mesh` has no
+/// origins.
 ///
 /// Node order is taken as is (both formats use the VTK hexahedron order).
 /// \return the mesh, or `Error_kind::unreadable_file` (missing, truncated,

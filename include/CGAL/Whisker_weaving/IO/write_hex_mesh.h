@@ -5,7 +5,9 @@
 
 /// \file IO/write_hex_mesh.h
 /// Writing a `Hex_mesh` as legacy VTK, VTU, MEDIT, Gmsh 4.1 or Exodus II,
-/// with its blocks (`Hex_mesh::block`) in each format's own way.
+/// with its blocks (`Hex_mesh::block`) in each format's own way, and cell
+/// data (scaled Jacobian, condition number, block, origin; `Write_options`)
+/// in every format that carries them.
 
 #include <CGAL/Whisker_weaving/Error.h>
 #include <CGAL/Whisker_weaving/Hex_mesh.h>
@@ -13,6 +15,7 @@
 #include <CGAL/Whisker_weaving/quality.h>
 
 #include <algorithm>
+#include <array>
 #include <cstddef>
 #include <ostream>
 #include <string>
@@ -65,7 +68,7 @@ struct Write_options {
   /// equals VTK's `vtkMeshQuality` `HexCondition` and ParaView's "Condition":
   /// a hex with a corner Jacobian `<= 1e-30` (inverted or degenerate) gets
   /// `1e30 / 3` (Verdict's `VERDICT_DBL_MAX / 3`, written
-  /// `3.3333333333333331e+29`) and larger values are clamped to `1e30`,
+  /// `3.3333333333333332e+29`) and larger values are clamped to `1e30`,
   /// so the files never hold an infinity
   bool condition = false;
   /// write `Hex_mesh::origin` (when not empty) as the cell data "origin"
@@ -115,6 +118,88 @@ inline Status check_hex_blocks(const Hex_mesh& m, const std::string& path) {
 /// true when the (checked) `m.block` is to be written
 inline bool has_hex_blocks(const Hex_mesh& m) { return !m.block.empty() && m.block.size() == m.hexes.size(); }
 
+/// `Error_kind::write_failed` naming `path` when `m.origin` is to be written
+/// (`o.origin`) and is neither empty nor one `Hex_origin` value (1..5) per
+/// hex; ok otherwise
+inline Status check_hex_origins(const Hex_mesh& m, const Write_options& o, const std::string& path) {
+  if (!o.origin || m.origin.empty()) return Status();
+  if (m.origin.size() != m.hexes.size())
+    return Status(Error_kind::write_failed,
+                  "cannot write '" + path + "': Hex_mesh::origin has " + std::to_string(m.origin.size()) +
+                      " entries for " + std::to_string(m.hexes.size()) +
+                      " hexes (it must be empty or hold one Hex_origin per hex)");
+  for (std::size_t h = 0; h < m.origin.size(); ++h)
+    if (m.origin[h] < 1 || m.origin[h] > 5)
+      return Status(Error_kind::write_failed, "cannot write '" + path + "': hex " + std::to_string(h) +
+                                                  " has origin " + std::to_string(int(m.origin[h])) +
+                                                  " (Hex_origin values are 1 to 5)");
+  return Status();
+}
+
+/// Verdict's `hex_condition` of hex `h` (VTK's `vtkMeshQuality`
+/// `HexCondition`): `hex_condition()` clamped to 1e30, and `1e30 / 3` when a
+/// corner Jacobian is `<= 1e-30` (Verdict's `VERDICT_DBL_MIN`; the corner's
+/// condition is then `VERDICT_DBL_MAX` before the division by 3). Never
+/// infinite or NaN.
+inline double verdict_hex_condition(const Hex_mesh& m, std::size_t h) {
+  const std::array<Point_3d, 8> p = hex_points(m, h);
+  for (double j : corner_jacobians(p))
+    if (!(j > 1e-30)) return 1e30 / 3.0;
+  const double c = hex_condition(p);
+  return c < 1e30 ? c : 1e30;
+}
+
+/// one cell data array ("field") of a hex mesh, as the writers give it
+struct Hex_cell_field {
+  enum Type { real, int32, uint8 };
+  std::string name;
+  Type type = real;
+  std::vector<double> reals;    ///< the values when `type == real`
+  std::vector<long long> ints;  ///< the values otherwise
+  std::size_t size() const { return type == real ? reals.size() : ints.size(); }
+  /// writes value `i` (reals with the stream's precision, integers as integers)
+  void write_value(std::ostream& out, std::size_t i) const {
+    if (type == real)
+      out << reals[i];
+    else
+      out << ints[i];
+  }
+};
+
+/// the cell data of `m` that `o` asks for and `m` holds, in the writers'
+/// order: scaled_jacobian, condition, block, origin (nothing for an empty
+/// mesh); `m.block` and `m.origin` must have been checked
+inline std::vector<Hex_cell_field> hex_cell_fields(const Hex_mesh& m, const Write_options& o) {
+  std::vector<Hex_cell_field> fields;
+  const std::size_t n = m.hexes.size();
+  if (n == 0) return fields;
+  if (o.scaled_jacobian) {
+    fields.emplace_back();
+    fields.back().name = "scaled_jacobian";
+    fields.back().reals.resize(n);
+    for (std::size_t h = 0; h < n; ++h) fields.back().reals[h] = scaled_jacobian(m, h);
+  }
+  if (o.condition) {
+    fields.emplace_back();
+    fields.back().name = "condition";
+    fields.back().reals.resize(n);
+    for (std::size_t h = 0; h < n; ++h) fields.back().reals[h] = verdict_hex_condition(m, h);
+  }
+  if (has_hex_blocks(m)) {
+    fields.emplace_back();
+    fields.back().name = "block";
+    fields.back().type = Hex_cell_field::int32;
+    fields.back().ints.assign(m.block.begin(), m.block.end());
+  }
+  if (o.origin && m.origin.size() == n) {
+    fields.emplace_back();
+    fields.back().name = "origin";
+    fields.back().type = Hex_cell_field::uint8;
+    fields.back().ints.assign(m.origin.begin(), m.origin.end());
+  }
+  return fields;
+}
+
 inline void write_hex_legacy_vtk(std::ostream& out, const Hex_mesh& m, const Write_options& o) {
   out << "# vtk DataFile Version 3.0\nhex mesh written by Whisker weaving\nASCII\n"
       << "DATASET UNSTRUCTURED_GRID\nPOINTS " << m.points.size() << " double\n";
@@ -127,15 +212,26 @@ inline void write_hex_legacy_vtk(std::ostream& out, const Hex_mesh& m, const Wri
   }
   out << "CELL_TYPES " << m.hexes.size() << '\n';
   for (std::size_t i = 0; i < m.hexes.size(); ++i) out << "12\n";
-  const bool sj = o.scaled_jacobian && !m.hexes.empty(), blocks = has_hex_blocks(m);
-  if (sj || blocks) out << "CELL_DATA " << m.hexes.size() << '\n';
-  if (sj) {
+  const std::vector<Hex_cell_field> fields = hex_cell_fields(m, o);
+  if (!fields.empty()) out << "CELL_DATA " << m.hexes.size() << '\n';
+  std::size_t first = 0;  // the first field of the FIELD section
+  if (!fields.empty() && fields[0].name == "scaled_jacobian") {  // the active scalars
     out << "SCALARS scaled_jacobian double 1\nLOOKUP_TABLE default\n";
-    for (std::size_t i = 0; i < m.hexes.size(); ++i) out << scaled_jacobian(m, i) << '\n';
+    for (std::size_t i = 0; i < fields[0].size(); ++i) out << fields[0].reals[i] << '\n';
+    first = 1;
   }
-  if (blocks) {  // a field array: every reader reads it, whatever its active scalars
-    out << "FIELD FieldData 1\nblock 1 " << m.hexes.size() << " int\n";
-    for (int b : m.block) out << b << '\n';
+  if (first < fields.size()) {  // field arrays: every reader reads them, whatever the active scalars
+    out << "FIELD FieldData " << fields.size() - first << '\n';
+    for (std::size_t k = first; k < fields.size(); ++k) {
+      const Hex_cell_field& f = fields[k];
+      out << f.name << " 1 " << f.size() << ' '
+          << (f.type == Hex_cell_field::real ? "double" : f.type == Hex_cell_field::int32 ? "int" : "unsigned_char")
+          << '\n';
+      for (std::size_t i = 0; i < f.size(); ++i) {
+        f.write_value(out, i);
+        out << '\n';
+      }
+    }
   }
   if (o.on_surface && m.on_surface.size() == m.points.size() && !m.points.empty()) {
     out << "POINT_DATA " << m.points.size() << "\nSCALARS on_surface int 1\nLOOKUP_TABLE default\n";
@@ -155,19 +251,20 @@ inline void write_hex_vtu(std::ostream& out, const Hex_mesh& m, const Write_opti
     for (char c : m.on_surface) out << (c ? 1 : 0) << '\n';
     out << "</DataArray>\n</PointData>\n";
   }
-  const bool sj = o.scaled_jacobian && !m.hexes.empty(), blocks = has_hex_blocks(m);
-  if (sj || blocks) out << (sj ? "<CellData Scalars=\"scaled_jacobian\">\n" : "<CellData>\n");
-  if (sj) {
-    out << "<DataArray type=\"Float64\" Name=\"scaled_jacobian\" format=\"ascii\">\n";
-    for (std::size_t i = 0; i < m.hexes.size(); ++i) out << scaled_jacobian(m, i) << '\n';
+  const std::vector<Hex_cell_field> fields = hex_cell_fields(m, o);
+  if (!fields.empty())
+    out << (fields[0].name == "scaled_jacobian" ? "<CellData Scalars=\"scaled_jacobian\">\n" : "<CellData>\n");
+  for (const Hex_cell_field& f : fields) {
+    out << "<DataArray type=\""
+        << (f.type == Hex_cell_field::real ? "Float64" : f.type == Hex_cell_field::int32 ? "Int32" : "UInt8")
+        << "\" Name=\"" << f.name << "\" format=\"ascii\">\n";
+    for (std::size_t i = 0; i < f.size(); ++i) {
+      f.write_value(out, i);
+      out << '\n';
+    }
     out << "</DataArray>\n";
   }
-  if (blocks) {
-    out << "<DataArray type=\"Int32\" Name=\"block\" format=\"ascii\">\n";
-    for (int b : m.block) out << b << '\n';
-    out << "</DataArray>\n";
-  }
-  if (sj || blocks) out << "</CellData>\n";
+  if (!fields.empty()) out << "</CellData>\n";
   out << "<Points>\n<DataArray type=\"Float64\" NumberOfComponents=\"3\" format=\"ascii\">\n";
   for (const auto& p : m.points) out << p[0] << ' ' << p[1] << ' ' << p[2] << '\n';
   out << "</DataArray>\n</Points>\n<Cells>\n"
@@ -199,11 +296,29 @@ inline void write_hex_medit(std::ostream& out, const Hex_mesh& m, const Write_op
   out << "End\n";
 }
 
+/// the Gmsh 4.1 `$ElementData` sections of `fields` (one per field, string
+/// tag its name, time 0, time step 0, one component), the rows in the order
+/// `order` of the mesh indices of the elements in `$Elements` (element tag =
+/// mesh index + 1)
+inline void write_gmsh41_element_data(std::ostream& out, const std::vector<Hex_cell_field>& fields,
+                                      const std::vector<std::size_t>& order) {
+  for (const Hex_cell_field& f : fields) {
+    out << "$ElementData\n1\n\"" << f.name << "\"\n1\n0\n3\n0\n1\n" << order.size() << '\n';
+    for (std::size_t c : order) {
+      out << c + 1 << ' ';
+      f.write_value(out, c);
+      out << '\n';
+    }
+    out << "$EndElementData\n";
+  }
+}
+
 /// Gmsh 4.1 of a mesh with blocks: per block id `b` (increasing), a volume
 /// entity of tag `b` in the physical group `b` named "block_b" and an element
 /// block on it (its hexes in mesh order, element tag = mesh index + 1); each
-/// node is classified on the entity of the smallest block using it.
-inline void write_hex_gmsh41_blocks(std::ostream& out, const Hex_mesh& m) {
+/// node is classified on the entity of the smallest block using it; then
+/// the `$ElementData` of `fields`.
+inline void write_hex_gmsh41_blocks(std::ostream& out, const Hex_mesh& m, const std::vector<Hex_cell_field>& fields) {
   const std::vector<int> ids = hex_block_ids(m);
   const std::vector<std::vector<std::size_t>> groups = hexes_by_block(m, ids);
   const std::size_t n = m.points.size(), h = m.hexes.size(), nb = ids.size();
@@ -256,10 +371,19 @@ inline void write_hex_gmsh41_blocks(std::ostream& out, const Hex_mesh& m) {
     }
   }
   out << "$EndElements\n";
+  if (!fields.empty()) {
+    std::vector<std::size_t> order;
+    order.reserve(h);
+    for (const auto& g : groups) order.insert(order.end(), g.begin(), g.end());
+    write_gmsh41_element_data(out, fields, order);
+  }
 }
 
-inline void write_hex_gmsh41(std::ostream& out, const Hex_mesh& m) {
-  if (has_hex_blocks(m)) return write_hex_gmsh41_blocks(out, m);
+/// Gmsh 4.1: one volume entity of tag 1 without blocks (else
+/// `write_hex_gmsh41_blocks()`), then the `$ElementData` of the fields of `o`.
+inline void write_hex_gmsh41(std::ostream& out, const Hex_mesh& m, const Write_options& o) {
+  const std::vector<Hex_cell_field> fields = hex_cell_fields(m, o);
+  if (has_hex_blocks(m)) return write_hex_gmsh41_blocks(out, m, fields);
   double lo[3] = {0, 0, 0}, hi[3] = {0, 0, 0};
   for (std::size_t i = 0; i < m.points.size(); ++i)
     for (int k = 0; k < 3; ++k) {
@@ -288,6 +412,11 @@ inline void write_hex_gmsh41(std::ostream& out, const Hex_mesh& m) {
     }
   }
   out << "$EndElements\n";
+  if (!fields.empty()) {
+    std::vector<std::size_t> order(h);
+    for (std::size_t i = 0; i < h; ++i) order[i] = i;
+    write_gmsh41_element_data(out, fields, order);
+  }
 }
 
 }  // namespace internal
@@ -300,7 +429,7 @@ namespace CGAL {
 namespace Whisker_weaving {
 // defined in IO/write_exodus.h (declared here too for when that file, which
 // includes this one, was included first)
-inline Status write_exodus(Staged_file& tmp, const Hex_mesh& mesh);
+inline Status write_exodus(Staged_file& tmp, const Hex_mesh& mesh, const Write_options& options);
 }  // namespace Whisker_weaving
 }  // namespace CGAL
 #endif
@@ -344,6 +473,8 @@ inline Status write_hex_mesh(Staged_file& file, const Hex_mesh& mesh,
   if (can_write_hex_mesh(file.final_path())) {
     Status st = internal::check_hex_blocks(mesh, file.final_path());
     if (!st.ok()) return st;
+    if (ext != ".mesh") st = internal::check_hex_origins(mesh, options, file.final_path());  // MEDIT has none
+    if (!st.ok()) return st;
   }
   if (ext == ".vtk")
     return internal::write_text_file(
@@ -355,9 +486,9 @@ inline Status write_hex_mesh(Staged_file& file, const Hex_mesh& mesh,
     return internal::write_text_file(
         file, [&](std::ostream& out) { internal::write_hex_medit(out, mesh, options); });
   if (ext == ".msh")
-    return internal::write_text_file(file, [&](std::ostream& out) { internal::write_hex_gmsh41(out, mesh); });
+    return internal::write_text_file(file, [&](std::ostream& out) { internal::write_hex_gmsh41(out, mesh, options); });
 #if defined(CGAL_WHISKER_WEAVING_HAS_EXODUS) && CGAL_WHISKER_WEAVING_HAS_EXODUS
-  if (ext == ".exo" || ext == ".e") return write_exodus(file, mesh);
+  if (ext == ".exo" || ext == ".e") return write_exodus(file, mesh, options);
 #endif
   return internal::hex_mesh_format_error(file.final_path());
 }
@@ -368,13 +499,15 @@ inline Status write_hex_mesh(Staged_file& file, const Hex_mesh& mesh,
 ///  - `.vtu`: VTK XML unstructured grid, ASCII;
 ///  - `.mesh`: MEDIT (`MeshVersionFormatted 2`), `Hexahedra`, 1-based;
 ///  - `.msh`: Gmsh 4.1 ASCII, one volume entity, elements of type 5;
-///  - `.exo`, `.e`: Exodus II, one element block of id 1 and type `HEX8`;
+///  - `.exo`, `.e`: Exodus II, one element block of id 1 and type `HEX8`,
+///    a side set and a node set "boundary" (see `write_exodus()`);
 ///    only when the package was built with Exodus support
 ///    (`CGAL_WHISKER_WEAVING_HAS_EXODUS`, target `Whisker_weaving_exodus`).
 ///
 /// When `mesh.block` is not empty, the block of every hex is written too:
 ///  - `.vtk`: the cell data array `block` (`CELL_DATA` section, written as
-///    `FIELD FieldData 1` / `block 1 <hexes> int`, after the `SCALARS
+///    an `int` array of its `FIELD FieldData <k>`, after `condition` and
+///    before `origin` when those are written, and after the `SCALARS
 ///    scaled_jacobian` of the same section when that is written);
 ///  - `.vtu`: `<DataArray type="Int32" Name="block">` in `<CellData>` (after
 ///    `scaled_jacobian`, which stays the active scalars when written);
@@ -384,12 +517,18 @@ inline Status write_hex_mesh(Staged_file& file, const Hex_mesh& mesh,
 ///    group of tag `b` named `"block_b"` (`$PhysicalNames`), with an element
 ///    block holding that block's hexes in mesh order; element tags stay the
 ///    mesh index + 1, and each node is classified on the entity of the
-///    smallest block that uses it;
+///    smallest block that uses it; and the `$ElementData` "block";
 ///  - `.exo`, `.e`: one element block per block id (see `write_exodus()`).
 ///
-/// Without blocks (`mesh.block` empty) every file is byte for byte what it
-/// was before blocks existed: no `block` array, references 0, one Gmsh
-/// entity of tag 1 without physical group, one Exodus element block of id 1.
+/// The other cell data (`scaled_jacobian`, `condition`, `origin`), as
+/// `options` asks for them, are described at `Write_options`.
+///
+/// Without blocks, origins and quality fields (`mesh.block` and
+/// `mesh.origin` empty, `options.scaled_jacobian` and `options.condition`
+/// false) the .vtk, .vtu, .mesh and .msh files are byte for byte what they
+/// were before blocks existed: no cell data, references 0, one Gmsh entity of
+/// tag 1 without physical group; and the Exodus file has one element block of
+/// id 1.
 ///
 /// All these formats use the VTK hexahedron node order of `Hex_mesh`.
 /// Coordinates are written with `max_digits10` significant digits, so they
@@ -398,8 +537,10 @@ inline Status write_hex_mesh(Staged_file& file, const Hex_mesh& mesh,
 /// temporary is removed and `path` is untouched.
 /// \return `Error_kind::unsupported_format` for an unknown extension (or
 /// Exodus without Exodus support), `Error_kind::write_failed` when the file
-/// cannot be written, or when `mesh.block` is neither empty nor one block id
-/// (>= 1) per hex; the messages name `path`.
+/// cannot be written, when `mesh.block` is neither empty nor one block id
+/// (>= 1) per hex, or when `mesh.origin` is to be written (`options.origin`)
+/// and is neither empty nor one value 1..5 per hex (not for `.mesh`, which
+/// has no origins); the messages name `path`.
 inline Status write_hex_mesh(const std::string& path, const Hex_mesh& mesh,
                              const Write_options& options = Write_options()) {
   if (!can_write_hex_mesh(path)) return internal::hex_mesh_format_error(path);

@@ -636,15 +636,16 @@ TEST_CASE("reader errors") {
   }
   SECTION("unsupported variants") {
     CHECK(WW::read_polygon_soup(write_file("bin.off", "OFF BINARY\n")).error().kind == Error_kind::unsupported_format);
+    // binary legacy VTK and Gmsh are read (read_surface_binary.h): these are truncated files
     CHECK(WW::read_polygon_soup(write_file("bin.vtk", "# vtk DataFile Version 3.0\nx\nBINARY\n")).error().kind ==
-          Error_kind::unsupported_format);
+          Error_kind::unreadable_file);
     CHECK(WW::read_polygon_soup(write_file("grid.vtk", "# vtk DataFile Version 3.0\nx\nASCII\nDATASET STRUCTURED_POINTS\n"))
               .error()
               .kind == Error_kind::unsupported_format);
     CHECK(WW::read_polygon_soup(write_file("v40.msh", "$MeshFormat\n4 0 8\n$EndMeshFormat\n")).error().kind ==
           Error_kind::unsupported_format);
     CHECK(WW::read_polygon_soup(write_file("bin.msh", "$MeshFormat\n4.1 1 8\n$EndMeshFormat\n")).error().kind ==
-          Error_kind::unsupported_format);
+          Error_kind::unreadable_file);
   }
   SECTION("bad indices found by the readers") {
     auto r = WW::read_polygon_soup(write_file("zero.obj", "v 0 0 0\nv 1 0 0\nv 1 1 0\nf 0 1 2\n"));

@@ -614,14 +614,14 @@ int usage() {
   return 2;
 }
 
-const char* const libfuzzer_flavours[] = {".off", ".obj", ".vtk", ".msh", ".mesh"};
+const char* const libfuzzer_flavours[] = {".off", ".obj", ".vtk", ".msh", ".mesh", ".vtu", ".vtp", ".meshb"};
 
 }  // namespace
 
 #ifdef WW_LIBFUZZER
 
 // ------------------------------------------------------------------ libFuzzer
-// Byte 0 picks the extension (libfuzzer_flavours[byte % 5]), the rest is the
+// Byte 0 picks the extension (libfuzzer_flavours[byte % 8]), the rest is the
 // file. The file goes through the same checks; a failure aborts (a crash for
 // libFuzzer), std::bad_alloc is ignored.
 
@@ -632,7 +632,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     fs::create_directories(d);
     return d.string();
   }();
-  const std::string path = dir + "/input" + libfuzzer_flavours[data[0] % 5];
+  const std::string path = dir + "/input" + libfuzzer_flavours[data[0] % 8];
   if (!write_all(path, std::string(reinterpret_cast<const char*>(data) + 1, size - 1))) std::abort();
   Outcome o = check_file(path);
   if (!o.failures.empty()) {
@@ -726,7 +726,7 @@ int main(int argc, char** argv) {
         const std::size_t flavour =
             std::find(std::begin(libfuzzer_flavours), std::end(libfuzzer_flavours), seeds[i].ext) -
             std::begin(libfuzzer_flavours);
-        text.insert(text.begin(), static_cast<char>(flavour % 5));
+        text.insert(text.begin(), static_cast<char>(flavour % 8));
       }
       const std::string name = "seed" + std::to_string(i) + (prefixed ? std::string(".bin") : seeds[i].ext);
       write_all((out / name).string(), text);

@@ -4,8 +4,10 @@
 #define CGAL_WHISKER_WEAVING_IO_READ_SURFACE_H
 
 /// \file read_surface.h
-/// Readers of polygon soups: OFF, OBJ, legacy ASCII VTK (POLYDATA and
-/// UNSTRUCTURED_GRID), Gmsh 2.2 and 4.1 ASCII, MEDIT `.mesh`.
+/// Readers of polygon soups: OFF, OBJ, legacy VTK (POLYDATA and
+/// UNSTRUCTURED_GRID, ASCII or binary), VTK XML `.vtu` and `.vtp`, Gmsh 2.2
+/// and 4.1 (ASCII or binary), MEDIT `.mesh` and `.meshb`. The readers of
+/// binary content are in `read_surface_binary.h` (included at the end).
 ///
 /// The readers check the syntax only. What they read is a `Polygon_soup`:
 /// the indices and the faces are checked afterwards by `validate_surface()`.
@@ -528,6 +530,61 @@ inline bool read_vtk_cells(Scanner& s, const std::string& section, std::vector<s
   return true;
 }
 
+/// Adds a surface cell of VTK type `t` (a legacy or XML file's cell type) to
+/// `soup`: quads, triangles and polygons as they are (validation reports
+/// what is not a quad), pixels in cyclic order, quadratic faces by their
+/// corners; counts volume cells in `solid_cells`; ignores vertices and lines.
+inline void add_vtk_cell(long long t, std::vector<long long>& c, Polygon_soup& soup, std::size_t& solid_cells) {
+  if (t == 9 || t == 5 || t == 7) {  // VTK_QUAD, VTK_TRIANGLE, VTK_POLYGON
+    soup.faces.push_back(std::move(c));
+  } else if (t == 8 && c.size() == 4) {  // VTK_PIXEL: raster order
+    soup.faces.push_back({c[0], c[1], c[3], c[2]});
+  } else if (t == 22 && c.size() >= 3) {  // VTK_QUADRATIC_TRIANGLE: corners
+    soup.faces.push_back({c[0], c[1], c[2]});
+  } else if ((t == 23 || t == 28) && c.size() >= 4) {  // VTK_QUADRATIC_QUAD, VTK_BIQUADRATIC_QUAD
+    soup.faces.push_back({c[0], c[1], c[2], c[3]});
+  } else if (t >= 10) {
+    ++solid_cells;
+  }  // vertices, lines, polylines: ignored
+}
+
+/// Adds the cells of a POLYDATA section (`sec` in lower case: "polygons",
+/// "triangle_strips", "vertices", "lines") to `soup`: polygons as they are,
+/// strips as triangles (for validation to report), vertices and lines ignored.
+inline void add_polydata_cells(const std::string& sec, std::vector<std::vector<long long>>& c, Polygon_soup& soup) {
+  if (sec == "polygons") {
+    for (auto& f : c) soup.faces.push_back(std::move(f));
+  } else if (sec == "triangle_strips") {
+    for (const auto& st : c)
+      for (std::size_t i = 0; i + 2 < st.size(); ++i)
+        soup.faces.push_back(i % 2 == 0 ? std::vector<long long>{st[i], st[i + 1], st[i + 2]}
+                                        : std::vector<long long>{st[i + 1], st[i], st[i + 2]});
+  }
+}
+
+/// The end of a legacy VTK reader (ASCII or binary): the cells of an
+/// UNSTRUCTURED_GRID with their types go into the soup, and a file without
+/// points, cell types or any surface cell is refused.
+inline Result<Polygon_soup> finish_vtk_soup(bool ugrid, bool have_points, bool have_types, Polygon_soup soup,
+                                            std::vector<std::vector<long long>>& cells,
+                                            const std::vector<long long>& cell_types) {
+  if (!have_points) return Error(Error_kind::unreadable_file, "no POINTS section");
+  if (ugrid) {
+    if (!have_types) return Error(Error_kind::unreadable_file, "no CELL_TYPES section");
+    if (cell_types.size() != cells.size())
+      return Error(Error_kind::unreadable_file, std::to_string(cells.size()) + " cells but " +
+                                                    std::to_string(cell_types.size()) + " cell types");
+    std::size_t solid_cells = 0;
+    for (std::size_t i = 0; i < cells.size(); ++i) add_vtk_cell(cell_types[i], cells[i], soup, solid_cells);
+    if (soup.faces.empty() && solid_cells > 0)
+      return Error(Error_kind::unreadable_file, "no surface cells, only " + std::to_string(solid_cells) +
+                                                    " volume cells: give the boundary surface as quads");
+  }
+  Error err = empty_soup_error(soup);
+  if (!err.ok()) return err;
+  return soup;
+}
+
 inline Result<Polygon_soup> read_vtk_body(Scanner& s, Error& too_many) {
   Polygon_soup soup;
   Error err;
@@ -538,9 +595,7 @@ inline Result<Polygon_soup> read_vtk_body(Scanner& s, Error& too_many) {
   if (s.bytes_left() == 0) return parse_error(s, "the file ends after the first line (truncated?)");
   s.rest_of_line();  // title
   std::string_view enc = s.token();
-  if (iequals(enc, "BINARY"))
-    return Error(Error_kind::unsupported_format, "binary VTK is not supported (only ASCII)");
-  if (!iequals(enc, "ASCII")) return found_error(s, "ASCII", enc);
+  if (!iequals(enc, "ASCII")) return found_error(s, "ASCII or BINARY", enc);  // BINARY: read_vtk_binary()
   std::string_view ds = s.token();
   if (!iequals(ds, "DATASET")) return found_error(s, "DATASET", ds);
   std::string_view type = s.token_on_line();
@@ -552,7 +607,6 @@ inline Result<Polygon_soup> read_vtk_body(Scanner& s, Error& too_many) {
   std::vector<std::vector<long long>> cells;
   std::vector<long long> cell_types;
   bool have_points = false, have_types = false;
-  std::size_t solid_cells = 0;
   while (!s.at_end()) {
     std::string_view key = s.token();
     if (iequals(key, "POINTS")) {
@@ -575,14 +629,7 @@ inline Result<Polygon_soup> read_vtk_body(Scanner& s, Error& too_many) {
       std::string sec = lower(key);
       std::vector<std::vector<long long>> c;
       if (!read_vtk_cells(s, sec, c, err, too_many)) return err;
-      if (sec == "polygons") {
-        for (auto& f : c) soup.faces.push_back(std::move(f));
-      } else if (sec == "triangle_strips") {
-        for (const auto& st : c)
-          for (std::size_t i = 0; i + 2 < st.size(); ++i)
-            soup.faces.push_back(i % 2 == 0 ? std::vector<long long>{st[i], st[i + 1], st[i + 2]}
-                                            : std::vector<long long>{st[i + 1], st[i], st[i + 2]});
-      }
+      add_polydata_cells(sec, c, soup);
     } else if (ugrid && iequals(key, "CELLS")) {
       if (!read_vtk_cells(s, "cells", cells, err, too_many)) return err;
     } else if (ugrid && iequals(key, "CELL_TYPES")) {
@@ -606,37 +653,29 @@ inline Result<Polygon_soup> read_vtk_body(Scanner& s, Error& too_many) {
       return parse_error(s, "unexpected VTK keyword " + quoted(key));
     }
   }
-  if (!have_points) return Error(Error_kind::unreadable_file, "no POINTS section");
-  if (ugrid) {
-    if (!have_types) return Error(Error_kind::unreadable_file, "no CELL_TYPES section");
-    if (cell_types.size() != cells.size())
-      return Error(Error_kind::unreadable_file, std::to_string(cells.size()) + " cells but " +
-                                                    std::to_string(cell_types.size()) + " cell types");
-    for (std::size_t i = 0; i < cells.size(); ++i) {
-      long long t = cell_types[i];
-      auto& c = cells[i];
-      if (t == 9 || t == 5 || t == 7) {  // VTK_QUAD, VTK_TRIANGLE, VTK_POLYGON
-        soup.faces.push_back(std::move(c));
-      } else if (t == 8 && c.size() == 4) {  // VTK_PIXEL: raster order
-        soup.faces.push_back({c[0], c[1], c[3], c[2]});
-      } else if (t == 22 && c.size() >= 3) {  // VTK_QUADRATIC_TRIANGLE: corners
-        soup.faces.push_back({c[0], c[1], c[2]});
-      } else if ((t == 23 || t == 28) && c.size() >= 4) {  // VTK_QUADRATIC_QUAD, VTK_BIQUADRATIC_QUAD
-        soup.faces.push_back({c[0], c[1], c[2], c[3]});
-      } else if (t >= 10) {
-        ++solid_cells;
-      }  // vertices, lines, polylines: ignored
-    }
-    if (soup.faces.empty() && solid_cells > 0)
-      return Error(Error_kind::unreadable_file, "no surface cells, only " + std::to_string(solid_cells) +
-                                                    " volume cells: give the boundary surface as quads");
-  }
-  err = empty_soup_error(soup);
-  if (!err.ok()) return err;
-  return soup;
+  return finish_vtk_soup(ugrid, have_points, have_types, std::move(soup), cells, cell_types);
 }
 
-inline Result<Polygon_soup> read_vtk(const std::string& text) { return read_checked(text, 0, read_vtk_body); }
+// the readers of binary content (read_surface_binary.h)
+inline Result<Polygon_soup> read_vtk_binary(const std::string& text);
+inline Result<Polygon_soup> read_msh_binary(const std::string& text);
+inline Result<Polygon_soup> read_vtk_xml(const std::string& text, const std::string& format);
+inline Result<Polygon_soup> read_meshb(const std::string& text);
+
+/// true when the third line of a legacy VTK file (its encoding) is BINARY
+inline bool vtk_is_binary(const std::string& text) {
+  std::size_t a = text.find('\n');
+  std::size_t b = a == std::string::npos ? a : text.find('\n', a + 1);
+  if (b == std::string::npos) return false;
+  const std::string third = text.substr(b + 1, 64);
+  Scanner s(third, 0);
+  return iequals(s.token(), "BINARY");
+}
+
+inline Result<Polygon_soup> read_vtk(const std::string& text) {
+  if (vtk_is_binary(text)) return read_vtk_binary(text);
+  return read_checked(text, 0, read_vtk_body);
+}
 
 // ------------------------------------------------------------------ Gmsh
 
@@ -672,7 +711,7 @@ inline Result<Polygon_soup> read_msh_body(Scanner& s, Error& too_many) {
   line_tokens(s, tk);
   if (tk.empty() || tk[0] != "$MeshFormat") {
     if (!tk.empty() && (tk[0] == "$NOD" || tk[0] == "$NOE"))
-      return Error(Error_kind::unsupported_format, "Gmsh format 1 is not supported (only 2.2 and 4.1 ASCII)");
+      return Error(Error_kind::unsupported_format, "Gmsh format 1 is not supported (only 2.2 and 4.1)");
     return line_err("expected $MeshFormat, found " + quoted(tk.empty() ? std::string_view() : tk[0]));
   }
   s.next_line();
@@ -681,11 +720,12 @@ inline Result<Polygon_soup> read_msh_body(Scanner& s, Error& too_many) {
   long long file_type = 0;
   if (!parse_double(tk[0], version)) return line_err("expected the Gmsh format version, found " + quoted(tk[0]));
   if (!parse_integer(tk[1], file_type)) return line_err("expected the Gmsh file type, found " + quoted(tk[1]));
-  if (file_type != 0) return Error(Error_kind::unsupported_format, "binary Gmsh files are not supported (only ASCII)");
+  if (file_type != 0)  // 1 (binary) is read by read_msh_binary()
+    return line_err("the Gmsh file type is " + std::string(tk[1]) + " (0 for ASCII, 1 for binary)");
   int major = version >= 2.0 && version < 3.0 ? 2 : (version > 4.05 && version < 4.15 ? 4 : 0);
   if (major == 0)
     return Error(Error_kind::unsupported_format,
-                 "Gmsh format version " + std::string(tk[0]) + " is not supported (only 2.2 and 4.1 ASCII)");
+                 "Gmsh format version " + std::string(tk[0]) + " is not supported (only 2.2 and 4.1)");
   s.next_line();
   if (!line_tokens(s, tk) || tk[0] != "$EndMeshFormat")
     return line_err("expected $EndMeshFormat, found " + quoted(tk.empty() ? std::string_view() : tk[0]));
@@ -882,7 +922,20 @@ inline Result<Polygon_soup> read_msh_body(Scanner& s, Error& too_many) {
   return soup;
 }
 
-inline Result<Polygon_soup> read_msh(const std::string& text) { return read_checked(text, 0, read_msh_body); }
+/// true when the $MeshFormat line of a Gmsh file says binary (file type 1)
+inline bool msh_is_binary(const std::string& text) {
+  const std::string head = text.substr(0, 256);
+  Scanner s(head, 0);
+  std::vector<std::string_view> tk;
+  if (!line_tokens(s, tk) || tk[0] != "$MeshFormat") return false;
+  s.next_line();
+  return line_tokens(s, tk) && tk.size() >= 2 && tk[1] == "1";
+}
+
+inline Result<Polygon_soup> read_msh(const std::string& text) {
+  if (msh_is_binary(text)) return read_msh_binary(text);
+  return read_checked(text, 0, read_msh_body);
+}
 
 // ------------------------------------------------------------------ MEDIT
 
@@ -1006,30 +1059,47 @@ inline Result<Polygon_soup> read_text(const std::string& text, const std::string
   if (format == "vtk") return read_vtk(text);
   if (format == "msh") return read_msh(text);
   if (format == "mesh") return read_medit(text);
+  if (format == "meshb") return read_meshb(text);
+  if (format == "vtu" || format == "vtp") return read_vtk_xml(text, format);
   return Error(Error_kind::unsupported_format, "");
 }
 
-inline const char* supported_formats() { return ".off, .obj, .vtk (legacy ASCII), .msh (Gmsh 2.2/4.1 ASCII), .mesh (MEDIT)"; }
+/// true for a format name (normalized) that read_text() reads
+inline bool is_readable_format(const std::string& f) {
+  return f == "off" || f == "obj" || f == "vtk" || f == "vtu" || f == "vtp" || f == "msh" || f == "mesh" ||
+         f == "meshb";
+}
+
+inline const char* supported_formats() {
+  return ".off, .obj, .vtk (legacy, ASCII or binary), .vtu, .vtp (VTK XML), .msh (Gmsh 2.2/4.1, ASCII or "
+         "binary), .mesh, .meshb (MEDIT, ASCII or binary)";
+}
 
 }  // namespace internal
 
 /// \ingroup PkgWhiskerWeavingRef
 /// Reads a polygon soup from a stream in the given format: `"off"`, `"obj"`,
-/// `"vtk"` (legacy ASCII POLYDATA or UNSTRUCTURED_GRID), `"msh"` (Gmsh 2.2 or
-/// 4.1 ASCII) or `"mesh"` (MEDIT); a leading dot and upper case are accepted.
+/// `"vtk"` (legacy POLYDATA or UNSTRUCTURED_GRID, ASCII or binary), `"vtu"`
+/// and `"vtp"` (VTK XML UnstructuredGrid and PolyData: data arrays in ascii,
+/// binary or appended format, raw or base64, zlib-compressed when the
+/// library is built with `CGAL_WHISKER_WEAVING_HAS_ZLIB`), `"msh"` (Gmsh 2.2
+/// or 4.1, ASCII or binary), `"mesh"` (MEDIT) or `"meshb"` (binary MEDIT,
+/// versions 1 to 4); a leading dot and upper case are accepted. A stream
+/// must be opened in binary mode for the binary formats.
 /// Only surface cells are kept: quads, and triangles and other polygons so
 /// that `validate_surface()` can report them; points, lines and volume cells
 /// are ignored. Higher-order faces keep their corners.
 ///
 /// \returns the soup, or an `Error` of kind `unsupported_format` (unknown
-/// format, binary file, unsupported version) or `unreadable_file` (empty,
-/// truncated or malformed input, an integer beyond 64 bits, a declared
-/// count that cannot fit in the input; the message gives the line number),
+/// format, unsupported version, encoding or compressor) or `unreadable_file`
+/// (empty, truncated or malformed input, an integer beyond 64 bits, a declared
+/// count that cannot fit in the input, malformed base64 or zlib data; the
+/// message gives the line number, or the byte offset in binary content),
 /// or `index_out_of_range` for an OBJ index 0 or below the vertices defined
 /// before it, a MEDIT index below 1, or a Gmsh node tag that is not defined.
 inline Result<Polygon_soup> read_polygon_soup(std::istream& in, const std::string& format) {
   std::string f = internal::normalized_format(format);
-  if (f != "off" && f != "obj" && f != "vtk" && f != "msh" && f != "mesh")
+  if (!internal::is_readable_format(f))
     return Error(Error_kind::unsupported_format,
                  "unsupported format '" + format + "' (supported: " + internal::supported_formats() + ")");
   if (!in) return Error(Error_kind::unreadable_file, "the " + f + " input stream is not readable");
@@ -1046,12 +1116,13 @@ inline Result<Polygon_soup> read_polygon_soup(std::istream& in, const std::strin
 
 /// \ingroup PkgWhiskerWeavingRef
 /// Reads a polygon soup from a file, choosing the format from the extension
-/// (`.off`, `.obj`, `.vtk`, `.msh`, `.mesh`, any case).
+/// (`.off`, `.obj`, `.vtk`, `.vtu`, `.vtp`, `.msh`, `.mesh`, `.meshb`, any
+/// case); binary or ASCII content of `.vtk` and `.msh` is told by its header.
 ///
 /// \returns the soup, or an `Error`: `unsupported_format` for an unknown
-/// extension, binary content or an unsupported version; `unreadable_file`
-/// for a missing, empty, truncated or malformed file (the message names the
-/// file and the line) or one that is not a regular file (a directory, FIFO or
+/// extension or an unsupported version, encoding or compressor;
+/// `unreadable_file` for a missing, empty, truncated or malformed file (the
+/// message names the file and the line or the byte offset) or one that is not a regular file (a directory, FIFO or
 /// device: refused without opening it); `index_out_of_range` for an OBJ index 0
 /// (or a relative one before the first vertex), a MEDIT index below 1 or an
 /// undefined Gmsh node tag.
@@ -1069,7 +1140,7 @@ inline Result<Polygon_soup> read_polygon_soup(const std::string& path) {
 #endif
   const std::string ext = internal::extension_of(path);
   const std::string f = internal::normalized_format(ext);
-  if (f != "off" && f != "obj" && f != "vtk" && f != "msh" && f != "mesh")
+  if (!internal::is_readable_format(f))
     return Error(Error_kind::unsupported_format,
                  "cannot read '" + path + "': unsupported format " +
                      (ext.empty() ? std::string("(no file extension)") : "'" + ext + "'") +
@@ -1096,5 +1167,7 @@ inline Result<Polygon_soup> read_polygon_soup(const std::string& path) {
 
 }  // namespace Whisker_weaving
 }  // namespace CGAL
+
+#include <CGAL/Whisker_weaving/IO/read_surface_binary.h>
 
 #endif

@@ -27,6 +27,13 @@ target_include_directories(Whisker_weaving INTERFACE
   $<INSTALL_INTERFACE:include>)
 target_compile_features(Whisker_weaving INTERFACE cxx_std_17)
 target_link_libraries(Whisker_weaving INTERFACE CGAL::CGAL Eigen3::Eigen Threads::Threads)
+# zlib (zlib1g-dev): the compressed arrays of VTK XML files (what VTK writes
+# by default); without it such files are refused with a message saying so
+find_package(ZLIB)
+if(ZLIB_FOUND)
+  target_link_libraries(Whisker_weaving INTERFACE ZLIB::ZLIB)
+  target_compile_definitions(Whisker_weaving INTERFACE CGAL_WHISKER_WEAVING_HAS_ZLIB=1)
+endif()
 
 # Exodus II support is a separate interface target: only translation units that
 # include IO/write_exodus.h need it.
@@ -45,6 +52,47 @@ add_subdirectory(benchmark/Whisker_weaving)
 if(BUILD_TESTING)
   add_subdirectory(test/Whisker_weaving)
 endif()
+# ---------------------------------------------------------------- Python module
+# python/: the module `whisker_weaving` (pybind11; Debian: pybind11-dev python3-dev).
+# Built for Debian's /usr/bin/python3 (the one with numpy, VTK and meshio that
+# the tests run), not for the first python3 on PATH; another interpreter:
+# -DPython_EXECUTABLE=/path/to/python3. Built when pybind11 and the Python
+# headers are found (a warning says so when not: py_test_python_module then
+# fails); -DWHISKER_WEAVING_WITH_PYTHON=OFF leaves it out.
+option(WHISKER_WEAVING_WITH_PYTHON "Build the Python module whisker_weaving (needs pybind11-dev, python3-dev)" ON)
+if(WHISKER_WEAVING_WITH_PYTHON)
+  if(NOT DEFINED Python_EXECUTABLE AND EXISTS /usr/bin/python3)
+    set(Python_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "The Python the module whisker_weaving is built for")
+  endif()
+  find_package(Python 3.6 QUIET COMPONENTS Interpreter Development.Module)
+  if(Python_FOUND)
+    set(PYBIND11_FINDPYTHON ON)  # pybind11 uses the Python found above
+    find_package(pybind11 2.6 CONFIG QUIET)
+  endif()
+  if(Python_FOUND AND pybind11_FOUND)
+    if(Python_SITEARCH MATCHES "dist-packages")  # Debian's layout
+      set(WW_PYTHON_SITE dist-packages)
+    else()
+      set(WW_PYTHON_SITE site-packages)
+    endif()
+    set(WW_PYTHON_INSTALL_DIR "lib/python${Python_VERSION_MAJOR}.${Python_VERSION_MINOR}/${WW_PYTHON_SITE}"
+        CACHE STRING "Where `cmake --install BUILD --component python` puts the module (relative: under the prefix)")
+    message(STATUS "Python module whisker_weaving: for ${Python_EXECUTABLE} (${Python_VERSION}), pybind11 ${pybind11_VERSION}")
+    add_subdirectory(python)
+  else()
+    if(NOT Python_FOUND)
+      set(Python_FOUND FALSE)
+    endif()
+    if(NOT pybind11_FOUND)
+      set(pybind11_FOUND FALSE)
+    endif()
+    message(WARNING "The Python module whisker_weaving is not built: "
+                    "${Python_EXECUTABLE} with its headers (python3-dev) and pybind11 (pybind11-dev) are needed "
+                    "(Python found: ${Python_FOUND}, pybind11 found: ${pybind11_FOUND}). "
+                    "Install them (scripts/install_dependencies.sh) or pass -DWHISKER_WEAVING_WITH_PYTHON=OFF.")
+  endif()
+endif()
+
 # The reader fuzz driver (scripts/sanitize_check.sh turns it on; off for the normal build).
 option(WHISKER_WEAVING_BUILD_FUZZ "Build the reader fuzz driver test/Whisker_weaving/fuzz" OFF)
 if(WHISKER_WEAVING_BUILD_FUZZ)

@@ -7,5 +7,10 @@ BUILD="${1:-$HERE/build}"
 "$HERE/scripts/install_dependencies.sh"
 cmake -S "$HERE" -B "$BUILD" -DCMAKE_BUILD_TYPE=Release -DBUILD_TESTING=ON
 cmake --build "$BUILD" -j"$(nproc)"
+# the Python module whisker_weaving (built in $BUILD/python) for Debian's
+# /usr/bin/python3, into /usr/local/lib/python3.11/dist-packages
+SUDO=""
+if [ "$(id -u)" != 0 ]; then SUDO="sudo"; fi
+$SUDO cmake --install "$BUILD" --component python
 cd "$BUILD"
 ctest --output-on-failure -j"$(nproc)"

@@ -40,6 +40,7 @@ cmake -S "$HERE" -B "$BUILD" \
   -DCMAKE_CXX_FLAGS="-fno-omit-frame-pointer $SAN" \
   -DCMAKE_EXE_LINKER_FLAGS="$SAN" \
   -DBUILD_TESTING=OFF \
+  -DWHISKER_WEAVING_WITH_PYTHON=OFF \
   -DWHISKER_WEAVING_BUILD_FUZZ=ON
 cmake --build "$BUILD" -j"$JOBS" --target whisker_weave fuzz_readers
 t1=$(date +%s)

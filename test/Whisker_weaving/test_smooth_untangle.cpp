@@ -521,6 +521,33 @@ TEST_CASE("the quality kernel with corners in lanes agrees bit for bit with qo_h
   REQUIRE(invalid > 0);
 }
 
+TEST_CASE("the quality kernel with the condition term in its lanes agrees bit for bit with the two scalar terms",
+          "[smooth][optimize_quality]") {
+  // qo_hex_lanes(..., w) (used by the energy) against qo_hex_lanes() then
+  // qo_condition_term(w), as the energy called them before they were fused
+  WW::Hex_mesh m = WW::make_block_mesh(4, 4, 4, shell_sector);
+  WW::scramble_interior_nodes(m, 0.6, 5);
+  int valid = 0, invalid = 0;
+  for (double c : {0.0, 10.0})
+    for (double w : {0.0625, 0.5})
+      for (const auto& h : m.hexes) {
+        double q[8][3], g_two[8][3] = {}, g_fused[8][3] = {};
+        for (int i = 0; i < 8; ++i)
+          for (int a = 0; a < 3; ++a) q[i][a] = m.points[h[i]][a];
+        double E_two = -1, E_fused = -1;
+        const bool ok_two =
+            HG::qo_hex_lanes(q, 8.0, c, 1.0 / 0.9, E_two, g_two) && HG::qo_condition_term(q, w, E_two, g_two);
+        const bool ok_fused = HG::qo_hex_lanes(q, 8.0, c, 1.0 / 0.9, E_fused, g_fused, w);
+        REQUIRE(ok_two == ok_fused);
+        ++(ok_two ? valid : invalid);
+        if (!ok_two) continue;
+        REQUIRE(std::memcmp(&E_two, &E_fused, sizeof(double)) == 0);
+        REQUIRE(std::memcmp(g_two, g_fused, sizeof g_two) == 0);
+      }
+  REQUIRE(valid > 0);
+  REQUIRE(invalid > 0);
+}
+
 TEST_CASE("quality energy gradient matches finite differences", "[smooth][optimize_quality]") {
   WW::Hex_mesh m = WW::make_block_mesh(3, 3, 3, shell_sector);
   WW::scramble_interior_nodes(m, 0.3, 31);
@@ -674,7 +701,10 @@ TEST_CASE("untangle reports its progress when asked, and the same result as with
     } else if (lines[i].find("no hex inverted; optimising the scaled Jacobians") != std::string::npos) {
       quality_start = int(i);
     } else if (lines[i].find("quality: stage " + std::to_string(stages + 1) + " of 4, scaled Jacobian min ") !=
-               std::string::npos) {
+                   std::string::npos ||
+               (lines[i].find("quality: stage " + std::to_string(stages + 1) + " of 4, no hex below ") !=
+                    std::string::npos &&
+                lines[i].find(": skipped") != std::string::npos)) {
       CHECK(quality_start >= 0);
       ++stages;
     } else if (lines[i].find("quality: stage " + std::to_string(stages + 1) + " of 4, ") != std::string::npos &&

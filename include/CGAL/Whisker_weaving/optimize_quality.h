@@ -54,8 +54,16 @@ struct Quality_optimize_options {
   double condition_weight = 0.1;
   /// maximal number of L-BFGS iterations of one stage
   int max_iterations = 1000;
+  /// the penalty stages (after the first) move only the free nodes within
+  /// this many rings of hexes (through shared nodes) around the hexes whose
+  /// scaled Jacobian is below 1.2 `target_min` (the penalty is zero on the
+  /// others, whose mean term the first stage has already minimised); a
+  /// stage with no such hex is skipped. 0: every stage moves every free node
+  int penalty_rings = 3;
   /// an L-BFGS stage stops when the energy decreases by less than this
-  /// relative amount in one iteration
+  /// relative amount in one iteration (3e-7 was 15-25 % faster on five
+  /// held-out parts, but it changed which padding attempt is kept on two
+  /// others, whose mean scaled Jacobian fell by 0.025 and 0.033)
   double delta = 1e-7;
   /// worker threads for the energy/gradient (<= 0: all hardware threads)
   int threads = 0;
@@ -96,11 +104,13 @@ inline bool qo_frame(const double* a, const double* b, const double* c, double& 
   const double lc2 = c[0] * c[0] + c[1] * c[1] + c[2] * c[2];
   const double L = std::sqrt(la2 * lb2 * lc2);
   if (!(L > 0) || !(D > 1e-12 * L)) return false;
-  nd = D / L;
+  // reciprocals once, products after (divisions were most of the kernel's time)
+  const double iL = 1.0 / L, ia = 1.0 / la2, ib = 1.0 / lb2, ic = 1.0 / lc2;
+  nd = D * iL;
   for (int k = 0; k < 3; ++k) {
-    ga[k] = bc[k] / L - nd * a[k] / la2;
-    gb[k] = ca[k] / L - nd * b[k] / lb2;
-    gc[k] = ab[k] / L - nd * c[k] / lc2;
+    ga[k] = bc[k] * iL - nd * a[k] * ia;
+    gb[k] = ca[k] * iL - nd * b[k] * ib;
+    gc[k] = ab[k] * iL - nd * c[k] * ic;
   }
   return true;
 }
@@ -127,6 +137,27 @@ inline void qo_centre_axes(const double q[8][3], double x[3][3]) {
 /// then adds the gradient to gq, with `corner_grad(k, j, a)` the derivative of
 /// corner k's determinant with respect to its edge j (component a) and
 /// `centre_grad[j][a]` that of the centre one with respect to axis j.
+/// \f$r^q\f$ and \f$S^{1/q}\f$ of the soft minimum: by repeated squaring and
+/// square roots when q is a power of two up to 64 (the defaults 8 and 16;
+/// `std::pow` was 15 % of a run), by `std::pow` otherwise
+inline int qo_power_of_two_steps(double qexp) {
+  for (int s = 1, n = 2; s <= 6; ++s, n *= 2)
+    if (qexp == n) return s;
+  return 0;
+}
+/// see `qo_power_of_two_steps()`
+inline double qo_pow_q(double r, double qexp, int steps) {
+  if (steps == 0) return std::pow(r, qexp);
+  for (int i = 0; i < steps; ++i) r *= r;
+  return r;
+}
+/// see `qo_power_of_two_steps()`
+inline double qo_root_q(double S, double qexp, int steps) {
+  if (steps == 0) return std::pow(S, 1.0 / qexp);
+  for (int i = 0; i < steps; ++i) S = std::sqrt(S);
+  return S;
+}
+
 template <class CornerGrad>
 inline double qo_soft_min_energy(const double nd[9], double qexp, double c, double M0, const CornerGrad& corner_grad,
                                  const double centre_grad[3][3], double gq[8][3]) {
@@ -134,11 +165,12 @@ inline double qo_soft_min_energy(const double nd[9], double qexp, double c, doub
   double mn = nd[0];
   for (int k = 1; k < 9; ++k) mn = (std::min)(mn, nd[k]);
   double S = 0, t[9];
+  const int steps = qo_power_of_two_steps(qexp);
   for (int k = 0; k < 9; ++k) {
-    t[k] = std::pow(mn / nd[k], qexp);
+    t[k] = qo_pow_q(mn / nd[k], qexp, steps);
     S += t[k];
   }
-  const double M = std::pow(S, 1.0 / qexp) / mn;
+  const double M = qo_root_q(S, qexp, steps) / mn;
   const double ex = M - M0;
   const bool pen = c > 0 && ex > 0;
   const double E = M + (pen ? c * ex * ex * ex : 0.0);
@@ -198,10 +230,16 @@ inline bool qo_hex(const double q[8][3], double qexp, double c, double M0, doubl
 /// Bit-identical to `qo_hex()`: the same IEEE operations in the same order
 /// (the tests check it); the centre frame, the powers and the sums stay
 /// scalar. Returns false, with gq untouched, when a determinant is not positive.
+/// With `w_condition > 0` it also adds `qo_condition_term(q, w_condition)`,
+/// computed in the same lanes from the same edges, cross products and
+/// determinants, bit-identical to calling that function after this one (the
+/// tests check it): the two terms were 63 % of a run's time, the condition
+/// term alone 35 % (perf, a 4.8k-hex part).
 #if defined(__GNUC__)
 __attribute__((flatten))
 #endif
-inline bool qo_hex_lanes(const double q[8][3], double qexp, double c, double M0, double& E, double gq[8][3]) {
+inline bool qo_hex_lanes(const double q[8][3], double qexp, double c, double M0, double& E, double gq[8][3],
+                         double w_condition = 0) {
   using A8 = Eigen::Array<double, 8, 1>;
   const auto& F = hex_corner_frames();
   A8 a[3], b[3], cc[3];
@@ -223,12 +261,13 @@ inline bool qo_hex_lanes(const double q[8][3], double qexp, double c, double M0,
   const A8 lc2 = cc[0] * cc[0] + cc[1] * cc[1] + cc[2] * cc[2];
   const A8 L = (la2 * lb2 * lc2).sqrt();
   if (!((L > 0.0) && (D > 1e-12 * L)).all()) return false;  // also when L or D is NaN
-  const A8 ndc = D / L;
+  const A8 iL = 1.0 / L, ia = 1.0 / la2, ib = 1.0 / lb2, ic = 1.0 / lc2;
+  const A8 ndc = D * iL;
   A8 Ga[3][3];  // Ga[j][i][k]: derivative of corner k's determinant w.r.t. its edge j, component i
   for (int i = 0; i < 3; ++i) {
-    Ga[0][i] = bc[i] / L - ndc * a[i] / la2;
-    Ga[1][i] = ca[i] / L - ndc * b[i] / lb2;
-    Ga[2][i] = ab[i] / L - ndc * cc[i] / lc2;
+    Ga[0][i] = bc[i] * iL - ndc * a[i] * ia;
+    Ga[1][i] = ca[i] * iL - ndc * b[i] * ib;
+    Ga[2][i] = ab[i] * iL - ndc * cc[i] * ic;
   }
   double x[3][3];
   qo_centre_axes(q, x);
@@ -237,6 +276,40 @@ inline bool qo_hex_lanes(const double q[8][3], double qexp, double c, double M0,
   for (int k = 0; k < 8; ++k) nd[k] = ndc[k];
   E = qo_soft_min_energy(
       nd, qexp, c, M0, [&](int k, int j, int i) { return Ga[j][i][k]; }, G8, gq);
+  if (!(w_condition > 0)) return true;
+  // qo_condition_term() on the 8 lanes, from the same edges, cross products
+  // and determinants (c23 = bc, c31 = ca, c12 = ab, n_j = the squared lengths)
+  const A8 d12 = a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+  const A8 d23 = b[0] * cc[0] + b[1] * cc[1] + b[2] * cc[2];
+  const A8 d31 = cc[0] * a[0] + cc[1] * a[1] + cc[2] * a[2];
+  const A8 Fr = la2 + lb2 + lc2;
+  const A8 G = (bc[0] * bc[0] + bc[1] * bc[1] + bc[2] * bc[2]) + (ca[0] * ca[0] + ca[1] * ca[1] + ca[2] * ca[2]) +
+               (ab[0] * ab[0] + ab[1] * ab[1] + ab[2] * ab[2]);
+  if (!((D > 0.0) && (Fr > 0.0) && (G > 0.0)).all()) return false;
+  const A8 iD = 1.0 / D, iF = 1.0 / Fr, iG = 1.0 / G;
+  const A8 kappa = (Fr * G).sqrt() * iD * (1.0 / 3);
+  const A8 sw = w_condition * kappa;
+  A8 g1[3], g2[3], g3[3];
+  for (int i = 0; i < 3; ++i) {
+    const A8 dG1 = (lc2 + lb2) * a[i] - d31 * cc[i] - d12 * b[i];  // half of dG/de1
+    const A8 dG2 = (la2 + lc2) * b[i] - d12 * a[i] - d23 * cc[i];
+    const A8 dG3 = (lb2 + la2) * cc[i] - d23 * b[i] - d31 * a[i];
+    g1[i] = sw * (a[i] * iF + dG1 * iG - bc[i] * iD);
+    g2[i] = sw * (b[i] * iF + dG2 * iG - ca[i] * iD);
+    g3[i] = sw * (cc[i] * iF + dG3 * iG - ab[i] * iD);
+  }
+  double sum = 0;
+  for (int k = 0; k < 8; ++k) {
+    sum += kappa[k];
+    const int o = F[k][0];
+    for (int i = 0; i < 3; ++i) {
+      gq[F[k][1]][i] += g1[i][k];
+      gq[F[k][2]][i] += g2[i][k];
+      gq[F[k][3]][i] += g3[i][k];
+      gq[o][i] -= g1[i][k] + g2[i][k] + g3[i][k];
+    }
+  }
+  E += w_condition * sum;
   return true;
 }
 
@@ -269,7 +342,8 @@ inline bool qo_condition_term(const double q[8][3], double w, double& E, double 
     const double d12 = dot(e[0], e[1]), d23 = dot(e[1], e[2]), d31 = dot(e[2], e[0]);
     const double Fr = n1 + n2 + n3, G = dot(c23, c23) + dot(c31, c31) + dot(c12, c12);
     if (!(D > 0) || !(Fr > 0) || !(G > 0)) return false;  // also NaN
-    const double kappa = std::sqrt(Fr * G) / (3 * D);
+    const double iD = 1.0 / D, iF = 1.0 / Fr, iG = 1.0 / G;
+    const double kappa = std::sqrt(Fr * G) * iD * (1.0 / 3);
     sum += kappa;
     // d kappa / d e_j = kappa (dF/(2F) + dG/(2G) - dD/D)
     const double s = w * kappa;
@@ -277,9 +351,9 @@ inline bool qo_condition_term(const double q[8][3], double w, double& E, double 
       const double dG1 = (n3 + n2) * e[0][a] - d31 * e[2][a] - d12 * e[1][a];  // half of dG/de1
       const double dG2 = (n1 + n3) * e[1][a] - d12 * e[0][a] - d23 * e[2][a];
       const double dG3 = (n2 + n1) * e[2][a] - d23 * e[1][a] - d31 * e[0][a];
-      const double g1 = s * (e[0][a] / Fr + dG1 / G - c23[a] / D);
-      const double g2 = s * (e[1][a] / Fr + dG2 / G - c31[a] / D);
-      const double g3 = s * (e[2][a] / Fr + dG3 / G - c12[a] / D);
+      const double g1 = s * (e[0][a] * iF + dG1 * iG - c23[a] * iD);
+      const double g2 = s * (e[1][a] * iF + dG2 * iG - c31[a] * iD);
+      const double g3 = s * (e[2][a] * iF + dG3 * iG - c12[a] * iD);
       gq[F[k][1]][a] += g1;
       gq[F[k][2]][a] += g2;
       gq[F[k][3]][a] += g3;
@@ -312,8 +386,8 @@ class Quality_energy : public Free_node_hexes {
     const bool valid = sum_over_hexes(
         [&](const double q[8][3], double gq[8][3], double& sum) {
           double Eh = 0;
-          if (!qo_hex_lanes(q, qexp, penalty, penalty_from, Eh, gq)) return false;
-          if (condition_weight > 0 && !qo_condition_term(q, condition_weight / 8, Eh, gq)) return false;
+          if (!qo_hex_lanes(q, qexp, penalty, penalty_from, Eh, gq, condition_weight > 0 ? condition_weight / 8 : 0))
+            return false;
           sum += Eh;
           return true;
         },
@@ -363,7 +437,9 @@ inline LBFGSpp::LBFGSParam<double> lbfgs_param(int memory, double delta, int max
 /// minimises \f$\sum_h M_h\f$ (raises the mean); each further stage, from
 /// the result of the previous, adds \f$c\,(M_h - 1/\tau)_+^3\f$ with \f$c\f$
 /// from `penalty_weights` and \f$\tau\f$ = `target_min` (lifts the hexes
-/// below the target without touching the others). Of the input and the
+/// below the target without touching the others); with `penalty_rings` > 0
+/// (the default) these stages move only the nodes within that many rings of
+/// the hexes below 1.2 \f$\tau\f$, and a stage with none is skipped. Of the input and the
 /// stage results, the one kept is the one with no inverted hex, a minimum not
 /// below the input's, and the largest (min(minimum, `target_min`), mean)
 /// in lexicographic order.
@@ -421,26 +497,106 @@ inline Quality_optimize_report optimize_quality(Hex_mesh& mesh, const Quality_op
   LBFGSpp::LBFGSSolver<double> solver(param);
   const int stages = 1 + static_cast<int>(opt.penalty_weights.size());
   internal::Progress_lines progress(opt.progress, opt.progress_interval_seconds);
+  std::size_t evaluations_before = 0;  // of the local energies of earlier stages
   for (int s = 0; s < stages; ++s) {
-    energy.penalty = s == 0 ? 0.0 : opt.penalty_weights[static_cast<std::size_t>(s - 1)];
-    HG::Best_point_tracker<HG::Quality_energy> tr{&energy, x};
-    if (opt.progress)
-      tr.after_evaluation = [&] {
+    const double penalty = s == 0 ? 0.0 : opt.penalty_weights[static_cast<std::size_t>(s - 1)];
+    // the stage's variables: all free nodes, or (a penalty stage with
+    // `penalty_rings`) those near the hexes below the target
+    std::vector<int> local_var, local_node;  // empty: all free nodes (x itself)
+    if (s > 0 && opt.penalty_rings > 0) {
+      for (std::size_t k = 0; k < node_of_var.size(); ++k)
+        for (int a = 0; a < 3; ++a)
+          work[static_cast<std::size_t>(node_of_var[k])][a] = x[static_cast<Eigen::Index>(3 * k + static_cast<std::size_t>(a))];
+      std::vector<char> near(N, 0);
+      bool any = false;
+      for (const auto& h : mesh.hexes) {
+        std::array<Point_3d, 8> p;
+        for (int i = 0; i < 8; ++i) p[static_cast<std::size_t>(i)] = work[static_cast<std::size_t>(h[static_cast<std::size_t>(i)])];
+        if (scaled_jacobian(p) < 1.2 * opt.target_min) {
+          any = true;
+          for (int v : h) near[static_cast<std::size_t>(v)] = 1;
+        }
+      }
+      if (!any) {  // the penalty is zero everywhere
         if (progress.due())
-          progress.say("  quality: stage %d of %d, %zu evaluations, %.0f s\n", s + 1, stages, energy.evaluations,
-                       progress.elapsed());
-      };
-    tr.best_f = energy(x, g);
-    if (!std::isfinite(tr.best_f)) break;
-    double fx = tr.best_f;
+          progress.say("  quality: stage %d of %d, no hex below %.3f: skipped\n", s + 1, stages, 1.2 * opt.target_min);
+        continue;
+      }
+      for (int ring = 0; ring < opt.penalty_rings; ++ring) {
+        std::vector<char> next = near;
+        for (const auto& h : mesh.hexes) {
+          bool touches = false;
+          for (int v : h) touches = touches || near[static_cast<std::size_t>(v)];
+          if (touches)
+            for (int v : h) next[static_cast<std::size_t>(v)] = 1;
+        }
+        near.swap(next);
+      }
+      local_var.assign(N, -1);
+      for (int v : node_of_var)
+        if (near[static_cast<std::size_t>(v)]) {
+          local_var[static_cast<std::size_t>(v)] = static_cast<int>(local_node.size());
+          local_node.push_back(v);
+        }
+      if (local_node.empty()) continue;
+    }
     int its = 0;
-    try {
-      its = solver.minimize(tr, x, fx);
-    } catch (const std::exception&) {
-      its = 0;  // line search gave up: keep the best point seen
+    if (local_node.empty()) {
+      energy.penalty = penalty;
+      HG::Best_point_tracker<HG::Quality_energy> tr{&energy, x};
+      if (opt.progress)
+        tr.after_evaluation = [&] {
+          if (progress.due())
+            progress.say("  quality: stage %d of %d, %zu evaluations, %.0f s\n", s + 1, stages,
+                         evaluations_before + energy.evaluations, progress.elapsed());
+        };
+      tr.best_f = energy(x, g);
+      if (!std::isfinite(tr.best_f)) break;
+      double fx = tr.best_f;
+      try {
+        its = solver.minimize(tr, x, fx);
+      } catch (const std::exception&) {
+        its = 0;  // line search gave up: keep the best point seen
+      }
+      x = tr.best;
+    } else {
+      // the same energy on the nodes near the low hexes (`work` holds x)
+      HG::Quality_energy local(work, mesh.hexes, local_var, local_node, T);
+      local.qexp = energy.qexp;
+      local.penalty_from = energy.penalty_from;
+      local.condition_weight = energy.condition_weight;
+      local.penalty = penalty;
+      const Eigen::Index ln = static_cast<Eigen::Index>(3 * local_node.size());
+      Eigen::VectorXd y(ln), gy(ln);
+      for (std::size_t k = 0; k < local_node.size(); ++k)
+        for (int a = 0; a < 3; ++a)
+          y[static_cast<Eigen::Index>(3 * k + static_cast<std::size_t>(a))] = work[static_cast<std::size_t>(local_node[k])][a];
+      HG::Best_point_tracker<HG::Quality_energy> tr{&local, y};
+      if (opt.progress)
+        tr.after_evaluation = [&] {
+          if (progress.due())
+            progress.say("  quality: stage %d of %d, %zu evaluations, %zu of %zu nodes free, %.0f s\n", s + 1, stages,
+                         evaluations_before + energy.evaluations + local.evaluations, local_node.size(),
+                         node_of_var.size(), progress.elapsed());
+        };
+      tr.best_f = local(y, gy);
+      if (!std::isfinite(tr.best_f)) break;
+      double fy = tr.best_f;
+      LBFGSpp::LBFGSSolver<double> local_solver(param);
+      try {
+        its = local_solver.minimize(tr, y, fy);
+      } catch (const std::exception&) {
+        its = 0;
+      }
+      y = tr.best;
+      for (std::size_t k = 0; k < local_node.size(); ++k) {
+        const std::size_t v = static_cast<std::size_t>(var_of_node[static_cast<std::size_t>(local_node[k])]);
+        for (int a = 0; a < 3; ++a)
+          x[static_cast<Eigen::Index>(3 * v + static_cast<std::size_t>(a))] = y[static_cast<Eigen::Index>(3 * k + static_cast<std::size_t>(a))];
+      }
+      evaluations_before += local.evaluations;
     }
     rep.iterations += its;
-    x = tr.best;
     write(x);
     const HG::Sj_stats st = HG::sj_stats(mesh, T);
     if (progress.due())
@@ -453,7 +609,7 @@ inline Quality_optimize_report optimize_quality(Hex_mesh& mesh, const Quality_op
       rep.chosen_stage = s;
     }
   }
-  rep.evaluations = energy.evaluations;
+  rep.evaluations = evaluations_before + energy.evaluations;
   if (have_best) {
     write(best_x);
   } else {

@@ -553,7 +553,7 @@ struct Mesh_result {
   WW::Hex_mesh mesh;
   WW::Quad_surface surface;
   bool valid = false;
-  py::object points, hexes, block, origin, on_surface, scaled_jacobian, surface_points, surface_quads, report;
+  py::object points, hexes, block, origin, on_surface, scaled_jacobian, condition, surface_points, surface_quads, report;
 };
 
 /// Meshes `soup` (GIL released during the pipeline); raises on failure.
@@ -586,6 +586,10 @@ Mesh_result mesh_soup(const WW::Polygon_soup& soup, const Mesh_options& opt) {
   std::vector<double> sj(m.hexes.size());
   for (std::size_t h = 0; h < sj.size(); ++h) sj[h] = WW::scaled_jacobian(m, h);
   r.scaled_jacobian = flat_array<double, double>(sj);
+  // the largest corner condition number, as the program's files give it
+  std::vector<double> cond(m.hexes.size());
+  for (std::size_t h = 0; h < cond.size(); ++h) cond[h] = WW::internal::verdict_hex_condition(m, h);
+  r.condition = flat_array<double, double>(cond);
   r.surface_points = points_array(r.surface.points);
   r.surface_quads = index_array(r.surface.quads);
   return r;
@@ -674,6 +678,7 @@ py::object meshio_of(const Mesh_result& r) {
   };
   py::dict cell_data;
   cell_data["scaled_jacobian"] = one_block(r.scaled_jacobian);
+  cell_data["condition"] = one_block(r.condition);
   if (!r.mesh.block.empty()) cell_data["block"] = one_block(r.block);
   if (!r.mesh.origin.empty()) cell_data["origin"] = one_block(r.origin);
   py::dict point_data;
@@ -725,6 +730,9 @@ PYBIND11_MODULE(whisker_weaving, m) {
       .def_readonly("on_surface", &Mesh_result::on_surface, "(N,) uint8: 1 for the nodes of the boundary surface")
       .def_readonly("scaled_jacobian", &Mesh_result::scaled_jacobian,
                     "(H,) float64: Verdict's scaled Jacobian of each hex (negative: inverted)")
+      .def_readonly("condition", &Mesh_result::condition,
+                    "(H,) float64: the largest corner condition number of each hex (Verdict's hex condition, "
+                    "as ParaView's \"Condition\"; 1e30/3 for an inverted hex)")
       .def_readonly("surface_points", &Mesh_result::surface_points,
                     "the surface the mesh conforms to (the input after orientation repair and loop "
                     "simplification): (n, 3) float64")

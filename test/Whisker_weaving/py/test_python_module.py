@@ -158,11 +158,18 @@ def compare_with_program(name, path, r, d):
         check(same(r.block, arrays["block"].astype(np.int32)), f"{name}: the same blocks as the program")
     else:
         check(r.block.size == 0, f"{name}: no blocks, as the program writes none ({r.block.size})")
+    # the program writes these three fields for every mesh
+    for field in ("origin", "scaled_jacobian", "condition"):
+        check(field in arrays, f"{name}: the program's file has the cell data {field}")
     if "origin" in arrays:
         check(same(r.origin, arrays["origin"].astype(np.uint8)), f"{name}: the same hex origins as the program")
     if "scaled_jacobian" in arrays:
         check(np.allclose(r.scaled_jacobian, arrays["scaled_jacobian"], rtol=0, atol=1e-9),
               f"{name}: the same scaled Jacobians as the program's file")
+    if "condition" in arrays:
+        check(r.condition.shape == (len(r.hexes),) and
+              np.allclose(r.condition, arrays["condition"], rtol=1e-12, atol=0),
+              f"{name}: the same condition numbers as the program's file")
     spts, squads = surf
     check(same(r.surface_points, spts), f"{name}: surface_points = the program's --surface-out, bit for bit")
     check(same(r.surface_quads, np.array(squads, dtype=np.int64).reshape(-1, 4)),
@@ -375,6 +382,7 @@ for name in ("box_2x2x2", "bent_pipe"):
     check([c.type for c in out.cells] == ["hexahedron"], f"{name}: one hexahedron cell block")
     check(same(out.points, r.points) and same(out.cells[0].data, r.hexes), f"{name}: mesh_meshio = mesh(), bit for bit")
     check(same(out.cell_data["scaled_jacobian"][0], r.scaled_jacobian), f"{name}: cell_data scaled_jacobian")
+    check(same(out.cell_data["condition"][0], r.condition), f"{name}: cell_data condition")
     check(("origin" in out.cell_data) == (r.origin.size > 0), f"{name}: cell_data origin when the mesh has it")
     if "origin" in out.cell_data:
         check(same(out.cell_data["origin"][0], r.origin), f"{name}: cell_data origin = HexMesh.origin")

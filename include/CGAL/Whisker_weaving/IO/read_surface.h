@@ -679,6 +679,37 @@ inline Result<Polygon_soup> read_vtk(const std::string& text) {
 
 // ------------------------------------------------------------------ Gmsh
 
+/// a surface element of a Gmsh file: its element tag and its corner node tags
+struct Msh_raw_face {
+  long long element;
+  std::vector<long long> tags;
+};
+
+/// The end of both Gmsh readers (ASCII and binary): both sections must have
+/// been seen, then every element's node tags become point indices through
+/// `node_index` (a tag not in $Nodes is named) and the soup must not be empty.
+inline Result<Polygon_soup> msh_resolve_faces(Polygon_soup& soup, const std::vector<Msh_raw_face>& raw,
+                                              const std::unordered_map<long long, long long>& node_index,
+                                              bool have_nodes, bool have_elements) {
+  if (!have_nodes) return Error(Error_kind::unreadable_file, "no $Nodes section");
+  if (!have_elements) return Error(Error_kind::unreadable_file, "no $Elements section");
+  soup.faces.reserve(raw.size());
+  for (const Msh_raw_face& f : raw) {
+    std::vector<long long> face;
+    for (long long t : f.tags) {
+      auto it = node_index.find(t);
+      if (it == node_index.end())
+        return Error(Error_kind::index_out_of_range, "element " + std::to_string(f.element) + " refers to node " +
+                                                         std::to_string(t) + ", which is not in $Nodes");
+      face.push_back(it->second);
+    }
+    soup.faces.push_back(std::move(face));
+  }
+  Error err = empty_soup_error(soup);
+  if (!err.ok()) return err;
+  return std::move(soup);
+}
+
 /// splits the current line into tokens; false at the end of the text
 inline bool line_tokens(Scanner& s, std::vector<std::string_view>& toks) {
   toks.clear();
@@ -732,7 +763,7 @@ inline Result<Polygon_soup> read_msh_body(Scanner& s, Error& too_many) {
   s.next_line();
 
   std::unordered_map<long long, long long> node_index;  // node tag -> point index
-  struct Raw_face { long long element; std::vector<long long> tags; };
+  using Raw_face = Msh_raw_face;
   std::vector<Raw_face> raw;
   bool have_nodes = false, have_elements = false;
   std::vector<long long> iv;
@@ -903,23 +934,7 @@ inline Result<Polygon_soup> read_msh_body(Scanner& s, Error& too_many) {
       if (found) break;
     }
   }
-  if (!have_nodes) return Error(Error_kind::unreadable_file, "no $Nodes section");
-  if (!have_elements) return Error(Error_kind::unreadable_file, "no $Elements section");
-  soup.faces.reserve(raw.size());
-  for (const Raw_face& f : raw) {
-    std::vector<long long> face;
-    for (long long t : f.tags) {
-      auto it = node_index.find(t);
-      if (it == node_index.end())
-        return Error(Error_kind::index_out_of_range, "element " + std::to_string(f.element) + " refers to node " +
-                                                         std::to_string(t) + ", which is not in $Nodes");
-      face.push_back(it->second);
-    }
-    soup.faces.push_back(std::move(face));
-  }
-  Error err = empty_soup_error(soup);
-  if (!err.ok()) return err;
-  return soup;
+  return msh_resolve_faces(soup, raw, node_index, have_nodes, have_elements);
 }
 
 /// true when the $MeshFormat line of a Gmsh file says binary (file type 1)

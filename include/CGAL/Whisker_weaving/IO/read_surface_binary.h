@@ -452,10 +452,7 @@ inline Result<Polygon_soup> read_msh_binary(const std::string& text) {
     soup.points.push_back(p);
     return true;
   };
-  struct Raw_face {
-    long long element;
-    std::vector<long long> tags;
-  };
+  using Raw_face = Msh_raw_face;
   std::vector<Raw_face> raw;
   // the nodes of one element of `type`; keeps the corners of surface elements
   auto add_element = [&](long long tag, long long type, const std::vector<long long>& nodes) {
@@ -648,23 +645,7 @@ inline Result<Polygon_soup> read_msh_binary(const std::string& text) {
       c.line();
     }
   }
-  if (!have_nodes) return Error(Error_kind::unreadable_file, "no $Nodes section");
-  if (!have_elements) return Error(Error_kind::unreadable_file, "no $Elements section");
-  soup.faces.reserve(raw.size());
-  for (const Raw_face& f : raw) {
-    std::vector<long long> face;
-    for (long long t : f.tags) {
-      auto it = node_index.find(t);
-      if (it == node_index.end())
-        return Error(Error_kind::index_out_of_range, "element " + std::to_string(f.element) + " refers to node " +
-                                                         std::to_string(t) + ", which is not in $Nodes");
-      face.push_back(it->second);
-    }
-    soup.faces.push_back(std::move(face));
-  }
-  err = empty_soup_error(soup);
-  if (!err.ok()) return err;
-  return soup;
+  return msh_resolve_faces(soup, raw, node_index, have_nodes, have_elements);
 }
 
 // ------------------------------------------------------------------ MEDIT, binary

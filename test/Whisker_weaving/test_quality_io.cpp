@@ -10,6 +10,7 @@
 #include <CGAL/Whisker_weaving/quality.h>
 
 #include "test_util_blocks.h"
+#include "test_util_files.h"
 
 #include <catch2/catch.hpp>
 
@@ -59,24 +60,7 @@ std::string all_problems(const WW::Validity_report& r) {
   return s;
 }
 
-struct Temp_dir {
-  fs::path dir;
-  explicit Temp_dir(const std::string& name) {
-    std::random_device rd;
-    dir = fs::temp_directory_path() / (name + "-" + std::to_string(rd()));
-    fs::create_directories(dir);
-  }
-  ~Temp_dir() {
-    std::error_code ec;
-    fs::remove_all(dir, ec);
-  }
-  std::size_t count_temporaries() const {
-    std::size_t n = 0;
-    for (const auto& e : fs::recursive_directory_iterator(dir))
-      if (e.path().filename().string().find(".ww-tmp-") != std::string::npos) ++n;
-    return n;
-  }
-};
+using ww_test::Temp_dir;
 
 }  // namespace
 

@@ -14,6 +14,7 @@
 #include <CGAL/Whisker_weaving/quality.h>
 
 #include "test_util_blocks.h"
+#include "test_util_files.h"
 
 #include <catch2/catch.hpp>
 
@@ -41,25 +42,7 @@ using WW::Point_3d;
 
 namespace {
 
-struct Temp_dir {
-  fs::path dir;
-  explicit Temp_dir(const std::string& name) {
-    dir = fs::temp_directory_path() / (name + "-" + std::to_string(std::rand()) + "-" +
-                                       std::to_string(reinterpret_cast<std::uintptr_t>(this) & 0xffff));
-    fs::remove_all(dir);
-    fs::create_directories(dir);
-  }
-  ~Temp_dir() {
-    std::error_code ec;
-    fs::remove_all(dir, ec);
-  }
-  std::size_t count_temporaries() const {
-    std::size_t n = 0;
-    for (const auto& e : fs::directory_iterator(dir))
-      if (e.path().filename().string().rfind(".ww-tmp-", 0) == 0) ++n;
-    return n;
-  }
-};
+using ww_test::Temp_dir;
 
 std::string file_text(const fs::path& p) {
   std::ifstream in(p, std::ios::binary);

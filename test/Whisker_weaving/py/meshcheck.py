@@ -32,6 +32,21 @@ def run_program(exe, args, cwd, timeout=600):
     return p.returncode, p.stdout, p.stderr
 
 
+# each file of corpus/bad (but odd_quad_count.off, valid unless the surface is
+# fixed) and a word its rejection message must contain
+BAD_INPUT_NEEDLES = {
+    "degenerate_quad.off": "zero area",
+    "empty.off": "empty",
+    "garbage.off": "line",
+    "has_triangles.off": "3 vertices",
+    "index_out_of_range.off": "refers to vertex",
+    "nan_coordinate.off": "NaN",
+    "nonmanifold_edge.off": "non-manifold",
+    "open_box.off": "only one quad",
+    "unmerged_vertex.off": "seam",
+}
+
+
 HEX_FACES = ((0, 3, 2, 1), (4, 5, 6, 7), (0, 1, 5, 4), (1, 2, 6, 5), (2, 3, 7, 6), (3, 0, 4, 7))
 
 

@@ -13,7 +13,7 @@ import tempfile
 import vtk
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from meshcheck import FAILURES, check, check_mesh, read_off, run_program  # noqa: E402  (shared with test_heldout.py)
+from meshcheck import BAD_INPUT_NEEDLES as BAD, FAILURES, check, check_mesh, read_off, run_program  # noqa: E402  (shared with test_heldout.py)
 
 BIN = os.path.join(os.environ["WW_BIN_DIR"], "whisker_weave")
 DATA = os.path.join(os.environ["WW_TEST_DATA"], "corpus")
@@ -24,17 +24,6 @@ def run(args, cwd, timeout=600):
     return run_program(BIN, args, cwd, timeout)
 
 
-BAD = {
-    "degenerate_quad.off": "zero area",
-    "empty.off": "empty",
-    "garbage.off": "line",
-    "has_triangles.off": "3 vertices",
-    "index_out_of_range.off": "refers to vertex",
-    "nan_coordinate.off": "NaN",
-    "nonmanifold_edge.off": "non-manifold",
-    "open_box.off": "only one quad",
-    "unmerged_vertex.off": "seam",
-}
 
 bad_dir = os.path.join(DATA, "bad")
 check(sorted(os.listdir(bad_dir)) == sorted(list(BAD) + ["odd_quad_count.off"]),

@@ -39,7 +39,7 @@ import vtk
 from vtkmodules.util import numpy_support as ns
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from meshcheck import FAILURES, check, check_mesh, read_off, run_program  # noqa: E402
+from meshcheck import BAD_INPUT_NEEDLES as BAD, FAILURES, check, check_mesh, read_off, run_program  # noqa: E402
 
 BIN = os.path.join(os.environ["WW_BIN_DIR"], "whisker_weave")
 DATA = os.path.join(os.environ["WW_TEST_DATA"], "corpus")
@@ -350,18 +350,7 @@ if "box_2x2x2" in results:
     po, qo = ww.read_surface(odd)
     expect_error(ww.InvalidSurface, ["odd"], "odd_quad_count", ww.mesh, po, qo, fixed_surface=True)
 
-# every file of corpus/bad through read_surface: the needles of test_cli.py
-BAD = {
-    "degenerate_quad.off": "zero area",
-    "empty.off": "empty",
-    "garbage.off": "line",
-    "has_triangles.off": "3 vertices",
-    "index_out_of_range.off": "refers to vertex",
-    "nan_coordinate.off": "NaN",
-    "nonmanifold_edge.off": "non-manifold",
-    "open_box.off": "only one quad",
-    "unmerged_vertex.off": "seam",
-}
+# every file of corpus/bad through read_surface: the needles test_cli.py checks too (meshcheck.py)
 bad_dir = os.path.join(DATA, "bad")
 check(sorted(os.listdir(bad_dir)) == sorted(list(BAD) + ["odd_quad_count.off"]), "the bad/ folder holds the expected files")
 for name, needle in BAD.items():

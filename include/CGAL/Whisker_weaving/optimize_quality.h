@@ -498,6 +498,23 @@ inline Quality_optimize_report optimize_quality(Hex_mesh& mesh, const Quality_op
   const int stages = 1 + static_cast<int>(opt.penalty_weights.size());
   internal::Progress_lines progress(opt.progress, opt.progress_interval_seconds);
   std::size_t evaluations_before = 0;  // of the local energies of earlier stages
+  // L-BFGS on `e` from v, which is left at the best point seen (also when the
+  // line search gives up); false, v untouched, when e is infinite at v
+  auto minimize_from = [&](HG::Quality_energy& e, Eigen::VectorXd& v, Eigen::VectorXd& gv,
+                           LBFGSpp::LBFGSSolver<double>& sol, int& its, std::function<void()> say) {
+    HG::Best_point_tracker<HG::Quality_energy> tr{&e, v};
+    if (opt.progress) tr.after_evaluation = std::move(say);
+    tr.best_f = e(v, gv);
+    if (!std::isfinite(tr.best_f)) return false;
+    double f = tr.best_f;
+    try {
+      its = sol.minimize(tr, v, f);
+    } catch (const std::exception&) {
+      its = 0;  // line search gave up: keep the best point seen
+    }
+    v = tr.best;
+    return true;
+  };
   for (int s = 0; s < stages; ++s) {
     const double penalty = s == 0 ? 0.0 : opt.penalty_weights[static_cast<std::size_t>(s - 1)];
     // the stage's variables: all free nodes, or (a penalty stage with
@@ -543,22 +560,12 @@ inline Quality_optimize_report optimize_quality(Hex_mesh& mesh, const Quality_op
     int its = 0;
     if (local_node.empty()) {
       energy.penalty = penalty;
-      HG::Best_point_tracker<HG::Quality_energy> tr{&energy, x};
-      if (opt.progress)
-        tr.after_evaluation = [&] {
-          if (progress.due())
-            progress.say("  quality: stage %d of %d, %zu evaluations, %.0f s\n", s + 1, stages,
-                         evaluations_before + energy.evaluations, progress.elapsed());
-        };
-      tr.best_f = energy(x, g);
-      if (!std::isfinite(tr.best_f)) break;
-      double fx = tr.best_f;
-      try {
-        its = solver.minimize(tr, x, fx);
-      } catch (const std::exception&) {
-        its = 0;  // line search gave up: keep the best point seen
-      }
-      x = tr.best;
+      const bool ran = minimize_from(energy, x, g, solver, its, [&] {
+        if (progress.due())
+          progress.say("  quality: stage %d of %d, %zu evaluations, %.0f s\n", s + 1, stages,
+                       evaluations_before + energy.evaluations, progress.elapsed());
+      });
+      if (!ran) break;
     } else {
       // the same energy on the nodes near the low hexes (`work` holds x)
       HG::Quality_energy local(work, mesh.hexes, local_var, local_node, T);
@@ -571,24 +578,14 @@ inline Quality_optimize_report optimize_quality(Hex_mesh& mesh, const Quality_op
       for (std::size_t k = 0; k < local_node.size(); ++k)
         for (int a = 0; a < 3; ++a)
           y[static_cast<Eigen::Index>(3 * k + static_cast<std::size_t>(a))] = work[static_cast<std::size_t>(local_node[k])][a];
-      HG::Best_point_tracker<HG::Quality_energy> tr{&local, y};
-      if (opt.progress)
-        tr.after_evaluation = [&] {
-          if (progress.due())
-            progress.say("  quality: stage %d of %d, %zu evaluations, %zu of %zu nodes free, %.0f s\n", s + 1, stages,
-                         evaluations_before + energy.evaluations + local.evaluations, local_node.size(),
-                         node_of_var.size(), progress.elapsed());
-        };
-      tr.best_f = local(y, gy);
-      if (!std::isfinite(tr.best_f)) break;
-      double fy = tr.best_f;
       LBFGSpp::LBFGSSolver<double> local_solver(param);
-      try {
-        its = local_solver.minimize(tr, y, fy);
-      } catch (const std::exception&) {
-        its = 0;
-      }
-      y = tr.best;
+      const bool ran = minimize_from(local, y, gy, local_solver, its, [&] {
+        if (progress.due())
+          progress.say("  quality: stage %d of %d, %zu evaluations, %zu of %zu nodes free, %.0f s\n", s + 1, stages,
+                       evaluations_before + energy.evaluations + local.evaluations, local_node.size(),
+                       node_of_var.size(), progress.elapsed());
+      });
+      if (!ran) break;
       for (std::size_t k = 0; k < local_node.size(); ++k) {
         const std::size_t v = static_cast<std::size_t>(var_of_node[static_cast<std::size_t>(local_node[k])]);
         for (int a = 0; a < 3; ++a)

@@ -245,6 +245,64 @@ TEST_CASE("Hex_complex: the incidences equal ones rebuilt from scratch after ran
   }
 }
 
+TEST_CASE("Hex_complex: the overfull faces and the non-simplicial meets from the incidences after random changes",
+          "[hex_complex]") {
+  // a column of 6 hexes with the nodes of z = 4 identified with those of z =
+  // 1: the face at z = 1 is had by four hexes
+  {
+    Hex_mesh m = ww_test::make_block(1, 1, 6);
+    for (auto& h : m.hexes)
+      for (int& v : h)
+        if (v >= 4 * 4 && v < 5 * 4) v -= 3 * 4;
+    Hex_complex cx(m);
+    REQUIRE(cx.overfull_faces() == std::vector<Key>{Key{{4, 5, 6, 7}}});
+    CHECK(cx.face_size(Key{{4, 5, 6, 7}}) == 4);
+    // a hex moved off the face: onto 8 new nodes of its own
+    auto move_off = [&cx](int h) {
+      std::array<int, 8> c;
+      for (int& v : c) v = cx.add_node(Point_3d{{0, 0, 0}});
+      cx.set_hex(h, c);
+    };
+    const Hex_complex::Mark mark = cx.checkpoint();
+    move_off(3);
+    CHECK(cx.face_size(Key{{4, 5, 6, 7}}) == 3);
+    CHECK(cx.overfull_faces() == std::vector<Key>{Key{{4, 5, 6, 7}}});
+    move_off(0);  // two off: two hexes left on the face
+    CHECK(cx.face_size(Key{{4, 5, 6, 7}}) == 2);
+    CHECK(cx.overfull_faces().empty());
+    cx.rollback(mark);
+    CHECK(cx.overfull_faces() == std::vector<Key>{Key{{4, 5, 6, 7}}});
+  }
+  std::size_t overfull_seen = 0, meets_seen = 0;
+  for (std::uint32_t seed = 0; seed < 6; ++seed) {
+    INFO("seed " << seed);
+    Hex_mesh m = test_block();
+    Hex_complex cx(m);
+    std::mt19937 rng(300 + seed);
+    for (int step = 0; step < 200; ++step) {
+      random_change(cx, rng);
+      if (step % 10 != 9) continue;
+      const Scratch sc(m, {});
+      std::vector<Key> overfull;  // increasing: the keys of an ordered map
+      for (const auto& kv : sc.faces)
+        if (kv.second.size() > 2) overfull.push_back(kv.first);
+      REQUIRE(cx.overfull_faces() == overfull);
+      overfull_seen += overfull.size();
+      // the meets through the kernel, against those from tables built for the call
+      using Meet = std::pair<std::pair<int, int>, std::vector<int>>;
+      std::vector<Meet> from_kernel, from_tables;
+      internal::for_each_non_simplicial_meet(
+          cx, [&](int h, int g, const std::vector<int>& c) { from_kernel.push_back({{h, g}, c}); });
+      internal::for_each_non_simplicial_meet(
+          m, [&](int h, int g, const std::vector<int>& c) { from_tables.push_back({{h, g}, c}); });
+      REQUIRE(from_kernel == from_tables);
+      meets_seen += from_kernel.size();
+    }
+  }
+  CHECK(overfull_seen > 0);  // the random changes do make faces of three hexes and more
+  CHECK(meets_seen > 0);
+}
+
 TEST_CASE("Hex_complex: rollback restores the mesh byte for byte, and the incidences", "[hex_complex]") {
   for (std::uint32_t seed = 0; seed < 6; ++seed) {
     INFO("seed " << seed);

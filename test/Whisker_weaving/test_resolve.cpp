@@ -351,10 +351,10 @@ TEST_CASE("the local defect count of a changed mesh equals the whole count") {
       Weave_result w = weave(s, Default_weaving_policy());
       REQUIRE(w.report.complete);
       const Hex_mesh& m = w.mesh;
-      const internal::Face_hexes fh(m);
+      const internal::Hex_complex cx(w.mesh);
       std::vector<std::vector<int>> sets;
       for (const auto& d : find_non_simplicial_meets(m)) {
-        sets.push_back(internal::separating_set(m, fh, d.hexes[0], d.hexes[1], 64));
+        sets.push_back(internal::separating_set(cx, d.hexes[0], d.hexes[1], 64));
         sets.push_back({d.hexes[0]});
       }
       for (std::size_t h = 0; h < m.hexes.size(); h += 7) sets.push_back({static_cast<int>(h)});
@@ -598,7 +598,7 @@ TEST_CASE("weave + resolve_degeneracies: faces shared by four hexes are separate
   }
 }
 
-TEST_CASE("the sorted face tables list each face's hexes once and count every occurrence") {
+TEST_CASE("the face tables and the kernel list each face's hexes once and count every occurrence") {
   // a 2x1x1 block (two hexes sharing one face) and a third hex that has one
   // face twice: nodes 0..3 as its bottom and, reversed, its top
   Hex_mesh m = make_block_mesh(2, 1, 1, [](double u, double v, double w) { return Point_3d{{2 * u, v, w}}; });
@@ -606,22 +606,61 @@ TEST_CASE("the sorted face tables list each face's hexes once and count every oc
   const auto shared = internal::sorted_quad(internal::hex_face_nodes(m.hexes[0], 5));  // its face x1, at x = 1
   const auto bottom = internal::sorted_quad(internal::hex_face_nodes(m.hexes[1], 0));
   {
-    const internal::Face_hexes fh(m);
+    const internal::Hex_complex cx(m);
     const internal::Face_counts fc(m);
-    std::vector<int> got(fh.at(shared).begin(), fh.at(shared).end());
-    CHECK(got == std::vector<int>{0, 1});
+    CHECK(cx.hexes_of_face(shared) == std::vector<int>{0, 1});
     CHECK(fc.count(shared) == 2);
-    CHECK(fh.at(bottom).size() == 1);
+    CHECK(cx.face_size(shared) == 2);
+    CHECK(cx.hexes_of_face(bottom).size() == 1);
     CHECK(fc.count(bottom) == 1);
-    CHECK(fh.at({{-3, -2, -1, 0}}).size() == 0);  // no such face
+    CHECK(cx.hexes_of_face({{-3, -2, -1, 0}}).empty());  // no such face
     CHECK(fc.count({{-3, -2, -1, 0}}) == 0);
+    CHECK(cx.face_size({{-3, -2, -1, 0}}) == 0);
   }
   const auto q = internal::hex_face_nodes(m.hexes[1], 0);
   m.hexes.push_back({{q[0], q[1], q[2], q[3], q[0], q[3], q[2], q[1]}});
   const auto twice = internal::sorted_quad(q);
-  const internal::Face_hexes fh(m);
+  const internal::Hex_complex cx(m);
   const internal::Face_counts fc(m);
-  std::vector<int> got(fh.at(twice).begin(), fh.at(twice).end());
-  CHECK(got == std::vector<int>{1, 2});  // hex 2 once, though it has the face twice
-  CHECK(fc.count(twice) == 3);           // every occurrence counted
+  CHECK(cx.hexes_of_face(twice) == std::vector<int>{1, 2});  // hex 2 once, though it has the face twice
+  CHECK(fc.count(twice) == 3);                               // every occurrence counted
+  CHECK(cx.face_size(twice) == 3);
+  CHECK(cx.overfull_faces() == std::vector<std::array<int, 4>>{twice});
+}
+
+TEST_CASE("the detectors through the kernel find what those with tables built for the call find") {
+  std::size_t found = 0;
+  for (std::uint32_t seed : {3u, 17u, 103u, 194u}) {
+    INFO("seed " << seed);
+    const Quad_surface s = make_random_simple_surface(seed);
+    Weave_result w = weave(s, Default_weaving_policy());
+    REQUIRE(w.report.complete);
+    const Hex_mesh copy = w.mesh;
+    internal::Hex_complex cx(w.mesh);
+    auto same = [](const std::vector<Degeneracy_detail>& a, const std::vector<Degeneracy_detail>& b) {
+      if (a.size() != b.size()) return false;
+      for (std::size_t i = 0; i < a.size(); ++i)
+        if (a[i].hexes != b[i].hexes || a[i].nodes != b[i].nodes || a[i].quads != b[i].quads ||
+            a[i].surface_nodes != b[i].surface_nodes || a[i].weight != b[i].weight || a[i].message != b[i].message)
+          return false;
+      return true;
+    };
+    const auto meets = find_non_simplicial_meets(copy);
+    CHECK(same(find_non_simplicial_meets(cx), meets));
+    const auto cells = find_through_cells(copy, s, &w.surface_node_map);
+    CHECK(same(find_through_cells(cx, s, &w.surface_node_map), cells));
+    CHECK(same(find_through_cells(cx, s), find_through_cells(copy, s)));
+    const auto dihedral = find_boundary_dihedral(copy, 120.0);
+    CHECK(same(find_boundary_dihedral(cx, 120.0), dihedral));
+    found += meets.size() + cells.size() + dihedral.size();
+    // and after pillows through the kernel (its incidences kept current)
+    for (const auto& d : meets) {
+      REQUIRE(pillow_hexes(cx, {d.hexes[0]}).ok());
+      break;
+    }
+    const Hex_mesh now = w.mesh;
+    CHECK(same(find_non_simplicial_meets(cx), find_non_simplicial_meets(now)));
+    CHECK(same(find_boundary_dihedral(cx, 120.0), find_boundary_dihedral(now, 120.0)));
+  }
+  CHECK(found > 0);  // the woven complexes have degeneracies to find
 }

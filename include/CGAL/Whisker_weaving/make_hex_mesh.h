@@ -16,6 +16,7 @@
 #include <CGAL/Whisker_weaving/Quad_surface.h>
 #include <CGAL/Whisker_weaving/coordinate_frame.h>
 #include <CGAL/Whisker_weaving/hex_mesh_validity.h>
+#include <CGAL/Whisker_weaving/internal/hex_complex.h>
 #include <CGAL/Whisker_weaving/optimize_quality.h>
 #include <CGAL/Whisker_weaving/pillow.h>
 #include <CGAL/Whisker_weaving/quality.h>
@@ -390,18 +391,26 @@ inline Untangle_report finish_inverted_pillows(Finish_untangler& u, const Quad_s
   Hex_mesh& mesh = u.mesh;
   const Finish_options& options = u.options;
   for (int round = 0; round < options.inverted_pillow_rounds && ur.inverted_after > 0; ++round) {
-    const Hex_mesh before = mesh;
     const std::size_t hexes_before = mesh.hexes.size();
-    const std::size_t n = pillow_inverted_hexes(mesh);
-    tag_new_hexes(mesh, Hex_origin::inverted_pillow);
-    if (n == 0 || !check_hex_mesh(mesh, &surface, true).valid) {
+    std::size_t n = 0;
+    bool kept = false;
+    if (internal::pillow_check_nodes(mesh).ok()) {
+      // the pillow through a complex, undone by its journal when refused
+      internal::Hex_complex cx(mesh);
+      const internal::Hex_complex::Mark mark = cx.checkpoint();
+      n = pillow_inverted_hexes(cx);
+      kept = n > 0 && check_hex_mesh(mesh, &surface, true).valid;
+      if (kept) cx.commit();
+      else cx.rollback(mark);
+    }
+    if (!kept) {
       if (n > 0)
         rep.notes.push_back("the pillow around " + std::to_string(ur.inverted_after) +
                             " inverted hexes and their face neighbours (" + std::to_string(n) +
                             " hexes) made the topology invalid; undone");
-      mesh = before;
       break;
     }
+    tag_new_hexes(mesh, Hex_origin::inverted_pillow);  // after the complex: it does not journal `origin`
     rep.inverted_pillowed += n;
     Finish_say{options.progress}("  %zu inverted hexes: pillowed them with their face neighbours (%zu hexes), untangling again\n",
                                  ur.inverted_after, n);

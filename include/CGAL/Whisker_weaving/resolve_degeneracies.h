@@ -12,6 +12,7 @@
 #include <CGAL/Whisker_weaving/Hex_mesh.h>
 #include <CGAL/Whisker_weaving/Quad_surface.h>
 #include <CGAL/Whisker_weaving/hex_mesh_validity.h>
+#include <CGAL/Whisker_weaving/internal/hex_complex.h>
 #include <CGAL/Whisker_weaving/internal/progress.h>
 #include <CGAL/Whisker_weaving/internal/topology_defects.h>
 #include <CGAL/Whisker_weaving/internal/vec3.h>
@@ -29,7 +30,6 @@
 #include <set>
 #include <string>
 #include <unordered_map>
-#include <unordered_set>
 #include <utility>
 #include <vector>
 
@@ -95,52 +95,6 @@ namespace internal {
 inline std::uint64_t rd_directed_key(int a, int b) {
   return (static_cast<std::uint64_t>(static_cast<std::uint32_t>(a)) << 32) | static_cast<std::uint32_t>(b);
 }
-
-// The faces of the hexes as sorted keys (sorted_quad), each with the hexes
-// having it: flat arrays sorted once, looked up by binary search (hash maps
-// of all faces, with a vector per face, cost several times as much on
-// meshes of 10^5 hexes and more, and the §5 resolution builds this often).
-class Face_hexes {
- public:
-  // the hexes having one face, in increasing order, each once
-  struct Hexes {
-    const int* first = nullptr;
-    const int* last = nullptr;
-    const int* begin() const { return first; }
-    const int* end() const { return last; }
-    std::size_t size() const { return static_cast<std::size_t>(last - first); }
-  };
-  explicit Face_hexes(const Hex_mesh& m) {
-    std::vector<std::pair<std::array<int, 4>, int>> all;
-    all.reserve(6 * m.hexes.size());
-    for (std::size_t h = 0; h < m.hexes.size(); ++h)
-      for (int lf = 0; lf < 6; ++lf) all.push_back({sorted_quad(hex_face_nodes(m.hexes[h], lf)), static_cast<int>(h)});
-    std::sort(all.begin(), all.end());
-    all.erase(std::unique(all.begin(), all.end()), all.end());  // a hex having a face twice has it once
-    hexes_.reserve(all.size());
-    for (std::size_t i = 0; i < all.size(); ++i) {
-      if (i == 0 || all[i].first != all[i - 1].first) {
-        keys_.push_back(all[i].first);
-        offsets_.push_back(hexes_.size());
-      }
-      hexes_.push_back(all[i].second);
-    }
-    offsets_.push_back(hexes_.size());
-  }
-  // the hexes having the face `key` (empty when no hex has it)
-  Hexes at(const std::array<int, 4>& key) const {
-    const auto it = std::lower_bound(keys_.begin(), keys_.end(), key);
-    if (it == keys_.end() || *it != key) return {};
-    const std::size_t k = static_cast<std::size_t>(it - keys_.begin());
-    return {hexes_.data() + offsets_[k], hexes_.data() + offsets_[k + 1]};
-  }
-
- private:
-  std::vector<std::array<int, 4>> keys_;  // distinct, increasing
-  std::vector<std::size_t> offsets_;      // hexes of keys_[k]: hexes_[offsets_[k] .. offsets_[k + 1])
-  std::vector<int> hexes_;
-};
-
 
 }  // namespace internal
 
@@ -289,6 +243,70 @@ inline Result<std::vector<int>> surface_node_map(const Hex_mesh& mesh, const Qua
 
 // ===================================================================== detectors
 
+namespace internal {
+
+// The node map of `find_through_cells()`: `*node_map`, else
+// `surface_node_map(mesh, surface)`; false (with the detail naming the
+// problem in `out`) when it cannot be found.
+inline bool rd_through_cell_map(const Hex_mesh& mesh, const Quad_surface& surface, const std::vector<int>* node_map,
+                                std::vector<int>& map, std::vector<Degeneracy_detail>& out) {
+  if (node_map) {
+    map = *node_map;
+    return true;
+  }
+  auto r = surface_node_map(mesh, surface);
+  if (!r) {
+    Degeneracy_detail d;
+    d.kind = Degeneracy_kind::through_cell;
+    d.message = r.error().message;
+    out.push_back(d);
+    return false;
+  }
+  map = r.value();
+  return true;
+}
+
+// The body of `find_through_cells()` once the node map `map` is known, on
+// adjacency given by the caller: `node_hexes(v)` the hexes having node v
+// (each once, increasing), `face_count(key)` the number of hex faces with
+// the nodes `key` (sorted); `nodes` the number of mesh nodes.
+template <class Node_hexes, class Face_count>
+std::vector<Degeneracy_detail> rd_through_cells(std::size_t nodes, const Quad_surface& surface,
+                                                const std::vector<int>& map, Node_hexes&& node_hexes,
+                                                Face_count&& face_count) {
+  std::vector<Degeneracy_detail> out;
+  std::map<int, std::vector<int>> group;
+  for (std::size_t i = 0; i < map.size(); ++i) group[map[i]].push_back(static_cast<int>(i));
+  for (const auto& g : group) {
+    if (g.second.size() < 2) continue;
+    Degeneracy_detail d;
+    d.kind = Degeneracy_kind::through_cell;
+    d.nodes = {g.first};
+    d.surface_nodes = g.second;
+    d.weight = g.second.size() - 1;
+    if (g.first >= 0 && static_cast<std::size_t>(g.first) < nodes) d.hexes = node_hexes(g.first);
+    for (std::size_t q = 0; q < surface.quads.size(); ++q) {
+      std::array<int, 4> img;
+      bool touches = false;
+      for (int t = 0; t < 4; ++t) {
+        img[t] = map[static_cast<std::size_t>(surface.quads[q][t])];
+        if (img[t] == g.first) touches = true;
+      }
+      if (!touches) continue;
+      auto key = internal::sorted_quad(img);
+      const bool distinct = std::unique(key.begin(), key.end()) == key.end();
+      key = internal::sorted_quad(img);
+      if (!distinct || face_count(key) != 1) d.quads.push_back(static_cast<int>(q));
+    }
+    d.message = "mesh node " + std::to_string(g.first) + " stands for " + std::to_string(g.second.size()) +
+                " surface nodes";
+    out.push_back(std::move(d));
+  }
+  return out;
+}
+
+}  // namespace internal
+
 /// \ingroup PkgWhiskerWeavingRef
 /// Through-cells: mesh nodes standing for two or more surface nodes. One
 /// detail per such mesh node, of weight (number of surface nodes - 1), with
@@ -301,49 +319,40 @@ inline std::vector<Degeneracy_detail> find_through_cells(const Hex_mesh& mesh, c
                                                          const std::vector<int>* node_map = nullptr) {
   std::vector<Degeneracy_detail> out;
   std::vector<int> map;
-  if (node_map) map = *node_map;
-  else {
-    auto r = surface_node_map(mesh, surface);
-    if (!r) {
-      Degeneracy_detail d;
-      d.kind = Degeneracy_kind::through_cell;
-      d.message = r.error().message;
-      out.push_back(d);
-      return out;
-    }
-    map = r.value();
-  }
-  std::map<int, std::vector<int>> group;
-  for (std::size_t i = 0; i < map.size(); ++i) group[map[i]].push_back(static_cast<int>(i));
+  if (!internal::rd_through_cell_map(mesh, surface, node_map, map, out)) return out;
   const internal::Face_counts fc(mesh);
   const auto nh = internal::rd_node_hexes(mesh);
-  for (const auto& g : group) {
-    if (g.second.size() < 2) continue;
-    Degeneracy_detail d;
-    d.kind = Degeneracy_kind::through_cell;
-    d.nodes = {g.first};
-    d.surface_nodes = g.second;
-    d.weight = g.second.size() - 1;
-    if (g.first >= 0 && static_cast<std::size_t>(g.first) < nh.size()) d.hexes = nh[static_cast<std::size_t>(g.first)];
-    for (std::size_t q = 0; q < surface.quads.size(); ++q) {
-      std::array<int, 4> img;
-      bool touches = false;
-      for (int t = 0; t < 4; ++t) {
-        img[t] = map[static_cast<std::size_t>(surface.quads[q][t])];
-        if (img[t] == g.first) touches = true;
-      }
-      if (!touches) continue;
-      auto key = internal::sorted_quad(img);
-      const bool distinct = std::unique(key.begin(), key.end()) == key.end();
-      key = internal::sorted_quad(img);
-      if (!distinct || fc.count(key) != 1) d.quads.push_back(static_cast<int>(q));
-    }
-    d.message = "mesh node " + std::to_string(g.first) + " stands for " + std::to_string(g.second.size()) +
-                " surface nodes";
-    out.push_back(std::move(d));
-  }
-  return out;
+  return internal::rd_through_cells(
+      mesh.points.size(), surface, map, [&nh](int v) { return nh[static_cast<std::size_t>(v)]; },
+      [&fc](const std::array<int, 4>& key) { return fc.count(key); });
 }
+
+/// `find_through_cells()` on the mesh of `cx`, from its incidences instead
+/// of tables built for the call.
+inline std::vector<Degeneracy_detail> find_through_cells(const internal::Hex_complex& cx, const Quad_surface& surface,
+                                                         const std::vector<int>* node_map = nullptr) {
+  std::vector<Degeneracy_detail> out;
+  std::vector<int> map;
+  if (!internal::rd_through_cell_map(cx.mesh(), surface, node_map, map, out)) return out;
+  return internal::rd_through_cells(
+      cx.number_of_nodes(), surface, map, [&cx](int v) { return cx.hexes_of_node(v); },
+      [&cx](const std::array<int, 4>& key) { return cx.face_size(key); });
+}
+
+namespace internal {
+
+// the detail of the non-simplicial meet of hexes h and g with common nodes `nodes`
+inline Degeneracy_detail rd_meet_detail(int h, int g, const std::vector<int>& nodes) {
+  Degeneracy_detail d;
+  d.kind = Degeneracy_kind::non_simplicial_meet;
+  d.hexes = {h, g};
+  d.nodes = nodes;
+  d.message = "hexes " + std::to_string(h) + " and " + std::to_string(g) + " share " +
+              std::to_string(nodes.size()) + " nodes that are not a common vertex, edge or face";
+  return d;
+}
+
+}  // namespace internal
 
 /// \ingroup PkgWhiskerWeavingRef
 /// Non-simplicial meets: pairs of hexes whose common nodes are not a common
@@ -354,13 +363,17 @@ inline std::vector<Degeneracy_detail> find_through_cells(const Hex_mesh& mesh, c
 inline std::vector<Degeneracy_detail> find_non_simplicial_meets(const Hex_mesh& mesh) {
   std::vector<Degeneracy_detail> out;
   internal::for_each_non_simplicial_meet(mesh, [&](int h, int g, const std::vector<int>& nodes) {
-    Degeneracy_detail d;
-    d.kind = Degeneracy_kind::non_simplicial_meet;
-    d.hexes = {h, g};
-    d.nodes = nodes;
-    d.message = "hexes " + std::to_string(h) + " and " + std::to_string(g) + " share " +
-                std::to_string(nodes.size()) + " nodes that are not a common vertex, edge or face";
-    out.push_back(std::move(d));
+    out.push_back(internal::rd_meet_detail(h, g, nodes));
+  });
+  return out;
+}
+
+/// `find_non_simplicial_meets()` on the mesh of `cx`, from its incidences
+/// instead of tables built for the call.
+inline std::vector<Degeneracy_detail> find_non_simplicial_meets(const internal::Hex_complex& cx) {
+  std::vector<Degeneracy_detail> out;
+  internal::for_each_non_simplicial_meet(cx, [&](int h, int g, const std::vector<int>& nodes) {
+    out.push_back(internal::rd_meet_detail(h, g, nodes));
   });
   return out;
 }
@@ -388,25 +401,24 @@ inline std::vector<Degeneracy_detail> find_non_distinct_sup_cells(const Hex_mesh
   return out;
 }
 
-/// \ingroup PkgWhiskerWeavingRef
-/// Boundary dihedral: hexes with two edge-adjacent boundary faces (faces of
-/// the mesh boundary: in one hex only) whose dihedral angle exceeds
-/// `max_dihedral_deg` (their outward normals make less than 180 -
-/// `max_dihedral_deg` degrees). One detail per pair of faces (`quads` = the
-/// two local faces), as `Degeneracy_report::boundary_dihedral` counts them.
-inline std::vector<Degeneracy_detail> find_boundary_dihedral(const Hex_mesh& mesh, double max_dihedral_deg = 150.0) {
+namespace internal {
+
+// The body of `find_boundary_dihedral()` on face counts given by the caller:
+// `face_count(key)` the number of hex faces with the nodes `key` (sorted).
+template <class Face_count>
+std::vector<Degeneracy_detail> rd_boundary_dihedral(const Hex_mesh& mesh, double max_dihedral_deg,
+                                                    Face_count&& face_count) {
   std::vector<Degeneracy_detail> out;
-  const internal::Face_counts fc(mesh);
   const double pi = 3.14159265358979323846;
   const double lim = std::cos((180.0 - max_dihedral_deg) * pi / 180.0);
   for (std::size_t h = 0; h < mesh.hexes.size(); ++h) {
     std::array<bool, 6> bnd;
-    for (int lf = 0; lf < 6; ++lf) bnd[lf] = fc.count(internal::sorted_quad(internal::hex_face_nodes(mesh.hexes[h], lf))) == 1;
+    for (int lf = 0; lf < 6; ++lf) bnd[lf] = face_count(sorted_quad(hex_face_nodes(mesh.hexes[h], lf))) == 1;
     for (int a = 0; a < 6; ++a)
       for (int b = a + 1; b < 6; ++b) {
         if (!bnd[a] || !bnd[b] || a / 2 == b / 2) continue;
-        const auto na = internal::unit_quad_normal(mesh.points, internal::hex_face_nodes(mesh.hexes[h], a));
-        const auto nb = internal::unit_quad_normal(mesh.points, internal::hex_face_nodes(mesh.hexes[h], b));
+        const auto na = unit_quad_normal(mesh.points, hex_face_nodes(mesh.hexes[h], a));
+        const auto nb = unit_quad_normal(mesh.points, hex_face_nodes(mesh.hexes[h], b));
         const double dot = na[0] * nb[0] + na[1] * nb[1] + na[2] * nb[2];
         if (dot <= lim) continue;
         Degeneracy_detail d;
@@ -422,6 +434,28 @@ inline std::vector<Degeneracy_detail> find_boundary_dihedral(const Hex_mesh& mes
   return out;
 }
 
+}  // namespace internal
+
+/// \ingroup PkgWhiskerWeavingRef
+/// Boundary dihedral: hexes with two edge-adjacent boundary faces (faces of
+/// the mesh boundary: in one hex only) whose dihedral angle exceeds
+/// `max_dihedral_deg` (their outward normals make less than 180 -
+/// `max_dihedral_deg` degrees). One detail per pair of faces (`quads` = the
+/// two local faces), as `Degeneracy_report::boundary_dihedral` counts them.
+inline std::vector<Degeneracy_detail> find_boundary_dihedral(const Hex_mesh& mesh, double max_dihedral_deg = 150.0) {
+  const internal::Face_counts fc(mesh);
+  return internal::rd_boundary_dihedral(mesh, max_dihedral_deg,
+                                        [&fc](const std::array<int, 4>& key) { return fc.count(key); });
+}
+
+/// `find_boundary_dihedral()` on the mesh of `cx`, from its face incidences
+/// instead of a table built for the call.
+inline std::vector<Degeneracy_detail> find_boundary_dihedral(const internal::Hex_complex& cx,
+                                                             double max_dihedral_deg = 150.0) {
+  return internal::rd_boundary_dihedral(cx.mesh(), max_dihedral_deg,
+                                        [&cx](const std::array<int, 4>& key) { return cx.face_size(key); });
+}
+
 // ===================================================================== shrink sets
 
 namespace internal {
@@ -430,9 +464,10 @@ namespace internal {
 // then the neighbours across every face f of a set hex whose nodes meet g in
 // something the new hex on f could not share with g (3 nodes, 2 that are not
 // an edge of f and g, 4 that are not a face of g). Empty when it would need g
-// or a face of the mesh boundary, or grows beyond `cap` hexes.
-inline std::vector<int> separating_set(const Hex_mesh& mesh, const Face_hexes& fh,
-                                       int h, int g, std::size_t cap) {
+// or a face of the mesh boundary, or grows beyond `cap` hexes. The face
+// neighbours come from the face incidences of `cx`.
+inline std::vector<int> separating_set(const Hex_complex& cx, int h, int g, std::size_t cap) {
+  const Hex_mesh& mesh = cx.mesh();
   const auto& G = mesh.hexes[static_cast<std::size_t>(g)];
   const std::vector<int> gn = rd_distinct(G);
   std::vector<int> set{h};
@@ -457,7 +492,7 @@ inline std::vector<int> separating_set(const Hex_mesh& mesh, const Face_hexes& f
       }
       if (ok) continue;
       bool added = false;
-      for (int o : fh.at(sorted_quad(f))) {
+      for (int o : cx.hexes_of_face(sorted_quad(f))) {
         if (o == g) return {};
         if (in.count(o)) {
           if (o != k) added = true;
@@ -549,19 +584,6 @@ struct Resolve_report {
 
 namespace internal {
 
-// Pillows `set` into a copy of `mesh`, whose defects are `d_mesh` and node
-// adjacency `nh` (rd_node_hexes); returns the defects of the copy.
-inline Topology_defects rd_try(const Hex_mesh& mesh, const Topology_defects& d_mesh,
-                               const std::vector<std::vector<int>>& nh, const std::vector<int>& set,
-                               const Pillow_options& po, Hex_mesh& out) {
-  out = mesh;
-  pillow_hexes(out, set, po);
-  return topology_defects_after(mesh, d_mesh, nh, out);
-}
-
-// One pass of pillows for the degeneracy list `bad` (pairs or single hexes):
-// for each, the candidate shrink sets; the best one is kept when it lowers
-// the defect count. Returns the number of pillows inserted.
 // A progress line after a pillow (`budget` counts down from `max_pillows`).
 inline void rd_say(Progress_lines& progress, const Resolve_options& opt, std::size_t budget,
                    const Topology_defects& d) {
@@ -570,65 +592,93 @@ inline void rd_say(Progress_lines& progress, const Resolve_options& opt, std::si
                  opt.max_pillows - budget, d.meets, d.repeated, progress.elapsed());
 }
 
-inline std::size_t rd_one_by_one(Hex_mesh& mesh, bool meets, const Resolve_options& opt, std::size_t& budget,
-                                 Progress_lines& progress, long solid_euler = 1) {
+// Pillows `sets` on `cx` and keeps them: the trial that found them better
+// was undone, so they are made again, and `counts` (the topology counts
+// the trial found: the same pillows on the same mesh) become those of `cx`
+// without counting again. `cx` tracks its topology counts.
+inline void rd_keep_pillows(Hex_complex& cx, const std::vector<std::vector<int>>& sets, const Pillow_options& po,
+                            const Topology_defects& counts) {
+  for (const auto& s : sets) pillow_hexes(cx, s, po);
+  cx.track_topology(counts);
+  cx.commit();
+}
+
+// The candidate shrink sets for the degeneracy `d`, each sorted, without
+// repeats: for a meet (`meets`) the separating sets around either hex and
+// either hex alone; for a sup-cell the hex alone, the hexes around its
+// repeated nodes and the hex with its face neighbours.
+inline std::vector<std::vector<int>> rd_candidates(const Hex_complex& cx, const Degeneracy_detail& d, bool meets,
+                                                   const Resolve_options& opt) {
+  std::vector<std::vector<int>> cands;
+  auto add = [&](std::vector<int> s) {
+    if (s.empty()) return;
+    std::sort(s.begin(), s.end());
+    if (std::find(cands.begin(), cands.end(), s) == cands.end()) cands.push_back(s);
+  };
+  if (meets) {
+    const int h = d.hexes[0], g = d.hexes[1];
+    add(separating_set(cx, h, g, opt.max_shrink_set));
+    add(separating_set(cx, g, h, opt.max_shrink_set));
+    add({h});
+    add({g});
+    return cands;
+  }
+  const int h = d.hexes[0];
+  add({h});
+  // the hexes around the repeated nodes, and h with its face neighbours
+  std::vector<int> around, nbrs{h};
+  for (int v : d.nodes)
+    for (int k : cx.hexes_of_node(v)) around.push_back(k);
+  std::sort(around.begin(), around.end());
+  around.erase(std::unique(around.begin(), around.end()), around.end());
+  add(around);
+  for (int lf = 0; lf < 6; ++lf)
+    for (int o : cx.hexes_of_face(sorted_quad(hex_face_nodes(cx.mesh().hexes[static_cast<std::size_t>(h)], lf))))
+      nbrs.push_back(o);
+  std::sort(nbrs.begin(), nbrs.end());
+  nbrs.erase(std::unique(nbrs.begin(), nbrs.end()), nbrs.end());
+  add(nbrs);
+  return cands;
+}
+
+// One pass of pillows for the non-simplicial meets (`meets`) or the
+// non-distinct sup-cells: for each, the candidate shrink sets
+// (`rd_candidates()`), each pillowed on `cx` and undone (`rollback()`); the
+// one lowering the defect count most is pillowed again and kept, and the
+// degeneracies are detected again. A degeneracy no candidate improves is not
+// tried again. `cx` tracks its topology counts. Returns the number of
+// pillows inserted.
+inline std::size_t rd_one_by_one(Hex_complex& cx, bool meets, const Resolve_options& opt, std::size_t& budget,
+                                 Progress_lines& progress) {
   std::size_t inserted = 0;
   std::set<std::vector<int>> hopeless;
-  Topology_defects cur = topology_defects(mesh, solid_euler);
+  Topology_defects cur = cx.topology_counts();
   while (budget > 0) {
-    auto bad = meets ? find_non_simplicial_meets(mesh) : find_non_distinct_sup_cells(mesh);
-    const Face_hexes fh(mesh);
-    const auto nh = rd_node_hexes(mesh);
+    const auto bad = meets ? find_non_simplicial_meets(cx) : find_non_distinct_sup_cells(cx.mesh());
     bool done = false;
     for (const auto& d : bad) {
       if (hopeless.count(d.hexes)) continue;
       rd_say(progress, opt, budget, cur);  // also while the candidates of many meets are refused
-      std::vector<std::vector<int>> cands;
-      auto add = [&](std::vector<int> s) {
-        if (s.empty()) return;
-        std::sort(s.begin(), s.end());
-        if (std::find(cands.begin(), cands.end(), s) == cands.end()) cands.push_back(s);
-      };
-      if (meets) {
-        const int h = d.hexes[0], g = d.hexes[1];
-        add(separating_set(mesh, fh, h, g, opt.max_shrink_set));
-        add(separating_set(mesh, fh, g, h, opt.max_shrink_set));
-        add({h});
-        add({g});
-      } else {
-        const int h = d.hexes[0];
-        add({h});
-        // the hexes around the repeated nodes, and h with its face neighbours
-        std::vector<int> around, nbrs{h};
-        for (int v : d.nodes)
-          for (int k : nh[static_cast<std::size_t>(v)]) around.push_back(k);
-        std::sort(around.begin(), around.end());
-        around.erase(std::unique(around.begin(), around.end()), around.end());
-        add(around);
-        for (int lf = 0; lf < 6; ++lf)
-          for (int o : fh.at(sorted_quad(hex_face_nodes(mesh.hexes[static_cast<std::size_t>(h)], lf)))) nbrs.push_back(o);
-        std::sort(nbrs.begin(), nbrs.end());
-        nbrs.erase(std::unique(nbrs.begin(), nbrs.end()), nbrs.end());
-        add(nbrs);
-      }
+      const std::vector<std::vector<int>> cands = rd_candidates(cx, d, meets, opt);
       std::size_t best = cur.total();
-      Hex_mesh best_mesh, trial;
+      const std::vector<int>* best_set = nullptr;
       Topology_defects best_defects;
-      bool found = false;
       for (const auto& s : cands) {
-        const auto t = rd_try(mesh, cur, nh, s, opt.pillow, trial);
+        const Hex_complex::Mark mark = cx.checkpoint();
+        pillow_hexes(cx, s, opt.pillow);
+        const Topology_defects t = cx.topology_counts();
+        cx.rollback(mark);
         if (t.total() < best) {
           best = t.total();
-          best_mesh = trial;
+          best_set = &s;
           best_defects = t;
-          found = true;
         }
       }
-      if (!found) {
+      if (!best_set) {
         hopeless.insert(d.hexes);
         continue;
       }
-      mesh = std::move(best_mesh);
+      rd_keep_pillows(cx, {*best_set}, opt.pillow, best_defects);
       cur = best_defects;
       ++inserted;
       --budget;
@@ -643,22 +693,22 @@ inline std::size_t rd_one_by_one(Hex_mesh& mesh, bool meets, const Resolve_optio
 
 // The grouped pass for meets: one separating set per bad pair; the sets are
 // pillowed together when they are node-disjoint and none holds the partner of
-// another; kept when the defect count drops. Returns the number of pillows.
-// `cur` is topology_defects(mesh), on entry and on return.
-inline std::size_t rd_grouped_meets(Hex_mesh& mesh, const Resolve_options& opt, std::size_t& budget,
-                                    Topology_defects& cur, Progress_lines& progress) {
-  const auto bad = find_non_simplicial_meets(mesh);
+// another; kept when the defect count drops, else undone. `cx` tracks its
+// topology counts. Returns the number of pillows.
+inline std::size_t rd_grouped_meets(Hex_complex& cx, const Resolve_options& opt, std::size_t& budget,
+                                    Progress_lines& progress) {
+  const Hex_mesh& mesh = cx.mesh();
+  const auto bad = find_non_simplicial_meets(cx);
   if (bad.empty()) return 0;
-  const Face_hexes fh(mesh);
   std::vector<std::vector<int>> chosen;
   std::set<int> used_nodes, partners, members;
   for (const auto& d : bad) {
     const int h = d.hexes[0], g = d.hexes[1];
     if (members.count(h) && members.count(g)) continue;
-    std::vector<int> s = separating_set(mesh, fh, h, g, opt.max_shrink_set);
+    std::vector<int> s = separating_set(cx, h, g, opt.max_shrink_set);
     int partner = g;
     if (s.empty()) {
-      s = separating_set(mesh, fh, g, h, opt.max_shrink_set);
+      s = separating_set(cx, g, h, opt.max_shrink_set);
       partner = h;
     }
     if (s.empty()) continue;
@@ -677,30 +727,46 @@ inline std::size_t rd_grouped_meets(Hex_mesh& mesh, const Resolve_options& opt, 
     members.insert(s.begin(), s.end());
   }
   if (chosen.size() < 2 || chosen.size() > budget) return 0;
-  Hex_mesh trial = mesh;
-  for (const auto& s : chosen) pillow_hexes(trial, s, opt.pillow);
-  const Topology_defects t = topology_defects_after(mesh, cur, rd_node_hexes(mesh), trial);
-  if (t.total() >= cur.total()) return 0;
-  mesh = std::move(trial);
-  cur = t;
+  const std::size_t before = cx.topology_counts().total();
+  const Hex_complex::Mark mark = cx.checkpoint();
+  for (const auto& s : chosen) pillow_hexes(cx, s, opt.pillow);
+  const Topology_defects t = cx.topology_counts();
+  if (t.total() >= before) {
+    cx.rollback(mark);
+    return 0;
+  }
+  cx.commit();
   budget -= chosen.size();
-  rd_say(progress, opt, budget, cur);
+  rd_say(progress, opt, budget, t);
   return chosen.size();
 }
+
+// A gluing of the hexes across some overfull faces: face key -> the
+// (hex, local face) pairs glued, two by two (consecutive entries).
+using Rd_pairing = std::map<std::array<int, 4>, std::vector<std::pair<int, int>>>;
 
 // Un-identifies nodes by a gluing of the hex faces: two hex corners are one
 // node when a chain of glued faces containing them joins them. A face key
 // had by at most two hexes glues its hexes; an overfull face key (more than
 // two hexes) glues only the pairs of (hex, local face) listed for it in
-// `pairing` (consecutive entries). Only the nodes of the keys of `pairing`
-// are split: every class of their corners but the largest gets a new node
-// (same position and surface flag), appended. `occurrences` is every face
-// key of `mesh` with its (hex, local face) pairs. Returns the number of new nodes.
-inline std::size_t rd_split_nodes_by_gluing(
-    Hex_mesh& mesh, const std::map<std::array<int, 4>, std::vector<std::pair<int, int>>>& occurrences,
-    const std::map<std::array<int, 4>, std::vector<std::pair<int, int>>>& pairing) {
-  const std::size_t H = mesh.hexes.size();
-  std::vector<int> parent(8 * H);
+// `pairing`. Only the nodes of the keys of `pairing` are split: every class
+// of their corners but the largest (the first by corner 8 * hex + corner
+// among equal ones) gets a new node (same position and surface flag),
+// appended, every change through `cx`. The corners of a node are glued only
+// through faces having it, which only the hexes having it have: those hexes
+// are all that is looked at. Returns the number of new nodes.
+inline std::size_t rd_split_nodes_by_gluing(Hex_complex& cx, const Rd_pairing& pairing) {
+  const Hex_mesh& mesh = cx.mesh();
+  std::set<int> split;
+  for (const auto& p : pairing) split.insert(p.first.begin(), p.first.end());
+  // the hexes having a node to split, increasing: corner 8 * i + a stands
+  // for corner a of hex local[i], in the order of the corners of the mesh
+  std::vector<int> local;
+  for (int v : split) local.insert(local.end(), cx.hexes_of_node(v).begin(), cx.hexes_of_node(v).end());
+  std::sort(local.begin(), local.end());
+  local.erase(std::unique(local.begin(), local.end()), local.end());
+  auto at = [&](int h) { return 8 * static_cast<int>(std::lower_bound(local.begin(), local.end(), h) - local.begin()); };
+  std::vector<int> parent(8 * local.size());
   for (std::size_t i = 0; i < parent.size(); ++i) parent[i] = static_cast<int>(i);
   auto find = [&](int x) {
     while (parent[static_cast<std::size_t>(x)] != x) {
@@ -718,34 +784,51 @@ inline std::size_t rd_split_nodes_by_gluing(
   auto glue = [&](int h, int lf, int g, int lg) {
     const auto& A = mesh.hexes[static_cast<std::size_t>(h)];
     const auto& B = mesh.hexes[static_cast<std::size_t>(g)];
+    const int ah = at(h), ag = at(g);
     for (int ca : hex_faces()[static_cast<std::size_t>(lf)])
       for (int cb : hex_faces()[static_cast<std::size_t>(lg)])
-        if (A[static_cast<std::size_t>(ca)] == B[static_cast<std::size_t>(cb)]) unite(8 * h + ca, 8 * g + cb);
+        if (A[static_cast<std::size_t>(ca)] == B[static_cast<std::size_t>(cb)]) unite(ah + ca, ag + cb);
   };
-  std::set<int> split;
-  for (const auto& o : occurrences) {
-    const auto it = pairing.find(o.first);
-    if (it == pairing.end()) {
-      // (an overfull key not in `pairing` glues all its hexes: not split anyway)
-      for (std::size_t i = 1; i < o.second.size(); ++i)
-        glue(o.second[0].first, o.second[0].second, o.second[i].first, o.second[i].second);
+  // the faces having a node to split, each once, with their hexes
+  std::vector<std::array<int, 4>> keys;
+  for (int h : local)
+    for (int lf = 0; lf < 6; ++lf) {
+      const auto key = sorted_quad(hex_face_nodes(mesh.hexes[static_cast<std::size_t>(h)], lf));
+      for (int v : key)
+        if (split.count(v)) {
+          keys.push_back(key);
+          break;
+        }
+    }
+  std::sort(keys.begin(), keys.end());
+  keys.erase(std::unique(keys.begin(), keys.end()), keys.end());
+  std::vector<std::pair<int, int>> occ;
+  for (const auto& key : keys) {
+    const auto it = pairing.find(key);
+    if (it != pairing.end()) {
+      const auto& P = it->second;
+      for (std::size_t i = 0; i + 1 < P.size(); i += 2) glue(P[i].first, P[i].second, P[i + 1].first, P[i + 1].second);
       continue;
     }
-    const auto& P = it->second;
-    for (std::size_t i = 0; i + 1 < P.size(); i += 2) glue(P[i].first, P[i].second, P[i + 1].first, P[i + 1].second);
-    split.insert(o.first.begin(), o.first.end());
+    // (an overfull key not in `pairing` glues all its hexes: not split anyway)
+    occ.clear();
+    cx.for_each_face_incidence(key, [&](int h, int lf) { occ.push_back({h, lf}); });
+    for (std::size_t i = 1; i < occ.size(); ++i) glue(occ[0].first, occ[0].second, occ[i].first, occ[i].second);
   }
   // a node repeated in a hex is one node
-  for (std::size_t h = 0; h < H; ++h)
+  std::vector<std::array<int, 8>> hexes(local.size());
+  for (std::size_t i = 0; i < local.size(); ++i) {
+    hexes[i] = mesh.hexes[static_cast<std::size_t>(local[i])];
     for (int a = 0; a < 8; ++a)
       for (int b = a + 1; b < 8; ++b)
-        if (mesh.hexes[h][static_cast<std::size_t>(a)] == mesh.hexes[h][static_cast<std::size_t>(b)])
-          unite(static_cast<int>(8 * h) + a, static_cast<int>(8 * h) + b);
+        if (hexes[i][static_cast<std::size_t>(a)] == hexes[i][static_cast<std::size_t>(b)])
+          unite(static_cast<int>(8 * i) + a, static_cast<int>(8 * i) + b);
+  }
   std::map<int, std::map<int, std::vector<int>>> classes;  // node -> class -> corners
-  for (std::size_t h = 0; h < H; ++h)
+  for (std::size_t i = 0; i < local.size(); ++i)
     for (int a = 0; a < 8; ++a) {
-      const int v = mesh.hexes[h][static_cast<std::size_t>(a)];
-      if (split.count(v)) classes[v][find(static_cast<int>(8 * h) + a)].push_back(static_cast<int>(8 * h) + a);
+      const int v = hexes[i][static_cast<std::size_t>(a)];
+      if (split.count(v)) classes[v][find(static_cast<int>(8 * i) + a)].push_back(static_cast<int>(8 * i) + a);
     }
   std::size_t added = 0;
   for (const auto& nc : classes) {
@@ -756,71 +839,84 @@ inline std::size_t rd_split_nodes_by_gluing(
       return a->size() > b->size();
     });
     for (std::size_t i = 1; i < cs.size(); ++i) {
-      const int n = static_cast<int>(mesh.points.size());
-      mesh.points.push_back(mesh.points[static_cast<std::size_t>(nc.first)]);
-      if (mesh.on_surface.size() + 1 == mesh.points.size())
-        mesh.on_surface.push_back(mesh.on_surface[static_cast<std::size_t>(nc.first)]);
-      for (int c : *cs[i]) mesh.hexes[static_cast<std::size_t>(c / 8)][static_cast<std::size_t>(c % 8)] = n;
+      const std::size_t v = static_cast<std::size_t>(nc.first);
+      const int n = cx.add_node(mesh.points[v], mesh.is_surface_node(v));
+      for (int c : *cs[i]) hexes[static_cast<std::size_t>(c / 8)][static_cast<std::size_t>(c % 8)] = n;
       ++added;
     }
   }
+  for (std::size_t i = 0; i < local.size(); ++i) cx.set_hex(local[i], hexes[i]);
   return added;
+}
+
+// The matching of the hexes on the overfull face `key` across it that
+// leaves the fewest topological defects when its gluing splits the face's
+// nodes (`rd_split_nodes_by_gluing()`), if fewer than `cur`: its pairing,
+// and its counts in `best_defects`. The hexes on the face, two to four on
+// either side (same cyclic orientation as its first incidence, or
+// reversed), are matched in every way, each tried on `cx` and undone. Empty
+// when none lowers the count or the sides differ. `cx` tracks its topology
+// counts.
+inline Rd_pairing rd_best_matching(Hex_complex& cx, const std::array<int, 4>& key, const Topology_defects& cur,
+                                   Topology_defects& best_defects) {
+  const Hex_mesh& mesh = cx.mesh();
+  std::vector<std::pair<int, int>> occ;
+  cx.for_each_face_incidence(key, [&](int h, int lf) { occ.push_back({h, lf}); });
+  std::vector<std::pair<int, int>> side[2];
+  const auto f0 = hex_face_nodes(mesh.hexes[static_cast<std::size_t>(occ[0].first)], occ[0].second);
+  for (const auto& hf : occ) {
+    const auto f = hex_face_nodes(mesh.hexes[static_cast<std::size_t>(hf.first)], hf.second);
+    side[validity_same_orientation(f0, f) ? 0 : 1].push_back(hf);
+  }
+  Rd_pairing best_pairing;
+  if (side[0].size() != side[1].size() || side[0].size() > 4) return best_pairing;
+  std::vector<std::size_t> perm(side[1].size());
+  for (std::size_t i = 0; i < perm.size(); ++i) perm[i] = i;
+  std::size_t best = cur.total();
+  do {
+    Rd_pairing pairing;
+    auto& P = pairing[key];
+    for (std::size_t i = 0; i < perm.size(); ++i) {
+      P.push_back(side[0][i]);
+      P.push_back(side[1][perm[i]]);
+    }
+    const Hex_complex::Mark mark = cx.checkpoint();
+    const bool split = rd_split_nodes_by_gluing(cx, pairing) > 0;
+    const Topology_defects t = split ? cx.topology_counts() : cur;
+    cx.rollback(mark);
+    if (split && t.total() < best) {
+      best = t.total();
+      best_pairing = std::move(pairing);
+      best_defects = t;
+    }
+  } while (std::next_permutation(perm.begin(), perm.end()));
+  return best_pairing;
 }
 
 // Separates the hexes of overfull faces (one face key had by more than two
 // hexes: the weave, or pillows on such a face, identified the nodes of
 // several faces). A pillow cannot do it (every hex it moves off the face is
 // replaced by a new hex on the face), so the nodes are un-identified
-// instead: the hexes on the face, two to four on either side, are matched
-// across it (each matching is tried), the face's nodes are split by that
-// gluing (`rd_split_nodes_by_gluing()`), and the matching leaving the fewest
-// topological defects is kept when it lowers their number. One face at a
-// time, until none improves. Returns the number of faces separated.
-inline std::size_t rd_separate_overfull_faces(Hex_mesh& mesh, long solid_euler = 1) {
+// instead: the hexes on the face are matched across it (`rd_best_matching()`)
+// and the best matching is kept when it lowers the number of topological
+// defects. One face at a time (by increasing key), until none improves; a
+// face is tried once. `cx` tracks its topology counts. Returns the number of
+// faces separated.
+inline std::size_t rd_separate_overfull_faces(Hex_complex& cx) {
   std::size_t separated = 0;
   std::set<std::array<int, 4>> hopeless;
-  Topology_defects cur = topology_defects(mesh, solid_euler);
+  Topology_defects cur = cx.topology_counts();
   while (cur.overfull_faces > 0) {
-    const auto nh = rd_node_hexes(mesh);
-    std::map<std::array<int, 4>, std::vector<std::pair<int, int>>> occurrences;
-    for (std::size_t h = 0; h < mesh.hexes.size(); ++h)
-      for (int lf = 0; lf < 6; ++lf)
-        occurrences[sorted_quad(hex_face_nodes(mesh.hexes[h], lf))].push_back({static_cast<int>(h), lf});
     bool done = false;
-    for (const auto& o : occurrences) {
-      if (o.second.size() <= 2 || hopeless.count(o.first)) continue;
-      hopeless.insert(o.first);  // tried now: a face whose key comes back is not tried again
-      // the two sides of the face (same cyclic orientation as the first occurrence, or reversed)
-      std::vector<std::pair<int, int>> side[2];
-      const auto f0 = hex_face_nodes(mesh.hexes[static_cast<std::size_t>(o.second[0].first)], o.second[0].second);
-      for (const auto& hf : o.second) {
-        const auto f = hex_face_nodes(mesh.hexes[static_cast<std::size_t>(hf.first)], hf.second);
-        side[validity_same_orientation(f0, f) ? 0 : 1].push_back(hf);
-      }
-      if (side[0].size() != side[1].size() || side[0].size() > 4) continue;
-      std::vector<std::size_t> perm(side[1].size());
-      for (std::size_t i = 0; i < perm.size(); ++i) perm[i] = i;
-      Hex_mesh best_mesh;
+    for (const auto& key : cx.overfull_faces()) {
+      if (hopeless.count(key)) continue;
+      hopeless.insert(key);  // tried now: a face whose key comes back is not tried again
       Topology_defects best_defects;
-      std::size_t best = cur.total();
-      do {
-        std::map<std::array<int, 4>, std::vector<std::pair<int, int>>> pairing;
-        auto& P = pairing[o.first];
-        for (std::size_t i = 0; i < perm.size(); ++i) {
-          P.push_back(side[0][i]);
-          P.push_back(side[1][perm[i]]);
-        }
-        Hex_mesh trial = mesh;
-        if (rd_split_nodes_by_gluing(trial, occurrences, pairing) == 0) continue;
-        const Topology_defects t = topology_defects_after(mesh, cur, nh, trial);
-        if (t.total() < best) {
-          best = t.total();
-          best_mesh = std::move(trial);
-          best_defects = t;
-        }
-      } while (std::next_permutation(perm.begin(), perm.end()));
-      if (best >= cur.total()) continue;
-      mesh = std::move(best_mesh);
+      const Rd_pairing best = rd_best_matching(cx, key, cur, best_defects);
+      if (best.empty()) continue;
+      rd_split_nodes_by_gluing(cx, best);
+      cx.track_topology(best_defects);  // the counts of the same split, tried
+      cx.commit();
       cur = best_defects;
       ++separated;
       done = true;
@@ -829,6 +925,14 @@ inline std::size_t rd_separate_overfull_faces(Hex_mesh& mesh, long solid_euler =
     if (!done) break;
   }
   return separated;
+}
+
+// `rd_separate_overfull_faces()` on `mesh` (node indices in range), through
+// a complex made for the call; `solid_euler` the solid's Euler characteristic.
+inline std::size_t rd_separate_overfull_faces(Hex_mesh& mesh, long solid_euler = 1) {
+  Hex_complex cx(mesh);
+  cx.track_topology(topology_defects(mesh, solid_euler));
+  return rd_separate_overfull_faces(cx);
 }
 
 }  // namespace internal
@@ -872,7 +976,12 @@ inline std::size_t rd_separate_overfull_faces(Hex_mesh& mesh, long solid_euler =
 ///
 /// The report counts each degeneracy before and after; `valid` tells whether
 /// `check_hex_mesh(mesh, &surface, true)` passes. An error is returned (mesh
-/// unchanged) when the surface node map cannot be found.
+/// unchanged) when the surface node map cannot be found or a hex refers to a
+/// node that is not in the mesh.
+///
+/// The whole resolution runs on one `internal::Hex_complex` over `mesh`: the
+/// detectors use its incidences, and each candidate pillow or node split is
+/// made on it, judged by its topology counts and undone by `rollback()`.
 inline Result<Resolve_report> resolve_degeneracies(Hex_mesh& mesh, const Quad_surface& surface,
                                                    const Resolve_options& options = {}) {
   const auto t0 = std::chrono::steady_clock::now();
@@ -891,9 +1000,25 @@ inline Result<Resolve_report> resolve_degeneracies(Hex_mesh& mesh, const Quad_su
     return Error(Error_kind::internal, "resolve_degeneracies: the surface node map has " +
                                            std::to_string(map.size()) + " entries for " +
                                            std::to_string(surface.points.size()) + " surface nodes");
-  rep.through_cells.found = count(find_through_cells(mesh, surface, &map));
-  rep.boundary_dihedral.found = find_boundary_dihedral(mesh, options.max_dihedral_deg).size();
-  rep.non_simplicial_meets.found = find_non_simplicial_meets(mesh).size();
+  {
+    const Status st = internal::pillow_check_nodes(mesh);  // a precondition of the complex
+    if (!st.ok()) return st;
+  }
+  // one complex for the whole resolution: every change goes through it, the
+  // detectors use its incidences, and a candidate is undone by rollback()
+  internal::Hex_complex cx(mesh);
+  // whether `cx` tracks the topology counts of the mesh now (a boundary
+  // layer renumbers every hex: the counts are then taken again, once)
+  bool counting = false;
+  auto count_topology = [&] {
+    if (counting) return;
+    cx.track_topology(internal::topology_defects(mesh, solid_euler));
+    cx.commit();  // forgets the journal of the layers
+    counting = true;
+  };
+  rep.through_cells.found = count(find_through_cells(cx, surface, &map));
+  rep.boundary_dihedral.found = find_boundary_dihedral(cx, options.max_dihedral_deg).size();
+  rep.non_simplicial_meets.found = find_non_simplicial_meets(cx).size();
   rep.non_distinct_sup_cells.found = find_non_distinct_sup_cells(mesh).size();
   std::size_t budget = options.max_pillows;
   internal::Progress_lines progress(options.progress, options.progress_interval_seconds);
@@ -903,60 +1028,64 @@ inline Result<Resolve_report> resolve_degeneracies(Hex_mesh& mesh, const Quad_su
     rep.rounds = round + 1;
     bool changed = false;
     // (1) through-cells
-    if (count(find_through_cells(mesh, surface, &map)) > 0 &&
+    if (count(find_through_cells(cx, surface, &map)) > 0 &&
         static_cast<int>(rep.boundary_layers) < options.max_boundary_layers) {
-      Status s = boundary_layer(mesh, surface, map, options.pillow);
+      Status s = boundary_layer(cx, surface, map, options.pillow);
       if (!s.ok()) return s;
+      counting = false;
       map = identity;
       ++rep.boundary_layers;
       ++rep.pillows;
       changed = true;
     }
     // (2) boundary dihedral
-    if (!find_boundary_dihedral(mesh, options.max_dihedral_deg).empty() &&
+    if (!find_boundary_dihedral(cx, options.max_dihedral_deg).empty() &&
         static_cast<int>(rep.boundary_layers) < options.max_boundary_layers) {
-      Status s = boundary_layer(mesh, options.pillow);
+      Status s = boundary_layer(cx, options.pillow);
       if (!s.ok()) return s;
+      counting = false;
       ++rep.boundary_layers;
       ++rep.pillows;
       changed = true;
     }
     // (3) non-simplicial meets
-    if (!find_non_simplicial_meets(mesh).empty()) {
+    if (!find_non_simplicial_meets(cx).empty()) {
       std::size_t n = 0;
+      count_topology();
       if (options.group_meets) {
         std::size_t g;
-        internal::Topology_defects cur = internal::topology_defects(mesh, solid_euler);
-        while ((g = internal::rd_grouped_meets(mesh, options, budget, cur, progress)) > 0) {
+        while ((g = internal::rd_grouped_meets(cx, options, budget, progress)) > 0) {
           n += g;
           rep.grouped_pillows += g;
         }
       }
-      n += internal::rd_one_by_one(mesh, true, options, budget, progress, solid_euler);
+      n += internal::rd_one_by_one(cx, true, options, budget, progress);
       rep.pillows += n;
       if (n) changed = true;
     }
     // (4) non-distinct sup-cells
     if (!find_non_distinct_sup_cells(mesh).empty()) {
-      const std::size_t n = internal::rd_one_by_one(mesh, false, options, budget, progress, solid_euler);
+      count_topology();
+      const std::size_t n = internal::rd_one_by_one(cx, false, options, budget, progress);
       rep.pillows += n;
       if (n) changed = true;
     }
-    const bool clean = count(find_through_cells(mesh, surface, &map)) == 0 &&
-                       find_non_simplicial_meets(mesh).empty() && find_non_distinct_sup_cells(mesh).empty() &&
-                       (find_boundary_dihedral(mesh, options.max_dihedral_deg).empty() ||
+    const bool clean = count(find_through_cells(cx, surface, &map)) == 0 &&
+                       find_non_simplicial_meets(cx).empty() && find_non_distinct_sup_cells(mesh).empty() &&
+                       (find_boundary_dihedral(cx, options.max_dihedral_deg).empty() ||
                         static_cast<int>(rep.boundary_layers) >= options.max_boundary_layers);
     // (5) overfull faces, when no pillow helped any more: un-identification
     if (!clean && !changed && options.separate_overfull_faces) {
-      const std::size_t n = internal::rd_separate_overfull_faces(mesh, solid_euler);
+      count_topology();
+      const std::size_t n = internal::rd_separate_overfull_faces(cx);
       rep.separated_faces += n;
       if (n) changed = true;
     }
     if (clean || !changed) break;
   }
-  rep.through_cells.remaining = count(find_through_cells(mesh, surface, &map));
-  rep.boundary_dihedral.remaining = find_boundary_dihedral(mesh, options.max_dihedral_deg).size();
-  rep.non_simplicial_meets.remaining = find_non_simplicial_meets(mesh).size();
+  rep.through_cells.remaining = count(find_through_cells(cx, surface, &map));
+  rep.boundary_dihedral.remaining = find_boundary_dihedral(cx, options.max_dihedral_deg).size();
+  rep.non_simplicial_meets.remaining = find_non_simplicial_meets(cx).size();
   rep.non_distinct_sup_cells.remaining = find_non_distinct_sup_cells(mesh).size();
   rep.hexes_after = mesh.hexes.size();
   rep.surface_node_map = map;

@@ -214,6 +214,21 @@ class Hex_complex {
     return nfaces_;
   }
 
+  /// the faces (sorted node sets) with more than two incidences ("faces in
+  /// more than two hexes" of `defect_counts()`), increasing. O(1) when there
+  /// is none (`defect_counts().overfull_faces` is 0), else O(F log F) for the
+  /// F faces (a pass over them); O(H) when the incidences must be built
+  std::vector<std::array<int, 4>> overfull_faces() const {
+    ensure_faces();
+    std::vector<std::array<int, 4>> out;
+    if (counts_.overfull_faces == 0) return out;
+    out.reserve(counts_.overfull_faces);
+    for (const auto& kv : faces_)
+      if (kv.second.n > 2) out.push_back(kv.first);
+    std::sort(out.begin(), out.end());
+    return out;
+  }
+
   /// Drops the incidences (and the defect counts that come with them); they
   /// are built again on next use. For a change of most of the mesh (a
   /// boundary layer renumbers every hex), where updating them hex by hex
@@ -879,6 +894,22 @@ class Hex_complex {
   /// see `topo_`
   std::size_t topo_hexes_ = 0;
 };
+
+/// `for_each_non_simplicial_meet(mesh, f)` on the mesh of `cx`, with the
+/// node -> hexes incidences and the face counts of `cx` instead of tables
+/// built for the call: calls `f(h, g, common nodes)` for every pair of hexes
+/// h < g that is a non-simplicial meet, in increasing order of h, then g.
+/// O(H + pairs of hexes sharing a node) (plus O(H) when the incidences must
+/// be built)
+template <class F>
+void for_each_non_simplicial_meet(const Hex_complex& cx, F&& f) {
+  // a face of more than two hexes is rare: looked up only when there is one
+  const bool any_overfull = cx.defect_counts().overfull_faces > 0;
+  for_each_non_simplicial_meet_by(
+      cx.mesh(), [&cx](int v) -> const std::vector<int>& { return cx.hexes_of_node(v); },
+      [&cx, any_overfull](const std::array<int, 4>& key) { return any_overfull && cx.face_size(key) > 2; },
+      std::forward<F>(f));
+}
 
 }  // namespace internal
 }  // namespace Whisker_weaving

@@ -99,16 +99,14 @@ class Face_counts {
   std::vector<std::array<int, 4>> keys_;  // every face of every hex, sorted
 };
 
+// The body of for_each_non_simplicial_meet(), on adjacency given by the
+// caller: `node_hexes(v)` the hexes having node v (each once, increasing),
+// `overfull(key)` true when more than two hexes have the face `key` (sorted).
 // Calls f(h, g, common nodes) for every pair of hexes h < g that is a
-// non-simplicial meet (see `find_non_simplicial_meets()`), in increasing
-// order of h, then g; the common nodes in increasing order.
-template <class F>
-void for_each_non_simplicial_meet(const Hex_mesh& mesh, F&& f) {
-  const auto nh = rd_node_hexes(mesh);
-  // the faces that more than two hexes have (usually none), listed once (a
-  // hash map of all faces, looked up for every pair of face neighbours,
-  // cost twice as much at 270k hexes)
-  const std::vector<std::array<int, 4>> overfull = Face_counts(mesh).keys_above(2);
+// non-simplicial meet, in increasing order of h, then g; the common nodes in
+// increasing order.
+template <class Node_hexes, class Overfull, class F>
+void for_each_non_simplicial_meet_by(const Hex_mesh& mesh, Node_hexes&& node_hexes, Overfull&& overfull, F&& f) {
   std::vector<std::pair<int, int>> shared;  // (other hex, common node), grouped by hex below
   std::vector<int> common;
   for (std::size_t h = 0; h < mesh.hexes.size(); ++h) {
@@ -117,7 +115,7 @@ void for_each_non_simplicial_meet(const Hex_mesh& mesh, F&& f) {
     std::sort(nodes.begin(), nodes.end());
     const auto end = std::unique(nodes.begin(), nodes.end());
     for (auto it = nodes.begin(); it != end; ++it)
-      for (int g : nh[static_cast<std::size_t>(*it)])
+      for (int g : node_hexes(*it))
         if (g > static_cast<int>(h)) shared.push_back({g, *it});
     // by hex, each hex's nodes in increasing order (a pair is never repeated)
     std::sort(shared.begin(), shared.end());
@@ -127,14 +125,32 @@ void for_each_non_simplicial_meet(const Hex_mesh& mesh, F&& f) {
       for (; i < shared.size() && shared[i].first == g; ++i) common.push_back(shared[i].second);
       if (rd_meet_ok(mesh.hexes[h], mesh.hexes[static_cast<std::size_t>(g)], common)) {
         // a common face that more than two hexes have is not one face either
-        if (common.size() != 4 || overfull.empty() ||
-            !std::binary_search(overfull.begin(), overfull.end(),
-                                std::array<int, 4>{{common[0], common[1], common[2], common[3]}}))
+        if (common.size() != 4 || !overfull(std::array<int, 4>{{common[0], common[1], common[2], common[3]}}))
           continue;
       }
       f(static_cast<int>(h), g, common);
     }
   }
+}
+
+// Calls f(h, g, common nodes) for every pair of hexes h < g that is a
+// non-simplicial meet (see `find_non_simplicial_meets()`), in increasing
+// order of h, then g; the common nodes in increasing order. Builds its
+// tables for the call (`for_each_non_simplicial_meet(const Hex_complex&, f)`
+// uses those of the complex).
+template <class F>
+void for_each_non_simplicial_meet(const Hex_mesh& mesh, F&& f) {
+  const auto nh = rd_node_hexes(mesh);
+  // the faces that more than two hexes have (usually none), listed once (a
+  // hash map of all faces, looked up for every pair of face neighbours,
+  // cost twice as much at 270k hexes)
+  const std::vector<std::array<int, 4>> overfull = Face_counts(mesh).keys_above(2);
+  for_each_non_simplicial_meet_by(
+      mesh, [&nh](int v) -> const std::vector<int>& { return nh[static_cast<std::size_t>(v)]; },
+      [&overfull](const std::array<int, 4>& key) {
+        return !overfull.empty() && std::binary_search(overfull.begin(), overfull.end(), key);
+      },
+      std::forward<F>(f));
 }
 
 // Number of topological defects (the checks of check_hex_mesh, counted):

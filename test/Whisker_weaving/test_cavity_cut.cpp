@@ -89,6 +89,30 @@ TEST_CASE("cavity cut: the plane z = 3 cuts the box into two closed halves along
   }
 }
 
+TEST_CASE("cavity cut: loops of the plane too different for an annulus are refused, not searched forever",
+          "[cavity_cut]") {
+  // a 10x10x10 box with a unit cavity: loops of 40 and 4 edges; an annulus
+  // of 3-to-1 templates turns at most 3 x 4 = 12 edges into 4. Before the
+  // check the search for template placements drew from 4 cells forever
+  Quad_surface s = make_box_surface(10, 10, 10);
+  const Quad_surface c = make_box_surface(1, 1, 1);
+  const int off = int(s.points.size());
+  for (const Point_3d& p : c.points) s.points.push_back({{p[0] + 4.5, p[1] + 4.5, p[2] + 4.5}});
+  for (auto q : c.quads) {
+    for (int& v : q) v += off;
+    std::swap(q[1], q[3]);
+    s.quads.push_back(q);
+  }
+  std::size_t count = 0;
+  const std::vector<int> comp = internal::quad_components(s, count);
+  REQUIRE(count == 2);
+  internal::Cavity_cut cut;
+  std::string why;
+  CHECK_FALSE(internal::cut_cavity(s, comp, 0, 1, Point_3d{{0, 0, 1}}, 0.0, cut, why));
+  CHECK(why.find("too different in length") != std::string::npos);
+  CHECK(why.find("40 and 4 edges") != std::string::npos);
+}
+
 TEST_CASE("cavity cut: a surface that is not one shell and one cavity is refused", "[cavity_cut]") {
   Weave_visitor_base vis;
   Quad_surface one = make_box_surface(2, 2, 2);

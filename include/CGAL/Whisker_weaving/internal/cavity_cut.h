@@ -333,6 +333,11 @@ inline bool cut_cavity(const Quad_surface& s, const std::vector<int>& comp, int 
   // self-intersection on the annulus (frozen: loop simplification cannot
   // remove them there), else the one leaving the fewest, then in all
   const std::size_t k = P.size(), d = (Q.size() - (std::min)(Q.size(), k)) / 2;
+  if (d > k) {  // a template per short-loop edge at most: 3 k long-loop edges (else no placement could be drawn)
+    why = "the plane's loops are too different in length for an annulus (" + std::to_string(L.size()) + " and " +
+          std::to_string(S.size()) + " edges)";
+    return false;
+  }
   std::mt19937 draw(12345u);  // its outputs are fixed by the standard
   std::array<std::size_t, 2> best_score{{~std::size_t(0), ~std::size_t(0)}};
   Cavity_cut best;

@@ -5,6 +5,7 @@
 
 #include <CGAL/Whisker_weaving/IO/read_surface.h>
 #include <CGAL/Whisker_weaving/generators.h>
+#include <CGAL/Whisker_weaving/assemblies.h>
 #include <CGAL/Whisker_weaving/solids.h>
 
 #include <catch2/catch.hpp>
@@ -145,7 +146,8 @@ TEST_CASE("an inner shell oriented like its container is an inclusion: refused, 
   const Polygon_soup soup = soup_of({box(4, 4, 4, 1, {{0, 0, 0}}), box(2, 2, 2, 0.5, {{1.5, 1.5, 1.5}})});
   Result<Solid_decomposition> d = decompose_into_solids(soup);
   REQUIRE_FALSE(d);
-  CHECK(d.error().kind == Error_kind::cannot_mesh);
+  CHECK(d.error().kind == Error_kind::inclusion);
+  CHECK(is_assembly_input(d.error()));
   CHECK(d.error().message.find("component 2 (24 quads, input faces from 96) lies inside component 1") != std::string::npos);
   CHECK(d.error().message.find("inclusion") != std::string::npos);
 }

@@ -32,6 +32,7 @@ enum class Error_kind {
   odd_quad_count,         ///< an odd number of quads has no all-hex mesh
   inconsistent_orientation, ///< orientation that cannot be repaired
   crossing_shells,        ///< two closed components that cross each other (no solid is bounded by them)
+  inclusion,              ///< a closed component inside a solid and oriented like it: a region of its own (an assembly, `decompose_assembly()`)
   cannot_mesh,            ///< valid input that cannot be meshed in the requested mode
   write_failed,           ///< the output could not be written
   internal                ///< a bug: an invariant of the algorithm failed
@@ -56,6 +57,7 @@ inline const char* to_string(Error_kind k) {
     case Error_kind::odd_quad_count: return "odd_quad_count";
     case Error_kind::inconsistent_orientation: return "inconsistent_orientation";
     case Error_kind::crossing_shells: return "crossing_shells";
+    case Error_kind::inclusion: return "inclusion";
     case Error_kind::cannot_mesh: return "cannot_mesh";
     case Error_kind::write_failed: return "write_failed";
     case Error_kind::internal: return "internal";

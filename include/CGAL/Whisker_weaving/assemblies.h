@@ -470,8 +470,7 @@ inline Quad_surface assembly_boundary(const Assembly& A) {
 /// oriented like it (an inclusion). Such an input goes to
 /// `decompose_assembly()`, as the `whisker_weave` program does.
 inline bool is_assembly_input(const Error& e) {
-  return e.kind == Error_kind::non_manifold_edge ||
-         (e.kind == Error_kind::cannot_mesh && e.message.find("bounds an inclusion") != std::string::npos);
+  return e.kind == Error_kind::non_manifold_edge || e.kind == Error_kind::inclusion;
 }
 
 /// \ingroup PkgWhiskerWeavingRef

@@ -16,7 +16,8 @@
 /// genus-0 cavities by cuts into balls along annuli, one plane through each
 /// cavity (internal/cavity_cut.h). A solid with a cavity and through-holes,
 /// and an inclusion (a shell inside a solid and oriented like it: a region
-/// of its own) are recognised and refused with a message naming them.
+/// of its own: `Error_kind::inclusion`, an assembly for assemblies.h) are
+/// recognised and refused with a message naming them.
 
 #ifndef CGAL_WHISKER_WEAVING_SOLIDS_H
 #define CGAL_WHISKER_WEAVING_SOLIDS_H
@@ -242,7 +243,7 @@ inline void set_parents_and_depths(const std::vector<std::vector<char>>& inside,
 /// others) is the outer shell of a solid (noted when it was given inward),
 /// one at odd depth a cavity of its parent's solid, which must face into
 /// the space it encloses (else it bounds an inclusion: refused,
-/// `Error_kind::cannot_mesh`). Then the solids, in the order of their outer
+/// `Error_kind::inclusion`). Then the solids, in the order of their outer
 /// shells, and their cavities.
 inline Status assign_roles_and_solids(Solid_decomposition& d) {
   const std::size_t n = d.shells.size();
@@ -257,11 +258,11 @@ inline Status assign_roles_and_solids(Solid_decomposition& d) {
       s.role = Shell::cavity;
       if (s.input_volume > 0) {
         const std::size_t p = std::size_t(s.parent);
-        return Error(Error_kind::cannot_mesh,
+        return Error(Error_kind::inclusion,
                      shell_name(a, s) + " lies inside " + shell_name(p, d.shells[p]) +
-                         " and is oriented like it: it bounds an inclusion (a region of its own inside that solid), "
-                         "which is not supported yet; if it bounds a cavity, orient its quads towards the space it "
-                         "encloses (away from the solid)");
+                         " and is oriented like it: it bounds an inclusion (a region of its own inside that solid: "
+                         "the input is an assembly, decompose_assembly()); if it bounds a cavity, orient its quads "
+                         "towards the space it encloses (away from the solid)");
       }
     }
   }
@@ -292,7 +293,7 @@ inline Status assign_roles_and_solids(Solid_decomposition& d) {
 ///   solid when its quads face into the space it encloses (away from the
 ///   solid); one oriented like its container bounds an inclusion (a region
 ///   of its own inside the solid, the assemblies' case): refused
-///   (`Error_kind::cannot_mesh`), never flipped into a cavity;
+///   (`Error_kind::inclusion`: `is_assembly_input()`), never flipped into a cavity;
 /// - components that cross each other (some of the sampled nodes of one
 ///   inside the other, some outside) bound no solid: `Error_kind::crossing_shells`.
 ///

@@ -58,8 +58,10 @@ for name, regions, interfaces, hexes in MESHED:
         print(f"{name}: {cells} hexes in {blocks} blocks, sj min {sj_min:.3f}, per region "
               f"{[(r['hexes'], round(r['sj_min'], 3)) for r in rep['regions']]}")
 
-# not meshed yet: exit 3 naming the region, nothing written
+# not meshed yet: exit 3 naming the region, nothing written (the cylinder
+# in potting: its potting region's cuts once searched an annulus forever)
 for name, needles in [("gmsh_plate_pin.msh", ["region 1", "fixed surface"]),
+                      ("gmsh_cylinder_potting.msh", ["region 1", "fixed surface", "section 7"]),
                       ("potting_tight.off", ["region 1"])]:
     with tempfile.TemporaryDirectory() as d:
         rc, out, err = run_program(BIN, [os.path.join(ASM, name), "-o", "m.vtk", "--threads", "2"], d, 900)

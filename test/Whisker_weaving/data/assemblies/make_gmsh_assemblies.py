@@ -8,6 +8,10 @@ surface complex (each shared face once) and written as Gmsh 4.1 .msh.
   gmsh_plate_pin.msh    a cylinder through a plate (4 volumes: the plate and
                         the pin's three pieces), unstructured quads whose
                         loops self-intersect
+  gmsh_cylinder_potting.msh
+                        a cylinder inside a potting box (2 volumes; the
+                        cylinder's surface is the potting's cavity wall),
+                        unstructured quads whose loops self-intersect
 """
 import os
 import gmsh
@@ -57,25 +61,32 @@ def plate_pin(occ):
     pin = occ.addCylinder(0, 0, -0.5, 0, 0, 1.4, 0.3)
     occ.fragment([(3, plate)], [(3, pin)])
 
-def plate_pin_surfaces():
+def cylinder_potting(occ):
+    box = occ.addBox(-1, -1, -1, 2, 2, 2)
+    pin = occ.addCylinder(0, 0, -0.5, 0, 0, 1.0, 0.4)
+    occ.fragment([(3, box)], [(3, pin)])
+
+def unstructured_surfaces(name, make, size):
     # Frontal-Delaunay triangles recombined, then one subdivision step: all
-    # quads (Gmsh 4.8.4's Frontal-Delaunay for quads, algorithm 8, crashes here)
+    # quads (Gmsh 4.8.4's Frontal-Delaunay for quads, algorithm 8, crashes
+    # on the plate and pin)
     gmsh.initialize()
     gmsh.option.setNumber("General.Terminal", 0)
-    gmsh.model.add("gmsh_plate_pin")
-    plate_pin(gmsh.model.occ)
+    gmsh.model.add(name)
+    make(gmsh.model.occ)
     gmsh.model.occ.synchronize()
     gmsh.option.setNumber("Mesh.RecombineAll", 1)
     gmsh.option.setNumber("Mesh.Algorithm", 6)
-    gmsh.option.setNumber("Mesh.MeshSizeMax", 0.25)
+    gmsh.option.setNumber("Mesh.MeshSizeMax", size)
     gmsh.option.setNumber("Mesh.SubdivisionAlgorithm", 1)
     gmsh.option.setNumber("Mesh.MshFileVersion", 4.1)
     gmsh.model.mesh.generate(2)
-    gmsh.write(os.path.join(here, "gmsh_plate_pin.msh"))
+    gmsh.write(os.path.join(here, name + ".msh"))
     gmsh.finalize()
 
 import sys
-which = sys.argv[1:] or ["two_boxes", "box_row", "plate_pin"]
+which = sys.argv[1:] or ["two_boxes", "box_row", "plate_pin", "cylinder_potting"]
 if "two_boxes" in which: build("gmsh_two_boxes", two_boxes, True)
 if "box_row" in which: build("gmsh_box_row", box_row, True)
-if "plate_pin" in which: plate_pin_surfaces()
+if "plate_pin" in which: unstructured_surfaces("gmsh_plate_pin", plate_pin, 0.25)
+if "cylinder_potting" in which: unstructured_surfaces("gmsh_cylinder_potting", cylinder_potting, 0.4)

@@ -440,10 +440,10 @@ py::dict degeneracies_dict(const WW::Make_hex_mesh_result& r) {
   if (f.resolved) {
     g["hexes_before_resolve"] = f.resolve.hexes_before;
     py::dict rem;
-    rem["through_cells"] = f.resolve.through_cells.remaining;
-    rem["non_simplicial_meets"] = f.resolve.non_simplicial_meets.remaining;
-    rem["non_distinct_sup_cells"] = f.resolve.non_distinct_sup_cells.remaining;
-    rem["boundary_dihedral"] = f.resolve.boundary_dihedral.remaining;
+    rem["through_cells"] = f.resolve.remaining.through_cells;
+    rem["non_simplicial_meets"] = f.resolve.remaining.non_simplicial_meets;
+    rem["non_distinct_sup_cells"] = f.resolve.remaining.non_distinct_sup_cells;
+    rem["boundary_dihedral"] = f.resolve.remaining.boundary_dihedral;
     g["remaining"] = rem;
   }
   return g;

@@ -79,10 +79,10 @@ int main(int argc, char** argv) {
     }
     const Resolve_report& p = r.value();
     std::printf("| %s | %s | %s | %s | %s | %zu (%zu) | %s | %s | %.3f |\n", name.c_str(),
-                ba(p.through_cells.found, p.through_cells.remaining).c_str(),
-                ba(p.boundary_dihedral.found, p.boundary_dihedral.remaining).c_str(),
-                ba(p.non_simplicial_meets.found, p.non_simplicial_meets.remaining).c_str(),
-                ba(p.non_distinct_sup_cells.found, p.non_distinct_sup_cells.remaining).c_str(), p.pillows,
+                ba(p.found.through_cells, p.remaining.through_cells).c_str(),
+                ba(p.found.boundary_dihedral, p.remaining.boundary_dihedral).c_str(),
+                ba(p.found.non_simplicial_meets, p.remaining.non_simplicial_meets).c_str(),
+                ba(p.found.non_distinct_sup_cells, p.remaining.non_distinct_sup_cells).c_str(), p.pillows,
                 p.boundary_layers, ba(p.hexes_before, p.hexes_after).c_str(), p.valid ? "yes" : "no", p.seconds);
     std::fflush(stdout);
     if (!p.valid) ++failures;

@@ -929,10 +929,10 @@ int main(int argc, char** argv) {
       js.integer("hexes_before_resolve", long(hexes_before_resolve));
       if (rr) {
         js.open("remaining");
-        js.integer("through_cells", long(rr->through_cells.remaining));
-        js.integer("non_simplicial_meets", long(rr->non_simplicial_meets.remaining));
-        js.integer("non_distinct_sup_cells", long(rr->non_distinct_sup_cells.remaining));
-        js.integer("boundary_dihedral", long(rr->boundary_dihedral.remaining));
+        js.integer("through_cells", long(rr->remaining.through_cells));
+        js.integer("non_simplicial_meets", long(rr->remaining.non_simplicial_meets));
+        js.integer("non_distinct_sup_cells", long(rr->remaining.non_distinct_sup_cells));
+        js.integer("boundary_dihedral", long(rr->remaining.boundary_dihedral));
         js.close();
       }
       js.close();
@@ -1042,7 +1042,7 @@ int main(int argc, char** argv) {
       }
       if (D.total() > 0)
         msg += " (the weave left " + std::to_string(D.total()) + " degeneracies" +
-               (resolved ? "; after resolving them (paper section 5) " + std::to_string(rr.non_simplicial_meets.remaining) +
+               (resolved ? "; after resolving them (paper section 5) " + std::to_string(rr.remaining.non_simplicial_meets) +
                                " non-simplicial meets remain" : std::string()) + ")";
       if (opt.write_invalid && write_all(3, msg))
         std::fprintf(stderr, "whisker_weave: --write-invalid: wrote the invalid mesh to %s\n", opt.output.c_str());

@@ -30,6 +30,7 @@
 #include <CGAL/Whisker_weaving/Weaving_policy.h>
 #include <CGAL/Whisker_weaving/weave.h>
 #include <CGAL/Whisker_weaving/quality.h>
+#include <CGAL/Whisker_weaving/defect_counts.h>
 #include <CGAL/Whisker_weaving/hex_mesh_validity.h>
 #include <CGAL/Whisker_weaving/smooth.h>
 #include <CGAL/Whisker_weaving/untangle.h>

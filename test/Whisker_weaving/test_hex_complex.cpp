@@ -41,7 +41,7 @@ Key face_of(const std::array<int, 8>& c, int lf) {
 struct Scratch {
   std::vector<std::vector<int>> node_hexes;
   std::map<Key, std::vector<int>> faces;  // key -> 6 * hex + local face, increasing
-  Hex_complex::Defect_counts counts;
+  Defect_counts counts;
 
   Scratch(const Hex_mesh& m, const std::vector<std::array<int, 4>>& surface) {
     node_hexes.resize(m.points.size());
@@ -52,7 +52,7 @@ struct Scratch {
       for (int i = 0; i < 8; ++i)
         if (i == 0 || s[std::size_t(i)] != s[std::size_t(i - 1)])
           node_hexes[std::size_t(s[std::size_t(i)])].push_back(int(h));
-      if (std::adjacent_find(s.begin(), s.end()) != s.end()) ++counts.repeated_node_hexes;
+      if (std::adjacent_find(s.begin(), s.end()) != s.end()) ++counts.non_distinct_sup_cells;
       if (multisets[s]++ > 0) ++counts.duplicate_hexes;
       for (int lf = 0; lf < 6; ++lf) faces[face_of(m.hexes[h], lf)].push_back(int(6 * h) + lf);
     }
@@ -63,12 +63,12 @@ struct Scratch {
       ++balance[k];
     }
     for (const auto& kv : faces) {
-      if (kv.second.size() > 2) ++counts.overfull_faces;
+      if (kv.second.size() > 2) ++counts.faces_in_more_than_two_hexes;
       if (kv.second.size() == 1) --balance[kv.first];
     }
     for (const auto& kb : balance) {
-      if (kb.second > 0) counts.surface_quads_not_covered += std::size_t(kb.second);
-      if (kb.second < 0) counts.boundary_faces_not_in_surface += std::size_t(-kb.second);
+      if (kb.second > 0) counts.surface_quads_missing_from_boundary += std::size_t(kb.second);
+      if (kb.second < 0) counts.boundary_quads_not_in_surface += std::size_t(-kb.second);
     }
   }
 };
@@ -100,12 +100,12 @@ void require_current(const Hex_complex& cx, const std::vector<std::array<int, 4>
           }
       REQUIRE(cx.hexes_of_edge(a, b) == scan);
     }
-  const Hex_complex::Defect_counts d = cx.defect_counts();
-  CHECK(d.repeated_node_hexes == s.counts.repeated_node_hexes);
+  const Defect_counts d = cx.defect_counts();
+  CHECK(d.non_distinct_sup_cells == s.counts.non_distinct_sup_cells);
   CHECK(d.duplicate_hexes == s.counts.duplicate_hexes);
-  CHECK(d.overfull_faces == s.counts.overfull_faces);
-  CHECK(d.boundary_faces_not_in_surface == s.counts.boundary_faces_not_in_surface);
-  CHECK(d.surface_quads_not_covered == s.counts.surface_quads_not_covered);
+  CHECK(d.faces_in_more_than_two_hexes == s.counts.faces_in_more_than_two_hexes);
+  CHECK(d.boundary_quads_not_in_surface == s.counts.boundary_quads_not_in_surface);
+  CHECK(d.surface_quads_missing_from_boundary == s.counts.surface_quads_missing_from_boundary);
 }
 
 // byte for byte: the same sizes and the same bytes in every array
@@ -314,7 +314,7 @@ TEST_CASE("Hex_complex: rollback restores the mesh byte for byte, and the incide
     std::mt19937 rng(100 + seed);
     for (int step = 0; step < 40; ++step) random_change(cx, rng);  // changes before the mark stay
     const Hex_mesh at_a = m;
-    const Hex_complex::Defect_counts counts_a = cx.defect_counts();
+    const Defect_counts counts_a = cx.defect_counts();
     const Hex_complex::Mark a = cx.checkpoint();
     for (int step = 0; step < 60; ++step) random_change(cx, rng);
     const Hex_mesh at_b = m;
@@ -327,14 +327,14 @@ TEST_CASE("Hex_complex: rollback restores the mesh byte for byte, and the incide
     cx.rollback(a);
     require_same_bytes(m, at_a);
     require_current(cx, surface);
-    const Hex_complex::Defect_counts back = cx.defect_counts();
+    const Defect_counts back = cx.defect_counts();
     CHECK(back.total() == counts_a.total());
-    CHECK(back.overfull_faces == counts_a.overfull_faces);
+    CHECK(back.faces_in_more_than_two_hexes == counts_a.faces_in_more_than_two_hexes);
     // the topology counts too are those of the mesh at the mark
     const internal::Topology_defects t = cx.topology_counts(), full = internal::topology_defects(m);
-    CHECK(t.meets == full.meets);
-    CHECK(t.bad_edges == full.bad_edges);
-    CHECK(t.euler == full.euler);
+    CHECK(t.non_simplicial_meets == full.non_simplicial_meets);
+    CHECK(t.edge_rings_not_a_cycle_or_path == full.edge_rings_not_a_cycle_or_path);
+    CHECK(t.euler_characteristic == full.euler_characteristic);
     // a commit keeps the changes
     const Hex_complex::Mark c = cx.checkpoint();
     for (int step = 0; step < 30; ++step) random_change(cx, rng);
@@ -359,14 +359,14 @@ TEST_CASE("Hex_complex: the topology counts kept current equal a whole-mesh coun
       random_change(cx, rng);
       if (step % 10 != 9) continue;
       const internal::Topology_defects t = cx.topology_counts();
-      const internal::Topology_defects full = internal::topology_defects(m, t.expected_euler);
-      REQUIRE(t.meets == full.meets);
-      REQUIRE(t.repeated == full.repeated);
-      REQUIRE(t.overfull_faces == full.overfull_faces);
-      REQUIRE(t.bad_edges == full.bad_edges);
-      REQUIRE(t.bad_boundary_edges == full.bad_boundary_edges);
-      REQUIRE(t.duplicates == full.duplicates);
-      REQUIRE(t.euler == full.euler);
+      const internal::Topology_defects full = internal::topology_defects(m, t.solid_euler_characteristic);
+      REQUIRE(t.non_simplicial_meets == full.non_simplicial_meets);
+      REQUIRE(t.non_distinct_sup_cells == full.non_distinct_sup_cells);
+      REQUIRE(t.faces_in_more_than_two_hexes == full.faces_in_more_than_two_hexes);
+      REQUIRE(t.edge_rings_not_a_cycle_or_path == full.edge_rings_not_a_cycle_or_path);
+      REQUIRE(t.boundary_edges_not_in_two_boundary_quads == full.boundary_edges_not_in_two_boundary_quads);
+      REQUIRE(t.duplicate_hexes == full.duplicate_hexes);
+      REQUIRE(t.euler_characteristic == full.euler_characteristic);
       if (!no_topology_defects(t)) ++broken;
     }
     CHECK(broken > 0);
@@ -377,9 +377,14 @@ TEST_CASE("Hex_complex: the defect count agrees with check_hex_mesh on woven mes
           "[hex_complex]") {
   std::size_t meshes = 0;
   auto agree = [](Hex_complex& cx, const Quad_surface& s) {
-    const bool valid = check_hex_mesh(cx.mesh(), &s, true).valid;
-    CHECK((cx.defects() == 0) == valid);
-    return valid;
+    const Validity_report v = check_hex_mesh(cx.mesh(), &s, true);
+    CHECK((cx.defects() == 0) == v.valid);
+    // the kinds both count the same way (one vocabulary: Defect_counts)
+    const Defect_counts d = cx.defect_counts();
+    CHECK(d.non_distinct_sup_cells == v.non_distinct_sup_cells);
+    CHECK(d.duplicate_hexes == v.duplicate_hexes);
+    CHECK(d.faces_in_more_than_two_hexes == v.faces_in_more_than_two_hexes);
+    return v.valid;
   };
   auto try_mesh = [&](Hex_mesh& m, const Quad_surface& s, const std::vector<std::array<int, 4>>& quads) {
     Hex_complex cx(m, quads);
@@ -403,7 +408,7 @@ TEST_CASE("Hex_complex: the defect count agrees with check_hex_mesh on woven mes
         c[6] = c[0];
         cx.set_hex(int(k), c);
         CHECK(!agree(cx, s));
-        CHECK(cx.defect_counts().repeated_node_hexes == 1);
+        CHECK(cx.defect_counts().non_distinct_sup_cells == 1);
         cx.rollback(mark);
       }
       {
@@ -412,7 +417,7 @@ TEST_CASE("Hex_complex: the defect count agrees with check_hex_mesh on woven mes
         cx.set_hex(int(k), m.hexes.back());
         cx.remove_last_hex();
         CHECK(!agree(cx, s));
-        CHECK(cx.defect_counts().boundary_faces_not_in_surface + cx.defect_counts().surface_quads_not_covered > 0);
+        CHECK(cx.defect_counts().boundary_quads_not_in_surface + cx.defect_counts().surface_quads_missing_from_boundary > 0);
         cx.rollback(mark);
       }
       require_same_bytes(m, original);

@@ -191,6 +191,7 @@ TEST_CASE("validity: a 3x3x3 block is valid and conforms to its boundary", "[qua
   CHECK(r.boundary_quads == 54);
   CHECK(r.interior_faces == 3 * 3 * 2 * 3);
   CHECK(r.inverted_hexes == 0);
+  CHECK(r.total() == 0);  // no defect of any kind counted
   CHECK(r.sj_min == 1.0);
 
   // jittered interior stays valid
@@ -229,6 +230,7 @@ TEST_CASE("validity: defects are rejected and name the hexes", "[quality][validi
     auto r = WW::check_hex_mesh(m, nullptr, true);
     CHECK_FALSE(r.valid);
     CHECK(mentions(r, "hex 3 has node"));
+    CHECK(r.non_distinct_sup_cells == 1);
   }
   SECTION("two hexes sharing three nodes, not a face") {
     Hex_mesh m = one_hex(unit_cube());
@@ -243,6 +245,7 @@ TEST_CASE("validity: defects are rejected and name the hexes", "[quality][validi
     auto r = WW::check_hex_mesh(m, nullptr, true);
     CHECK_FALSE(r.valid);
     CHECK(mentions(r, "hex 0 and hex 1 share 3 nodes"));
+    CHECK(r.non_simplicial_meets == 1);
   }
   SECTION("a face shared by three hexes") {
     Hex_mesh m = one_hex(unit_cube());
@@ -255,6 +258,7 @@ TEST_CASE("validity: defects are rejected and name the hexes", "[quality][validi
     auto r = WW::check_hex_mesh(m, nullptr, true);
     CHECK_FALSE(r.valid);
     CHECK(mentions(r, "a face is shared by 3 hexes: 0 1 2"));
+    CHECK(r.faces_in_more_than_two_hexes == 1);
   }
   SECTION("index out of range") {
     Hex_mesh m = ww_test::make_block(1, 1, 1);
@@ -275,6 +279,8 @@ TEST_CASE("validity: defects are rejected and name the hexes", "[quality][validi
     CHECK_FALSE(r.valid);  // the boundary is not a manifold at the shared edge
     CHECK_FALSE(mentions(r, "share"));
     CHECK(mentions(r, "boundary edge"));
+    CHECK(r.boundary_edges_not_in_two_boundary_quads > 0);
+    CHECK(r.non_simplicial_meets == 0);
   }
   SECTION("empty mesh") {
     auto r = WW::check_hex_mesh(Hex_mesh());

@@ -139,10 +139,10 @@ void end_to_end(const std::string& name) {
   std::string notes;
   for (const auto& n : rep.notes) notes += n + "\n";
   INFO(notes);
-  CHECK(rep.through_cells.remaining == 0);
-  CHECK(rep.boundary_dihedral.remaining == 0);
-  CHECK(rep.non_simplicial_meets.remaining == 0);
-  CHECK(rep.non_distinct_sup_cells.remaining == 0);
+  CHECK(rep.remaining.through_cells == 0);
+  CHECK(rep.remaining.boundary_dihedral == 0);
+  CHECK(rep.remaining.non_simplicial_meets == 0);
+  CHECK(rep.remaining.non_distinct_sup_cells == 0);
   CHECK(rep.hexes_after == w.mesh.hexes.size());
   CHECK(rep.hexes_after >= rep.hexes_before);
   const Validity_report v = check_hex_mesh(w.mesh, &s, /*topology_only=*/true);
@@ -286,7 +286,7 @@ TEST_CASE("a face of 4 hexes: un-identifying its nodes restores a column whose f
   for (auto& h : m.hexes)
     for (int& v : h)
       if (v >= 4 * 4 && v < 5 * 4) v -= 3 * 4;  // the nodes of z = 4 are those of z = 1
-  REQUIRE(internal::topology_defects(m).overfull_faces == 1);
+  REQUIRE(internal::topology_defects(m).faces_in_more_than_two_hexes == 1);
   REQUIRE(!check_hex_mesh(m, nullptr, true).valid);
   {
     // every pair of the four hexes on it is a non-simplicial meet, the two
@@ -299,10 +299,10 @@ TEST_CASE("a face of 4 hexes: un-identifying its nodes restores a column whose f
   }
   Hex_mesh pillowed = m;
   REQUIRE(pillow_hexes(pillowed, {1}).ok());
-  CHECK(internal::topology_defects(pillowed).overfull_faces == 1);  // the pillow's hex takes hex 1's place
+  CHECK(internal::topology_defects(pillowed).faces_in_more_than_two_hexes == 1);  // the pillow's hex takes hex 1's place
   // the matching of the face's hexes that gives back the column wins
   CHECK(internal::rd_separate_overfull_faces(m) == 1);
-  CHECK(internal::topology_defects(m).total() == 0);
+  CHECK(internal::topology_defects(m).score() == 0);
   CHECK(check_hex_mesh(m, nullptr, true).valid);
   CHECK(m.points.size() == column.points.size() + 4);
   // hexes 3 and 4 now share the 4 new nodes (at the positions of those of z = 1)
@@ -322,13 +322,13 @@ void check_local_count(const Hex_mesh& before, const Hex_mesh& after) {
   const internal::Topology_defects whole = internal::topology_defects(after);
   const internal::Topology_defects local =
       internal::topology_defects_after(before, d0, internal::rd_node_hexes(before), after);
-  CHECK(local.meets == whole.meets);
-  CHECK(local.repeated == whole.repeated);
-  CHECK(local.overfull_faces == whole.overfull_faces);
-  CHECK(local.bad_edges == whole.bad_edges);
-  CHECK(local.bad_boundary_edges == whole.bad_boundary_edges);
-  CHECK(local.duplicates == whole.duplicates);
-  CHECK(local.euler == whole.euler);
+  CHECK(local.non_simplicial_meets == whole.non_simplicial_meets);
+  CHECK(local.non_distinct_sup_cells == whole.non_distinct_sup_cells);
+  CHECK(local.faces_in_more_than_two_hexes == whole.faces_in_more_than_two_hexes);
+  CHECK(local.edge_rings_not_a_cycle_or_path == whole.edge_rings_not_a_cycle_or_path);
+  CHECK(local.boundary_edges_not_in_two_boundary_quads == whole.boundary_edges_not_in_two_boundary_quads);
+  CHECK(local.duplicate_hexes == whole.duplicate_hexes);
+  CHECK(local.euler_characteristic == whole.euler_characteristic);
 }
 }  // namespace
 
@@ -339,7 +339,7 @@ TEST_CASE("the local defect count of a changed mesh equals the whole count") {
     for (auto& h : m.hexes)
       for (int& v : h)
         if (v >= 4 * 4 && v < 5 * 4) v -= 3 * 4;
-    REQUIRE(internal::topology_defects(m).overfull_faces == 1);
+    REQUIRE(internal::topology_defects(m).faces_in_more_than_two_hexes == 1);
     check_local_count(column, m);
     check_local_count(m, column);
   }
@@ -365,7 +365,7 @@ TEST_CASE("the local defect count of a changed mesh equals the whole count") {
         if (!pillow_hexes(trial, set).ok()) continue;
         ++trials;
         const internal::Topology_defects before = internal::topology_defects(m);
-        if (internal::topology_defects(trial).total() != before.total()) ++changed;
+        if (internal::topology_defects(trial).score() != before.score()) ++changed;
         check_local_count(m, trial);
       }
     }
@@ -485,8 +485,8 @@ TEST_CASE("boundary dihedral detector: a hex with two nearly coplanar boundary f
   const Quad_surface s = block_surface(m);
   auto r = resolve_degeneracies(m, s);
   REQUIRE(r.ok());
-  CHECK(r.value().boundary_dihedral.found == 1);
-  CHECK(r.value().boundary_dihedral.remaining == 0);
+  CHECK(r.value().found.boundary_dihedral == 1);
+  CHECK(r.value().remaining.boundary_dihedral == 0);
   CHECK(r.value().boundary_layers == 1);
   CHECK(r.value().hexes_after == 7);
   CHECK(r.value().valid);

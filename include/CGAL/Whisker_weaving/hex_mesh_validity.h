@@ -9,6 +9,7 @@
 
 #include <CGAL/Whisker_weaving/Hex_mesh.h>
 #include <CGAL/Whisker_weaving/Quad_surface.h>
+#include <CGAL/Whisker_weaving/defect_counts.h>
 #include <CGAL/Whisker_weaving/quality.h>
 
 #include <algorithm>
@@ -28,8 +29,13 @@ namespace CGAL {
 namespace Whisker_weaving {
 
 /// \ingroup PkgWhiskerWeavingRef
-/// The result of `check_hex_mesh()`.
-struct Validity_report {
+/// The result of `check_hex_mesh()`: the verdict, the problems in words and,
+/// in the `Defect_counts` it derives from, one count per kind of problem
+/// (all kinds but the §5 `through_cells` and `boundary_dihedral`, which are
+/// not problems here and stay 0; see `Defect_counts` for each kind and how
+/// `check_hex_mesh()` counts it). The geometric counts (`inverted_hexes`,
+/// `inconsistently_oriented_faces`) are counted also when `topology_only`.
+struct Validity_report : Defect_counts {
   /// true when no problem was found
   bool valid = true;
   /// one message per problem (at most a few per kind, then a count), naming hex indices
@@ -48,17 +54,8 @@ struct Validity_report {
   std::size_t interior_faces = 0;
   /// nodes used by no hex (reported, not a problem)
   std::size_t unused_nodes = 0;
-  /// hexes with a corner Jacobian <= 0 or a scaled Jacobian <= 0
-  std::size_t inverted_hexes = 0;
-  /// interior faces seen with the same orientation by their two hexes (one of
-  /// them is flipped or they overlap)
-  std::size_t inconsistently_oriented_faces = 0;
   /// minimum scaled Jacobian (Verdict), 0 when there is no hex
   double sj_min = 0;
-  /// with a surface: its quads not found on the boundary
-  std::size_t surface_quads_missing_from_boundary = 0;
-  /// with a surface: boundary quads not in it
-  std::size_t boundary_quads_not_in_surface = 0;
 };
 
 namespace internal {
@@ -75,6 +72,18 @@ struct Validity_problem_log {
     for (const auto& kc : counts)
       if (kc.second > max_examples)
         rep->problems.push_back(kind_summary(kc.first, kc.second));
+    // the counts of the problems one per entity (the others are set by
+    // their checks: conformity and geometry count also what is no problem)
+    rep->non_distinct_sup_cells = count_of("hex_with_repeated_node");
+    rep->duplicate_hexes = count_of("duplicate_hexes");
+    rep->faces_in_more_than_two_hexes = count_of("face_in_more_than_two_hexes");
+    rep->non_simplicial_meets = count_of("hexes_meet_not_in_a_common_vertex_edge_or_face");
+    rep->edge_rings_not_a_cycle_or_path = count_of("edge_ring_not_a_cycle_or_path");
+    rep->boundary_edges_not_in_two_boundary_quads = count_of("boundary_edge_not_in_two_boundary_quads");
+  }
+  std::size_t count_of(const std::string& kind) const {
+    const auto it = counts.find(kind);
+    return it == counts.end() ? 0 : it->second;
   }
   static std::string kind_summary(const std::string& kind, std::size_t n) {
     return "... " + std::to_string(n - max_examples) + " more of kind '" + kind + "' (" +
@@ -506,7 +515,8 @@ inline void check_hex_geometry(const Hex_mesh& mesh, bool topology_only, Validit
 ///    separately; such a mesh always has an inverted or overlapping hex).
 ///
 /// Problem messages name hex indices; at most 5 messages per kind are kept,
-/// followed by a count of the others.
+/// followed by a count of the others. The number of problems of each kind is
+/// in the report's `Defect_counts` (all of them, not only those with a message).
 inline Validity_report check_hex_mesh(const Hex_mesh& mesh, const Quad_surface* surface = nullptr,
                                       bool topology_only = false) {
   using namespace internal;

@@ -11,6 +11,7 @@
 #include <CGAL/Whisker_weaving/Error.h>
 #include <CGAL/Whisker_weaving/Hex_mesh.h>
 #include <CGAL/Whisker_weaving/Quad_surface.h>
+#include <CGAL/Whisker_weaving/defect_counts.h>
 #include <CGAL/Whisker_weaving/hex_mesh_validity.h>
 #include <CGAL/Whisker_weaving/internal/hex_complex.h>
 #include <CGAL/Whisker_weaving/internal/progress.h>
@@ -37,28 +38,9 @@ namespace CGAL {
 namespace Whisker_weaving {
 
 /// \ingroup PkgWhiskerWeavingRef
-/// The degeneracies of paper §5.
-enum class Degeneracy_kind {
-  through_cell,          ///< several surface nodes are one mesh node
-  boundary_dihedral,     ///< a hex with two edge-adjacent boundary faces at a nearly flat angle
-  non_simplicial_meet,   ///< two hexes meeting in something else than a common vertex, edge or face
-  non_distinct_sup_cell  ///< a hex with fewer than 8 distinct nodes
-};
-
-/// \ingroup PkgWhiskerWeavingRef
-/// Short stable name of a degeneracy kind.
-inline const char* to_string(Degeneracy_kind k) {
-  switch (k) {
-    case Degeneracy_kind::through_cell: return "through_cell";
-    case Degeneracy_kind::boundary_dihedral: return "boundary_dihedral";
-    case Degeneracy_kind::non_simplicial_meet: return "non_simplicial_meet";
-    case Degeneracy_kind::non_distinct_sup_cell: return "non_distinct_sup_cell";
-  }
-  return "unknown";
-}
-
-/// \ingroup PkgWhiskerWeavingRef
-/// One degeneracy found by a detector.
+/// One degeneracy found by a detector: which hexes and nodes. This is one
+/// instance of a kind; the number of each kind is counted in
+/// `Defect_counts` (the sum of the weights of a detector's details).
 struct Degeneracy_detail {
   Degeneracy_kind kind = Degeneracy_kind::through_cell;  ///< which degeneracy this is
   /// the hexes involved: the pair (non-simplicial meet), the hex (the others);
@@ -78,7 +60,7 @@ struct Degeneracy_detail {
   /// what was found, in words
   std::string message;
   /// how much it counts: extra identified surface nodes for a through-cell
-  /// (as `Degeneracy_report::through_cells` counts them), 1 otherwise
+  /// (as `Defect_counts::through_cells` counts them), 1 otherwise
   std::size_t weight = 1;
 };
 
@@ -441,7 +423,7 @@ std::vector<Degeneracy_detail> rd_boundary_dihedral(const Hex_mesh& mesh, double
 /// the mesh boundary: in one hex only) whose dihedral angle exceeds
 /// `max_dihedral_deg` (their outward normals make less than 180 -
 /// `max_dihedral_deg` degrees). One detail per pair of faces (`quads` = the
-/// two local faces), as `Degeneracy_report::boundary_dihedral` counts them.
+/// two local faces), as `Defect_counts::boundary_dihedral` counts them.
 inline std::vector<Degeneracy_detail> find_boundary_dihedral(const Hex_mesh& mesh, double max_dihedral_deg = 150.0) {
   const internal::Face_counts fc(mesh);
   return internal::rd_boundary_dihedral(mesh, max_dihedral_deg,
@@ -551,18 +533,18 @@ struct Resolve_options {
 /// \ingroup PkgWhiskerWeavingRef
 /// What `resolve_degeneracies()` found and did.
 struct Resolve_report {
-  /// How many degeneracies of one kind the detector found before and after
-  /// (for through-cells: the sum of the details' weights, see `count()`).
-  struct Counts {
-    std::size_t found = 0;      ///< found by the detector before the resolution
-    std::size_t remaining = 0;  ///< found by the detector after it
-    /// `found - remaining`, or 0 when there are more after than before
-    std::size_t fixed() const { return found > remaining ? found - remaining : 0; }
-  };
-  Counts through_cells;           ///< through-cells (`find_through_cells()`)
-  Counts boundary_dihedral;       ///< boundary dihedral degeneracies (`find_boundary_dihedral()`)
-  Counts non_simplicial_meets;    ///< non-simplicial meets (`find_non_simplicial_meets()`)
-  Counts non_distinct_sup_cells;  ///< non-distinct sup-cells (`find_non_distinct_sup_cells()`)
+  /// the §5 degeneracies the detectors found before the resolution: the
+  /// four §5 counts of `Defect_counts` (`count()` of `find_through_cells()`,
+  /// `find_boundary_dihedral()`, `find_non_simplicial_meets()`,
+  /// `find_non_distinct_sup_cells()`); the other counts are 0 (the verdict
+  /// on the rest is `valid`)
+  Defect_counts found;
+  /// the same counts after the resolution
+  Defect_counts remaining;
+  /// `found.number_of(k) - remaining.number_of(k)`, or 0 when there are more after than before
+  std::size_t fixed(Degeneracy_kind k) const {
+    return found.number_of(k) > remaining.number_of(k) ? found.number_of(k) - remaining.number_of(k) : 0;
+  }
   std::size_t pillows = 0;          ///< pillow sheets inserted in all (boundary layers included)
   std::size_t boundary_layers = 0;  ///< of which boundary layers
   std::size_t grouped_pillows = 0;  ///< meet pillows inserted by the grouped pass
@@ -589,7 +571,7 @@ inline void rd_say(Progress_lines& progress, const Resolve_options& opt, std::si
                    const Topology_defects& d) {
   if (progress.due())
     progress.say("  resolving: %zu pillows, %zu non-simplicial meets and %zu hexes with repeated nodes left, %.0f s\n",
-                 opt.max_pillows - budget, d.meets, d.repeated, progress.elapsed());
+                 opt.max_pillows - budget, d.non_simplicial_meets, d.non_distinct_sup_cells, progress.elapsed());
 }
 
 // Pillows `sets` on `cx` and keeps them: the trial that found them better
@@ -660,7 +642,7 @@ inline std::size_t rd_one_by_one(Hex_complex& cx, bool meets, const Resolve_opti
       if (hopeless.count(d.hexes)) continue;
       rd_say(progress, opt, budget, cur);  // also while the candidates of many meets are refused
       const std::vector<std::vector<int>> cands = rd_candidates(cx, d, meets, opt);
-      std::size_t best = cur.total();
+      std::size_t best = cur.score();
       const std::vector<int>* best_set = nullptr;
       Topology_defects best_defects;
       for (const auto& s : cands) {
@@ -668,8 +650,8 @@ inline std::size_t rd_one_by_one(Hex_complex& cx, bool meets, const Resolve_opti
         pillow_hexes(cx, s, opt.pillow);
         const Topology_defects t = cx.topology_counts();
         cx.rollback(mark);
-        if (t.total() < best) {
-          best = t.total();
+        if (t.score() < best) {
+          best = t.score();
           best_set = &s;
           best_defects = t;
         }
@@ -727,11 +709,11 @@ inline std::size_t rd_grouped_meets(Hex_complex& cx, const Resolve_options& opt,
     members.insert(s.begin(), s.end());
   }
   if (chosen.size() < 2 || chosen.size() > budget) return 0;
-  const std::size_t before = cx.topology_counts().total();
+  const std::size_t before = cx.topology_counts().score();
   const Hex_complex::Mark mark = cx.checkpoint();
   for (const auto& s : chosen) pillow_hexes(cx, s, opt.pillow);
   const Topology_defects t = cx.topology_counts();
-  if (t.total() >= before) {
+  if (t.score() >= before) {
     cx.rollback(mark);
     return 0;
   }
@@ -872,7 +854,7 @@ inline Rd_pairing rd_best_matching(Hex_complex& cx, const std::array<int, 4>& ke
   if (side[0].size() != side[1].size() || side[0].size() > 4) return best_pairing;
   std::vector<std::size_t> perm(side[1].size());
   for (std::size_t i = 0; i < perm.size(); ++i) perm[i] = i;
-  std::size_t best = cur.total();
+  std::size_t best = cur.score();
   do {
     Rd_pairing pairing;
     auto& P = pairing[key];
@@ -884,8 +866,8 @@ inline Rd_pairing rd_best_matching(Hex_complex& cx, const std::array<int, 4>& ke
     const bool split = rd_split_nodes_by_gluing(cx, pairing) > 0;
     const Topology_defects t = split ? cx.topology_counts() : cur;
     cx.rollback(mark);
-    if (split && t.total() < best) {
-      best = t.total();
+    if (split && t.score() < best) {
+      best = t.score();
       best_pairing = std::move(pairing);
       best_defects = t;
     }
@@ -906,7 +888,7 @@ inline std::size_t rd_separate_overfull_faces(Hex_complex& cx) {
   std::size_t separated = 0;
   std::set<std::array<int, 4>> hopeless;
   Topology_defects cur = cx.topology_counts();
-  while (cur.overfull_faces > 0) {
+  while (cur.faces_in_more_than_two_hexes > 0) {
     bool done = false;
     for (const auto& key : cx.overfull_faces()) {
       if (hopeless.count(key)) continue;
@@ -1016,10 +998,10 @@ inline Result<Resolve_report> resolve_degeneracies(Hex_mesh& mesh, const Quad_su
     cx.commit();  // forgets the journal of the layers
     counting = true;
   };
-  rep.through_cells.found = count(find_through_cells(cx, surface, &map));
-  rep.boundary_dihedral.found = find_boundary_dihedral(cx, options.max_dihedral_deg).size();
-  rep.non_simplicial_meets.found = find_non_simplicial_meets(cx).size();
-  rep.non_distinct_sup_cells.found = find_non_distinct_sup_cells(mesh).size();
+  rep.found.through_cells = count(find_through_cells(cx, surface, &map));
+  rep.found.boundary_dihedral = find_boundary_dihedral(cx, options.max_dihedral_deg).size();
+  rep.found.non_simplicial_meets = find_non_simplicial_meets(cx).size();
+  rep.found.non_distinct_sup_cells = find_non_distinct_sup_cells(mesh).size();
   std::size_t budget = options.max_pillows;
   internal::Progress_lines progress(options.progress, options.progress_interval_seconds);
   std::vector<int> identity(surface.points.size());
@@ -1083,19 +1065,19 @@ inline Result<Resolve_report> resolve_degeneracies(Hex_mesh& mesh, const Quad_su
     }
     if (clean || !changed) break;
   }
-  rep.through_cells.remaining = count(find_through_cells(cx, surface, &map));
-  rep.boundary_dihedral.remaining = find_boundary_dihedral(cx, options.max_dihedral_deg).size();
-  rep.non_simplicial_meets.remaining = find_non_simplicial_meets(cx).size();
-  rep.non_distinct_sup_cells.remaining = find_non_distinct_sup_cells(mesh).size();
+  rep.remaining.through_cells = count(find_through_cells(cx, surface, &map));
+  rep.remaining.boundary_dihedral = find_boundary_dihedral(cx, options.max_dihedral_deg).size();
+  rep.remaining.non_simplicial_meets = find_non_simplicial_meets(cx).size();
+  rep.remaining.non_distinct_sup_cells = find_non_distinct_sup_cells(mesh).size();
   rep.hexes_after = mesh.hexes.size();
   rep.surface_node_map = map;
   const Validity_report v = check_hex_mesh(mesh, &surface, true);
   rep.valid = v.valid;
   if (!v.valid) rep.notes = v.problems;
-  if (rep.through_cells.remaining) rep.notes.push_back("through-cells remain");
-  if (rep.boundary_dihedral.remaining) rep.notes.push_back("boundary dihedral degeneracies remain");
-  if (rep.non_simplicial_meets.remaining) rep.notes.push_back("non-simplicial meets remain");
-  if (rep.non_distinct_sup_cells.remaining) rep.notes.push_back("non-distinct sup-cells remain");
+  if (rep.remaining.through_cells) rep.notes.push_back("through-cells remain");
+  if (rep.remaining.boundary_dihedral) rep.notes.push_back("boundary dihedral degeneracies remain");
+  if (rep.remaining.non_simplicial_meets) rep.notes.push_back("non-simplicial meets remain");
+  if (rep.remaining.non_distinct_sup_cells) rep.notes.push_back("non-distinct sup-cells remain");
   rep.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return rep;
 }

@@ -10,6 +10,7 @@
 #include <CGAL/Whisker_weaving/Hex_mesh.h>
 #include <CGAL/Whisker_weaving/Quad_surface.h>
 #include <CGAL/Whisker_weaving/Weaving_policy.h>
+#include <CGAL/Whisker_weaving/defect_counts.h>
 #include <CGAL/Whisker_weaving/internal/Weaver.h>
 
 #include <algorithm>
@@ -50,24 +51,6 @@ struct Weave_options {
 };
 
 /// \ingroup PkgWhiskerWeavingRef
-/// Counts of the degeneracies of paper §5 found in a hex complex.
-struct Degeneracy_report {
-  /// extra surface nodes identified with another surface node (through-cells)
-  std::size_t through_cells = 0;
-  /// pairs of hexes sharing two or more faces, faces glued surface to surface,
-  /// and extra pairs of hexes on a face shared by more than two hexes
-  std::size_t non_simplicial_meets = 0;
-  /// hexes with fewer than 8 distinct nodes
-  std::size_t non_distinct_sup_cells = 0;
-  /// hexes with two edge-adjacent surface quads at a nearly flat (> 150 deg) dihedral angle
-  std::size_t boundary_dihedral = 0;
-  /// sum of the four counts
-  std::size_t total() const {
-    return through_cells + non_simplicial_meets + non_distinct_sup_cells + boundary_dihedral;
-  }
-};
-
-/// \ingroup PkgWhiskerWeavingRef
 /// Statistics of a weave.
 struct Weave_report {
   bool complete = false;              ///< every curve shrunk, the front is empty
@@ -99,7 +82,9 @@ struct Weave_report {
 struct Weave_result {
   Hex_mesh mesh;                   ///< the hex mesh (partial when `report.complete` is false)
   Weave_report report;             ///< statistics of the weave
-  Degeneracy_report degeneracies;  ///< the degeneracies of paper §5 found in `mesh`
+  /// the degeneracies of paper §5 found in `mesh` (the four §5 counts of
+  /// `Defect_counts`; how `weave()` counts them is said there)
+  Degeneracy_report degeneracies;
   /// for each hex, its 6 face neighbours in `hex_faces()` order: a hex index,
   /// or `-1 - q` for input surface quad q (`INT_MIN` if unglued: incomplete weave)
   std::vector<std::array<int, 6>> neighbours;

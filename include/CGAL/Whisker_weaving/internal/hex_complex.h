@@ -64,19 +64,20 @@ namespace internal {
 /// forgets the journal. Nothing is recorded while no checkpoint is open and
 /// topology is not tracked.
 ///
-/// **Defect counts** (`defect_counts()`), kept current by the changes
+/// **Defect counts** (`defect_counts()`, a `Defect_counts` of which five
+/// kinds are counted, the others staying 0), kept current by the changes
 /// themselves (each change adjusts the counts of the hexes and faces it
-/// touches): hexes with a repeated node, duplicate hexes, faces in more than
-/// two hexes and, when the surface's quads are given, boundary faces that are
-/// not surface quads and surface quads that are not boundary faces. Of the
-/// checks of `check_hex_mesh(mesh, &surface, true)` these cover:
+/// touches): `non_distinct_sup_cells` (hexes with a repeated node),
+/// `duplicate_hexes`, `faces_in_more_than_two_hexes` and, when the surface's
+/// quads are given, `boundary_quads_not_in_surface` and
+/// `surface_quads_missing_from_boundary`. Of the checks of
+/// `check_hex_mesh(mesh, &surface, true)` these cover:
 ///  - "hex_with_repeated_node", "duplicate_hexes",
 ///    "face_in_more_than_two_hexes": the same counts;
-///  - "boundary_does_not_conform_to_surface": the same counts
-///    (`surface_quads_missing_from_boundary`, `boundary_quads_not_in_surface`)
-///    but matched **by node index** (surface node i is mesh node i, the
-///    package's convention), where `check_hex_mesh()` matches by coordinates;
-///    they differ when two nodes share a position or the surface's nodes are
+///  - "boundary_does_not_conform_to_surface": the same counts but matched
+///    **by node index** (surface node i is mesh node i, the package's
+///    convention), where `check_hex_mesh()` matches by coordinates; they
+///    differ when two nodes share a position or the surface's nodes are
 ///    numbered otherwise.
 ///
 /// They do not cover: "node_index_out_of_range" (node indices in range are a
@@ -111,27 +112,6 @@ class Hex_complex {
     bool existed = false;
     /// its nodes at the mark (when `existed`)
     std::array<int, 8> before{};
-  };
-
-  /// The defect counts kept current with every change (see the class
-  /// comment for what they cover of `check_hex_mesh()`).
-  struct Defect_counts {
-    /// hexes with a node more than once ("hex_with_repeated_node")
-    std::size_t repeated_node_hexes = 0;
-    /// hexes with the node multiset of another hex, less one per such set
-    /// ("duplicate_hexes")
-    std::size_t duplicate_hexes = 0;
-    /// faces (node sets) had by more than two hexes ("face_in_more_than_two_hexes")
-    std::size_t overfull_faces = 0;
-    /// with a surface: faces had by one hex that are not surface quads
-    std::size_t boundary_faces_not_in_surface = 0;
-    /// with a surface: surface quads not had by exactly one hex
-    std::size_t surface_quads_not_covered = 0;
-    /// the sum of the counts
-    std::size_t total() const {
-      return repeated_node_hexes + duplicate_hexes + overfull_faces + boundary_faces_not_in_surface +
-             surface_quads_not_covered;
-    }
   };
 
   /// A complex over `mesh`, whose node indices must be in range. O(1): the
@@ -216,13 +196,13 @@ class Hex_complex {
 
   /// the faces (sorted node sets) with more than two incidences ("faces in
   /// more than two hexes" of `defect_counts()`), increasing. O(1) when there
-  /// is none (`defect_counts().overfull_faces` is 0), else O(F log F) for the
+  /// is none (`defect_counts().faces_in_more_than_two_hexes` is 0), else O(F log F) for the
   /// F faces (a pass over them); O(H) when the incidences must be built
   std::vector<std::array<int, 4>> overfull_faces() const {
     ensure_faces();
     std::vector<std::array<int, 4>> out;
-    if (counts_.overfull_faces == 0) return out;
-    out.reserve(counts_.overfull_faces);
+    if (counts_.faces_in_more_than_two_hexes == 0) return out;
+    out.reserve(counts_.faces_in_more_than_two_hexes);
     for (const auto& kv : faces_)
       if (kv.second.n > 2) out.push_back(kv.first);
     std::sort(out.begin(), out.end());
@@ -408,10 +388,9 @@ class Hex_complex {
   }
 
   /// The counts of `topology_defects()` for the mesh now (after
-  /// `track_topology()`): non-simplicial meets, hexes with a repeated node,
-  /// faces in more than two hexes, edges whose hexes are not one cycle or
-  /// path, boundary edges not in two boundary faces, duplicate hexes and the
-  /// Euler characteristic; `expected_euler` stays that given. Counted again
+  /// `track_topology()`): the six topological kinds of `Topology_defects`
+  /// and the Euler characteristic; `solid_euler_characteristic` stays that
+  /// given. Counted again
   /// only around the changes since the last call, checkpoint or commit: the
   /// hexes with a node of a changed hex, as `topology_defects_after()` does,
   /// with the same numbers. O(size of that neighbourhood)
@@ -553,9 +532,9 @@ class Hex_complex {
       else c -= static_cast<std::size_t>(x);
     };
     const long boundary = s.n == 1 ? 1 : 0;
-    add(counts_.overfull_faces, s.n > 2 ? 1 : 0);
-    add(counts_.boundary_faces_not_in_surface, boundary - s.surface);
-    add(counts_.surface_quads_not_covered, s.surface - boundary);
+    add(counts_.faces_in_more_than_two_hexes, s.n > 2 ? 1 : 0);
+    add(counts_.boundary_quads_not_in_surface, boundary - s.surface);
+    add(counts_.surface_quads_missing_from_boundary, s.surface - boundary);
     add(nfaces_, s.n > 0 ? 1 : 0);
   }
   /// adds the incidence to the face `key`, with its counts. O(1) expected
@@ -628,7 +607,7 @@ class Hex_complex {
     nfaces_ = 0;
     for (const auto& kv : faces_) account(kv.second, 1);
     for (const auto& c : m_.hexes)
-      if (has_repeated_node(c)) ++counts_.repeated_node_hexes;
+      if (has_repeated_node(c)) ++counts_.non_distinct_sup_cells;
     faces_ok_ = true;
   }
 
@@ -652,7 +631,7 @@ class Hex_complex {
     if (block) m_.block.push_back(*block);
     if (faces_ok_) {
       for (int lf = 0; lf < 6; ++lf) face_add(face_key(c, lf), 6 * h + lf);
-      if (has_repeated_node(c)) ++counts_.repeated_node_hexes;
+      if (has_repeated_node(c)) ++counts_.non_distinct_sup_cells;
     }
     if (nodes_ok_) {
       for (int i = 0; i < 8; ++i)
@@ -676,7 +655,7 @@ class Hex_complex {
     }
     if (faces_ok_) {
       for (int lf = 0; lf < 6; ++lf) face_remove(face_key(c, lf), 6 * h + lf);
-      if (has_repeated_node(c)) --counts_.repeated_node_hexes;
+      if (has_repeated_node(c)) --counts_.non_distinct_sup_cells;
     }
     m_.hexes.pop_back();
     if (with_origin) m_.origin.pop_back();
@@ -689,14 +668,14 @@ class Hex_complex {
     const std::array<int, 8> old = m_.hexes[hi];
     if (nodes_ok_) counts_.duplicate_hexes -= has_twin(h, old);
     if (faces_ok_) {
-      if (has_repeated_node(old)) --counts_.repeated_node_hexes;
+      if (has_repeated_node(old)) --counts_.non_distinct_sup_cells;
       for (int lf = 0; lf < 6; ++lf) {
         const auto ko = face_key(old, lf), kn = face_key(c, lf);
         if (ko == kn) continue;
         face_remove(ko, 6 * h + lf);
         face_add(kn, 6 * h + lf);
       }
-      if (has_repeated_node(c)) ++counts_.repeated_node_hexes;
+      if (has_repeated_node(c)) ++counts_.non_distinct_sup_cells;
     }
     if (nodes_ok_) {
       for (int i = 0; i < 8; ++i) {
@@ -838,22 +817,10 @@ class Hex_complex {
       for (std::size_t h = Hb; h < Ha; ++h) after.push_back(m_.hexes[h]);
       const Topology_defects b = internal::topology_defects(sub_mesh(before), 1);
       const Topology_defects a = internal::topology_defects(sub_mesh(after), 1);
-      auto shift = [](std::size_t& whole, std::size_t old_part, std::size_t new_part) {
-        whole = whole - old_part + new_part;  // old_part is a part of whole
-      };
-      shift(topo_.meets, b.meets, a.meets);
-      shift(topo_.repeated, b.repeated, a.repeated);
-      shift(topo_.overfull_faces, b.overfull_faces, a.overfull_faces);
-      shift(topo_.bad_edges, b.bad_edges, a.bad_edges);
-      shift(topo_.bad_boundary_edges, b.bad_boundary_edges, a.bad_boundary_edges);
-      shift(topo_.duplicates, b.duplicates, a.duplicates);
-      topo_.euler = topo_.euler - b.euler + a.euler;
+      topology_defects_shift(topo_, topo_, b, a);  // the solid's Euler characteristic stays
 #ifdef CGAL_WHISKER_WEAVING_CHECK_DEFECTS
       // a debugging check of the local count against the whole one
-      const Topology_defects full = internal::topology_defects(m_);
-      if (!(full.meets == topo_.meets && full.repeated == topo_.repeated &&
-            full.overfull_faces == topo_.overfull_faces && full.bad_edges == topo_.bad_edges &&
-            full.bad_boundary_edges == topo_.bad_boundary_edges && full.duplicates == topo_.duplicates)) {
+      if (!same_topology_counts(internal::topology_defects(m_), topo_)) {
         std::fprintf(stderr, "Hex_complex: local topology count differs from the whole one\n");
         std::abort();
       }
@@ -904,7 +871,7 @@ class Hex_complex {
 template <class F>
 void for_each_non_simplicial_meet(const Hex_complex& cx, F&& f) {
   // a face of more than two hexes is rare: looked up only when there is one
-  const bool any_overfull = cx.defect_counts().overfull_faces > 0;
+  const bool any_overfull = cx.defect_counts().faces_in_more_than_two_hexes > 0;
   for_each_non_simplicial_meet_by(
       cx.mesh(), [&cx](int v) -> const std::vector<int>& { return cx.hexes_of_node(v); },
       [&cx, any_overfull](const std::array<int, 4>& key) { return any_overfull && cx.face_size(key) > 2; },

@@ -153,32 +153,42 @@ void for_each_non_simplicial_meet(const Hex_mesh& mesh, F&& f) {
       std::forward<F>(f));
 }
 
-// Number of topological defects (the checks of check_hex_mesh, counted):
-// used to judge a candidate pillow. 0 for a valid mesh.
-struct Topology_defects {
-  std::size_t meets = 0, repeated = 0, overfull_faces = 0, bad_edges = 0, bad_boundary_edges = 0, duplicates = 0;
-  long euler = 1;
+// The topological defects of check_hex_mesh(mesh, nullptr, true), counted
+// (in the kinds of `Defect_counts`: `non_simplicial_meets` as the detector
+// `find_non_simplicial_meets()` counts them, `non_distinct_sup_cells`,
+// `duplicate_hexes`, `faces_in_more_than_two_hexes`,
+// `edge_rings_not_a_cycle_or_path`, `boundary_edges_not_in_two_boundary_quads`;
+// the others stay 0) with the Euler characteristic: used to judge a
+// candidate pillow. `score()` 0 for a valid mesh.
+struct Topology_defects : Defect_counts {
+  /// V - E + F - H (as `Validity_report::euler_characteristic`)
+  long euler_characteristic = 1;
   /// the Euler characteristic of the solid (a ball 1, a solid torus 0; half
-  /// that of its boundary surface): `euler` differing from it is a defect
-  long expected_euler = 1;
-  // the defects no pillow should trade a meet for weigh more
-  std::size_t total() const {
-    return meets + repeated + 3 * (overfull_faces + bad_edges + bad_boundary_edges + duplicates +
-                                   static_cast<std::size_t>(std::labs(euler - expected_euler)));
+  /// that of its boundary surface; as `Validity_report::solid_euler_characteristic`):
+  /// `euler_characteristic` differing from it is a defect
+  long solid_euler_characteristic = 1;
+  // the defects, the ones no pillow should trade a meet for weighing more
+  std::size_t score() const {
+    return non_simplicial_meets + non_distinct_sup_cells +
+           3 * (faces_in_more_than_two_hexes + edge_rings_not_a_cycle_or_path +
+                boundary_edges_not_in_two_boundary_quads + duplicate_hexes +
+                static_cast<std::size_t>(std::labs(euler_characteristic - solid_euler_characteristic)));
   }
 };
 
 // true when the counts are those of a valid mesh: no defect, the Euler
 // characteristic of the solid
-inline bool no_defects(const Topology_defects& d) { return d.total() == 0 && d.euler == d.expected_euler; }
+inline bool no_defects(const Topology_defects& d) {
+  return d.score() == 0 && d.euler_characteristic == d.solid_euler_characteristic;
+}
 
 /// `expected_euler`: the solid's Euler characteristic; the default
 /// (`LONG_MIN`) takes half that of the mesh's own boundary
 inline Topology_defects topology_defects(const Hex_mesh& mesh, long expected_euler = LONG_MIN) {
   Topology_defects d;
-  internal::for_each_non_simplicial_meet(mesh, [&](int, int, const std::vector<int>&) { ++d.meets; });
+  internal::for_each_non_simplicial_meet(mesh, [&](int, int, const std::vector<int>&) { ++d.non_simplicial_meets; });
   for (const auto& h : mesh.hexes)
-    if (rd_distinct(h).size() < 8) ++d.repeated;
+    if (rd_distinct(h).size() < 8) ++d.non_distinct_sup_cells;
   const std::size_t H = mesh.hexes.size();
   {
     std::unordered_set<std::array<int, 8>, Index_array_hash> seen;
@@ -186,7 +196,7 @@ inline Topology_defects topology_defects(const Hex_mesh& mesh, long expected_eul
     for (const auto& h : mesh.hexes) {
       auto s = h;
       std::sort(s.begin(), s.end());
-      if (!seen.insert(s).second) ++d.duplicates;
+      if (!seen.insert(s).second) ++d.duplicate_hexes;
     }
   }
   std::unordered_map<std::array<int, 4>, int, Index_array_hash> fid;
@@ -201,7 +211,7 @@ inline Topology_defects topology_defects(const Hex_mesh& mesh, long expected_eul
       hf[h][lf] = ins.first->second;
     }
   for (int c : fcount)
-    if (c > 2) ++d.overfull_faces;
+    if (c > 2) ++d.faces_in_more_than_two_hexes;
   std::unordered_map<std::uint64_t, int> eid;
   std::vector<int> ehex;
   for (std::size_t h = 0; h < H; ++h)
@@ -229,25 +239,57 @@ inline Topology_defects topology_defects(const Hex_mesh& mesh, long expected_eul
     for (int f : fl)
       if (fcount[static_cast<std::size_t>(f)] == 1) ++nb;
     const std::size_t ni = fl.size() - nb, nh = static_cast<std::size_t>(ehex[e]);
-    if (!((nb == 0 && ni == nh) || (nb == 2 && ni + 1 == nh))) ++d.bad_edges;
+    if (!((nb == 0 && ni == nh) || (nb == 2 && ni + 1 == nh))) ++d.edge_rings_not_a_cycle_or_path;
   }
   for (const auto& be : bedge)
-    if (be.second != 2) ++d.bad_boundary_edges;
+    if (be.second != 2) ++d.boundary_edges_not_in_two_boundary_quads;
   std::vector<char> used(mesh.points.size(), 0);
   for (const auto& h : mesh.hexes)
     for (int v : h) used[static_cast<std::size_t>(v)] = 1;
   const long V = static_cast<long>(std::count(used.begin(), used.end(), 1));
-  d.euler = V - static_cast<long>(ehex.size()) + static_cast<long>(fcount.size()) - static_cast<long>(H);
+  d.euler_characteristic = V - static_cast<long>(ehex.size()) + static_cast<long>(fcount.size()) - static_cast<long>(H);
   if (expected_euler != LONG_MIN) {
-    d.expected_euler = expected_euler;
+    d.solid_euler_characteristic = expected_euler;
   } else {
     std::vector<std::array<int, 4>> boundary;
     for (std::size_t h = 0; h < H; ++h)
       for (int lf = 0; lf < 6; ++lf)
         if (fcount[static_cast<std::size_t>(hf[h][lf])] == 1) boundary.push_back(hex_face_nodes(mesh.hexes[h], lf));
-    d.expected_euler = solid_euler_characteristic(boundary, mesh.points.size());
+    d.solid_euler_characteristic = solid_euler_characteristic(boundary, mesh.points.size());
   }
   return d;
+}
+
+// `d` = `whole` with the counts of a part of it, `old_part`, replaced by
+// `new_part` (the counts and the Euler characteristic; the solid's stays
+// that of `d`): a local change counted on the hexes around it.
+inline void topology_defects_shift(Topology_defects& d, const Topology_defects& whole,
+                                   const Topology_defects& old_part, const Topology_defects& new_part) {
+  auto shift = [](std::size_t w, std::size_t o, std::size_t n) { return w - o + n; };  // o is a part of w
+  d.non_simplicial_meets =
+      shift(whole.non_simplicial_meets, old_part.non_simplicial_meets, new_part.non_simplicial_meets);
+  d.non_distinct_sup_cells =
+      shift(whole.non_distinct_sup_cells, old_part.non_distinct_sup_cells, new_part.non_distinct_sup_cells);
+  d.faces_in_more_than_two_hexes = shift(whole.faces_in_more_than_two_hexes, old_part.faces_in_more_than_two_hexes,
+                                         new_part.faces_in_more_than_two_hexes);
+  d.edge_rings_not_a_cycle_or_path = shift(whole.edge_rings_not_a_cycle_or_path,
+                                           old_part.edge_rings_not_a_cycle_or_path,
+                                           new_part.edge_rings_not_a_cycle_or_path);
+  d.boundary_edges_not_in_two_boundary_quads = shift(whole.boundary_edges_not_in_two_boundary_quads,
+                                                     old_part.boundary_edges_not_in_two_boundary_quads,
+                                                     new_part.boundary_edges_not_in_two_boundary_quads);
+  d.duplicate_hexes = shift(whole.duplicate_hexes, old_part.duplicate_hexes, new_part.duplicate_hexes);
+  d.euler_characteristic = whole.euler_characteristic - old_part.euler_characteristic + new_part.euler_characteristic;
+}
+
+// true when `a` and `b` have the same counts (not comparing the Euler
+// characteristics: a debugging check of a local count against the whole one)
+inline bool same_topology_counts(const Topology_defects& a, const Topology_defects& b) {
+  return a.non_simplicial_meets == b.non_simplicial_meets && a.non_distinct_sup_cells == b.non_distinct_sup_cells &&
+         a.faces_in_more_than_two_hexes == b.faces_in_more_than_two_hexes &&
+         a.edge_rings_not_a_cycle_or_path == b.edge_rings_not_a_cycle_or_path &&
+         a.boundary_edges_not_in_two_boundary_quads == b.boundary_edges_not_in_two_boundary_quads &&
+         a.duplicate_hexes == b.duplicate_hexes;
 }
 
 // The hexes `region` of `mesh` as a mesh of their own, nodes renumbered
@@ -283,7 +325,7 @@ inline Topology_defects topology_defects_after(const Hex_mesh& before, const Top
                                                const Hex_mesh& after) {
   const std::size_t Hb = before.hexes.size(), Ha = after.hexes.size();
   if (Ha < Hb || after.points.size() < before.points.size() || nh_before.size() != before.points.size())
-    return topology_defects(after, d_before.expected_euler);
+    return topology_defects(after, d_before.solid_euler_characteristic);
   std::vector<int> key;
   for (std::size_t h = 0; h < Ha; ++h) {
     if (h < Hb && after.hexes[h] == before.hexes[h]) continue;
@@ -305,24 +347,13 @@ inline Topology_defects topology_defects_after(const Hex_mesh& before, const Top
   const Topology_defects b = topology_defects(rd_sub_mesh(before, region), 1);
   for (std::size_t h = Hb; h < Ha; ++h) region.push_back(static_cast<int>(h));
   const Topology_defects a = topology_defects(rd_sub_mesh(after, region), 1);
-  auto shift = [](std::size_t whole, std::size_t old_part, std::size_t new_part) {
-    return whole - old_part + new_part;  // old_part is a part of whole
-  };
   Topology_defects d;
-  d.meets = shift(d_before.meets, b.meets, a.meets);
-  d.repeated = shift(d_before.repeated, b.repeated, a.repeated);
-  d.overfull_faces = shift(d_before.overfull_faces, b.overfull_faces, a.overfull_faces);
-  d.bad_edges = shift(d_before.bad_edges, b.bad_edges, a.bad_edges);
-  d.bad_boundary_edges = shift(d_before.bad_boundary_edges, b.bad_boundary_edges, a.bad_boundary_edges);
-  d.duplicates = shift(d_before.duplicates, b.duplicates, a.duplicates);
-  d.euler = d_before.euler - b.euler + a.euler;
-  d.expected_euler = d_before.expected_euler;  // a local change keeps the solid
+  topology_defects_shift(d, d_before, b, a);
+  d.solid_euler_characteristic = d_before.solid_euler_characteristic;  // a local change keeps the solid
 #ifdef CGAL_WHISKER_WEAVING_CHECK_DEFECTS
-  const Topology_defects full = topology_defects(after);
   // a debugging check of the local count against the whole one
-  if (!(full.meets == d.meets && full.repeated == d.repeated && full.overfull_faces == d.overfull_faces &&
-        full.bad_edges == d.bad_edges && full.bad_boundary_edges == d.bad_boundary_edges &&
-        full.duplicates == d.duplicates && full.euler == d.euler)) {
+  const Topology_defects full = topology_defects(after);
+  if (!same_topology_counts(full, d) || full.euler_characteristic != d.euler_characteristic) {
     std::fprintf(stderr, "topology_defects_after: local count differs from the whole one\n");
     std::abort();
   }

@@ -200,6 +200,68 @@ inline double qo_soft_min_energy(const double nd[9], double qexp, double c, doub
   return E;
 }
 
+/// `qo_soft_min_energy()` with the 8 corner determinants `ndc` and their
+/// derivatives `Ga[j][i]` (edge j, component i) in SIMD lanes, `nd8` and
+/// `centre_grad` those of the centre: the same IEEE operations in the same
+/// order (bit-identical; the sums over k and the gradient additions stay in
+/// their order), with the quotients and powers in lanes and the minimum and
+/// the sum in registers (the scalar loops' dependency chains went through
+/// memory: a fifth of `qo_hex_lanes()`' time, perf).
+inline double qo_soft_min_energy_lanes(const Eigen::Array<double, 8, 1>& ndc, double nd8, double qexp, double c,
+                                       double M0, const Eigen::Array<double, 8, 1> (&Ga)[3][3],
+                                       const double centre_grad[3][3], double gq[8][3]) {
+  using A8 = Eigen::Array<double, 8, 1>;
+  const auto& F = hex_corner_frames();
+  double mn = ndc[0];
+  for (int k = 1; k < 8; ++k) mn = ndc[k] < mn ? ndc[k] : mn;  // (std::min)(mn, nd[k])
+  mn = nd8 < mn ? nd8 : mn;
+  const int steps = qo_power_of_two_steps(qexp);
+  A8 t = mn / ndc;
+  double t8 = mn / nd8;
+  if (steps == 0) {
+    for (int k = 0; k < 8; ++k) t[k] = std::pow(t[k], qexp);
+    t8 = std::pow(t8, qexp);
+  } else {
+    for (int i = 0; i < steps; ++i) {
+      t = t * t;
+      t8 *= t8;
+    }
+  }
+  double S = 0;
+  for (int k = 0; k < 8; ++k) S += t[k];
+  S += t8;
+  const double M = qo_root_q(S, qexp, steps) / mn;
+  const double ex = M - M0;
+  const bool pen = c > 0 && ex > 0;
+  const double E = M + (pen ? c * ex * ex * ex : 0.0);
+  const double dE = 1.0 + (pen ? 3.0 * c * ex * ex : 0.0);
+  const double kw = -dE * M;
+  const A8 w = kw * t / (S * ndc);  // dE/dn_k
+  const double w8 = kw * t8 / (S * nd8);
+  A8 P[3][3];
+  for (int j = 0; j < 3; ++j)
+    for (int a = 0; a < 3; ++a) P[j][a] = w * Ga[j][a];
+  for (int k = 0; k < 8; ++k) {
+    const int o = F[k][0];
+    for (int a = 0; a < 3; ++a) {
+      const double g1 = P[0][a][k], g2 = P[1][a][k], g3 = P[2][a][k];
+      gq[F[k][1]][a] += g1;
+      gq[F[k][2]][a] += g2;
+      gq[F[k][3]][a] += g3;
+      gq[o][a] -= g1 + g2 + g3;
+    }
+  }
+  for (int j = 0; j < 3; ++j)
+    for (int a = 0; a < 3; ++a) {
+      const double g = w8 * centre_grad[j][a];
+      for (int i = 0; i < 4; ++i) {
+        gq[qo_centre_plus[j][i]][a] += g;
+        gq[qo_centre_minus[j][i]][a] -= g;
+      }
+    }
+  return E;
+}
+
 /// Energy of one hex, \f$M + c\,(M - M_0)_+^3\f$ with the soft minimum
 /// \f$M = (\sum_k n_k^{-q})^{1/q}\f$ over the 9 normalised determinants;
 /// adds its gradient to gq. Returns false when a determinant is not positive.
@@ -272,11 +334,9 @@ inline bool qo_hex_lanes(const double q[8][3], double qexp, double c, double M0,
   }
   double x[3][3];
   qo_centre_axes(q, x);
-  double nd[9], G8[3][3];
-  if (!qo_frame(x[0], x[1], x[2], nd[8], G8[0], G8[1], G8[2])) return false;
-  for (int k = 0; k < 8; ++k) nd[k] = ndc[k];
-  E = qo_soft_min_energy(
-      nd, qexp, c, M0, [&](int k, int j, int i) { return Ga[j][i][k]; }, G8, gq);
+  double nd8, G8[3][3];
+  if (!qo_frame(x[0], x[1], x[2], nd8, G8[0], G8[1], G8[2])) return false;
+  E = qo_soft_min_energy_lanes(ndc, nd8, qexp, c, M0, Ga, G8, gq);
   if (!(w_condition > 0)) return true;
   // qo_condition_term() on the 8 lanes, from the same edges, cross products
   // and determinants (c23 = bc, c31 = ca, c12 = ab, n_j = the squared lengths)

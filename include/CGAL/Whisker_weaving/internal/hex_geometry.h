@@ -275,6 +275,53 @@ inline double node_soft_min(const Hex_mesh& mesh, const Node_hex_adjacency& adj,
   return mn - std::log(s) / sharpness;
 }
 
+/// Whether node v's neighbourhood at its current position is better than
+/// `cur` in the order of `optimize_node_max_min()` (fewer invalid incident
+/// hexes, or as many and a minimum scaled Jacobian above `cur.second` +
+/// 1e-12); when it is, `out` receives its `node_local_quality()` and
+/// `first` the adjacency slot of its worst hex. Stops at the first hex that
+/// decides "no", hex `first` tried first (the worst one at `cur`: a rejected
+/// candidate costs a hex or two, not the whole neighbourhood). The count and
+/// the minimum do not depend on the order, so the answer and `out` are those
+/// of `node_local_quality()`.
+inline bool node_quality_beats(const Hex_mesh& mesh, const Node_hex_adjacency& adj, std::size_t v,
+                               std::pair<int, double> cur, std::size_t& first, std::pair<int, double>& out) {
+  const std::size_t b = adj.begin(v), e = adj.end(v);
+  int bad = 0;
+  double mn = 2.0;
+  std::size_t worst = first;
+  Vec3 q[8];
+  for (std::size_t i = 0; i < e - b; ++i) {
+    // slot `first`, then the others in adjacency order
+    const std::size_t k = i == 0 ? first : (b + i - 1 < first ? b + i - 1 : b + i);
+    gather_hex(mesh.points, mesh.hexes[static_cast<std::size_t>(adj.hexes[k])], q);
+    const double sj = hex_scaled_jacobian(q);
+    if (!(sj > 0)) ++bad;
+    if (sj < mn) worst = k;
+    mn = (std::min)(mn, sj);
+    if (bad > cur.first || (bad == cur.first && mn <= cur.second + 1e-12)) return false;
+  }
+  out = {bad, mn};
+  first = worst;
+  return true;
+}
+
+/// The adjacency slot of the hex with the lowest scaled Jacobian around v
+inline std::size_t node_worst_slot(const Hex_mesh& mesh, const Node_hex_adjacency& adj, std::size_t v) {
+  std::size_t worst = adj.begin(v);
+  double mn = std::numeric_limits<double>::infinity();
+  Vec3 q[8];
+  for (std::size_t k = adj.begin(v); k < adj.end(v); ++k) {
+    gather_hex(mesh.points, mesh.hexes[static_cast<std::size_t>(adj.hexes[k])], q);
+    const double sj = hex_scaled_jacobian(q);
+    if (sj < mn) {
+      mn = sj;
+      worst = k;
+    }
+  }
+  return worst;
+}
+
 /// Moves node v (a free node) to locally maximise the minimum scaled Jacobian
 /// of its incident hexes. A move is accepted only when it does not increase
 /// the number of invalid incident hexes and strictly increases the local
@@ -282,31 +329,39 @@ inline double node_soft_min(const Hex_mesh& mesh, const Node_hex_adjacency& adj,
 /// hex is invalid, when the largest corner condition number around v stays
 /// at most max(its value before, `condition_cap`): the scaled Jacobian alone
 /// would let an edge shrink to nothing. Returns true if v moved.
+///
+/// The finite-difference gradient is computed again only after a move (a
+/// step that found nothing keeps v, so the gradient, where it is); the
+/// candidates are tested with `node_quality_beats()`. Both give the results
+/// of recomputing everything, bit for bit (the worst-hex pass was 16 % of a
+/// run, most of it on rejected candidates and repeated gradients).
 inline bool optimize_node_max_min(Hex_mesh& mesh, const Node_hex_adjacency& adj, std::size_t v,
                                   double h_local, int steps, double condition_cap = 10.0) {
   if (adj.begin(v) == adj.end(v) || !(h_local > 0)) return false;
-  auto better = [](std::pair<int, double> a, std::pair<int, double> b) {
-    return a.first < b.first || (a.first == b.first && a.second > b.second + 1e-12);
-  };
   bool moved = false;
   std::pair<int, double> cur = node_local_quality(mesh, adj, v);
+  std::size_t first = node_worst_slot(mesh, adj, v);
   // the condition bound, once the neighbourhood is valid (before, every
   // corner with a non-positive determinant has an infinite condition number)
   double cond_bound = cur.first == 0 ? (std::max)(node_max_condition(mesh, adj, v), condition_cap)
                                      : std::numeric_limits<double>::infinity();
   double step = 0.25 * h_local;
+  Vec3 g{{0, 0, 0}};
+  bool have_gradient = false;
   for (int it = 0; it < steps && step > 1e-6 * h_local; ++it) {
     const Vec3 p0 = mesh.points[v];
-    // finite-difference gradient of the soft min
-    Vec3 g{{0, 0, 0}};
+    // finite-difference gradient of the soft min (at p0: unchanged since the last step when it found nothing)
     const double fd = 1e-6 * h_local;
-    for (int a = 0; a < 3; ++a) {
-      mesh.points[v][a] = p0[a] + fd;
-      double fp = node_soft_min(mesh, adj, v, 40.0);
-      mesh.points[v][a] = p0[a] - fd;
-      double fm = node_soft_min(mesh, adj, v, 40.0);
-      mesh.points[v][a] = p0[a];
-      g[a] = (fp - fm) / (2 * fd);
+    if (!have_gradient) {
+      for (int a = 0; a < 3; ++a) {
+        mesh.points[v][a] = p0[a] + fd;
+        double fp = node_soft_min(mesh, adj, v, 40.0);
+        mesh.points[v][a] = p0[a] - fd;
+        double fm = node_soft_min(mesh, adj, v, 40.0);
+        mesh.points[v][a] = p0[a];
+        g[a] = (fp - fm) / (2 * fd);
+      }
+      have_gradient = true;
     }
     double gn = std::sqrt(norm2(g));
     bool improved = false;
@@ -320,11 +375,14 @@ inline bool optimize_node_max_min(Hex_mesh& mesh, const Node_hex_adjacency& adj,
       double s = step;
       for (int half = 0; half < 5 && !improved; ++half, s *= 0.5) {
         mesh.points[v] = add(p0, scale(dirs[di], s));
-        auto nq = node_local_quality(mesh, adj, v);
-        if (better(nq, cur) && (nq.first > 0 || node_max_condition(mesh, adj, v) <= cond_bound)) {
+        std::pair<int, double> nq;
+        std::size_t slot = first;
+        if (node_quality_beats(mesh, adj, v, cur, slot, nq) &&
+            (nq.first > 0 || node_max_condition(mesh, adj, v) <= cond_bound)) {
           if (cur.first > 0 && nq.first == 0)
             cond_bound = (std::max)(node_max_condition(mesh, adj, v), condition_cap);
           cur = nq;
+          first = slot;
           improved = true;
         } else {
           mesh.points[v] = p0;
@@ -335,6 +393,7 @@ inline bool optimize_node_max_min(Hex_mesh& mesh, const Node_hex_adjacency& adj,
       step *= 0.25;
     } else {
       moved = true;
+      have_gradient = false;
     }
   }
   return moved;

@@ -47,9 +47,13 @@ for path in inputs:
                            for s in r.get("solids", r.get("regions", []))) or (p.stderr.strip().split("\n")[-1][:120] if p.returncode else "")
         check, euler = "-", "-"
         if hexcheck and p.returncode == 0:
-            c = subprocess.run(["/usr/bin/python3", hexcheck, os.path.join(d, "m.vtk"), "--surface", os.path.join(d, "s.off")],
+            # an assembly's --surface-out is its complex (interfaces included),
+            # not the mesh's boundary: the whole mesh alone, then
+            assembly = "regions" in r
+            c = subprocess.run(["/usr/bin/python3", hexcheck, os.path.join(d, "m.vtk")] +
+                               ([] if assembly else ["--surface", os.path.join(d, "s.off")]),
                                capture_output=True, text=True)
-            check = f"exit {c.returncode}"
+            check = f"exit {c.returncode}" + (" (an assembly: without --surface)" if assembly else "")
             try:
                 euler = json.loads(c.stdout)["euler_characteristic"]
             except (ValueError, KeyError):

@@ -3,7 +3,7 @@
 subdivision (tets, then Mesh.SubdivisionAlgorithm = 2) on the same surfaces.
 
 usage: speed_table.py BUILD_DIR [--sizes 1k,6k,25k,50k] [--parts FILE...]
-                      [--threads N] [--no-gmsh] [--gmsh-max-gb G] > speed.md
+                      [--threads N] [--no-gmsh] [--no-title] [--gmsh-max-gb G] > speed.md
 
 For each part -- the Gmsh unit spheres of about the given numbers of quads
 (made on the fly into a temporary folder with the make_sphere.py recipe;
@@ -240,6 +240,7 @@ def main(argv):
         print(__doc__, file=sys.stderr)
         return 2
     build, sizes, parts, threads, gmsh_on, max_gb = argv[0], ["1k", "6k", "25k", "50k"], [], 1, True, 16.0
+    title = True
     i = 1
     while i < len(argv):
         a = argv[i]
@@ -254,6 +255,10 @@ def main(argv):
         elif a == "--threads":
             threads = int(argv[i + 1])
             i += 2
+        elif a == "--no-title":  # make_tables.py writes the title and the command
+            title = False
+            i += 1
+            continue
         elif a == "--no-gmsh":
             gmsh_on = False
             i += 1
@@ -290,8 +295,9 @@ def main(argv):
         gver = None
     cmd = " ".join(shlex.quote(x) for x in [sys.executable] + [os.path.relpath(sys.argv[0])] + argv)
 
-    print("# Speed of the whole pipeline (issue 23)\n")
-    print(f"`{cmd} > benchmark/Whisker_weaving/speed.md`\n")
+    if title:
+        print("# Speed of the whole pipeline (issue 23)\n")
+        print(f"`{cmd} > benchmark/Whisker_weaving/speed.md`\n")
     print(f"- date: {datetime.datetime.now().strftime('%Y-%m-%d %H:%M')}")
     print(f"- machine: nproc {os.cpu_count()}, CPU {cpu}, "
           f"memory {os.sysconf('SC_PAGE_SIZE') * os.sysconf('SC_PHYS_PAGES') / 2**30:.1f} GB")

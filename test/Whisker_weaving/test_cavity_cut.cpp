@@ -16,13 +16,14 @@
 using namespace CGAL::Whisker_weaving;
 
 namespace {
-// a 6x6x6 box of unit quads with a 2x2x2 cavity of unit quads in its
-// middle, the cavity's wall facing into the cavity
-Quad_surface box_with_cavity() {
-  Quad_surface s = make_box_surface(6, 6, 6);
-  const Quad_surface c = make_box_surface(2, 2, 2);
+// an n x n x n box of unit quads with an m x m x m cavity of unit quads at
+// (at, at, at) (by default 6, 2, 2: in its middle), the cavity's wall facing
+// into the cavity
+Quad_surface box_with_cavity(int n = 6, int m = 2, double at = 2) {
+  Quad_surface s = make_box_surface(n, n, n);
+  const Quad_surface c = make_box_surface(m, m, m);
   const int off = int(s.points.size());
-  for (const Point_3d& p : c.points) s.points.push_back({{p[0] + 2, p[1] + 2, p[2] + 2}});
+  for (const Point_3d& p : c.points) s.points.push_back({{p[0] + at, p[1] + at, p[2] + at}});
   for (auto q : c.quads) {
     for (int& v : q) v += off;
     std::swap(q[1], q[3]);
@@ -94,15 +95,7 @@ TEST_CASE("cavity cut: loops of the plane too different for an annulus are refus
   // a 10x10x10 box with a unit cavity: loops of 40 and 4 edges; an annulus
   // of 3-to-1 templates turns at most 3 x 4 = 12 edges into 4. Before the
   // check the search for template placements drew from 4 cells forever
-  Quad_surface s = make_box_surface(10, 10, 10);
-  const Quad_surface c = make_box_surface(1, 1, 1);
-  const int off = int(s.points.size());
-  for (const Point_3d& p : c.points) s.points.push_back({{p[0] + 4.5, p[1] + 4.5, p[2] + 4.5}});
-  for (auto q : c.quads) {
-    for (int& v : q) v += off;
-    std::swap(q[1], q[3]);
-    s.quads.push_back(q);
-  }
+  const Quad_surface s = box_with_cavity(10, 1, 4.5);
   std::size_t count = 0;
   const std::vector<int> comp = internal::quad_components(s, count);
   REQUIRE(count == 2);

@@ -159,6 +159,20 @@ inline double qo_root_q(double S, double qexp, int steps) {
   return S;
 }
 
+/// Adds `w8` times the centre determinant's derivatives `centre_grad` (edge
+/// j, component a) to the corners' gradients `gq`: each centre edge is the
+/// sum of four corners minus four others (`qo_centre_plus`, `qo_centre_minus`)
+inline void qo_add_centre_gradient(double w8, const double centre_grad[3][3], double gq[8][3]) {
+  for (int j = 0; j < 3; ++j)
+    for (int a = 0; a < 3; ++a) {
+      const double g = w8 * centre_grad[j][a];
+      for (int i = 0; i < 4; ++i) {
+        gq[qo_centre_plus[j][i]][a] += g;
+        gq[qo_centre_minus[j][i]][a] -= g;
+      }
+    }
+}
+
 template <class CornerGrad>
 inline double qo_soft_min_energy(const double nd[9], double qexp, double c, double M0, const CornerGrad& corner_grad,
                                  const double centre_grad[3][3], double gq[8][3]) {
@@ -189,14 +203,7 @@ inline double qo_soft_min_energy(const double nd[9], double qexp, double c, doub
       gq[o][a] -= g1 + g2 + g3;
     }
   }
-  for (int j = 0; j < 3; ++j)
-    for (int a = 0; a < 3; ++a) {
-      const double g = w[8] * centre_grad[j][a];
-      for (int i = 0; i < 4; ++i) {
-        gq[qo_centre_plus[j][i]][a] += g;
-        gq[qo_centre_minus[j][i]][a] -= g;
-      }
-    }
+  qo_add_centre_gradient(w[8], centre_grad, gq);
   return E;
 }
 
@@ -251,14 +258,7 @@ inline double qo_soft_min_energy_lanes(const Eigen::Array<double, 8, 1>& ndc, do
       gq[o][a] -= g1 + g2 + g3;
     }
   }
-  for (int j = 0; j < 3; ++j)
-    for (int a = 0; a < 3; ++a) {
-      const double g = w8 * centre_grad[j][a];
-      for (int i = 0; i < 4; ++i) {
-        gq[qo_centre_plus[j][i]][a] += g;
-        gq[qo_centre_minus[j][i]][a] -= g;
-      }
-    }
+  qo_add_centre_gradient(w8, centre_grad, gq);
   return E;
 }
 

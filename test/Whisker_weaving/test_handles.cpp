@@ -212,3 +212,28 @@ TEST_CASE("solids with through-holes: valid meshes of genus 1 and 2", "[handles]
     CHECK(m.validity.boundary_quads == s.quads.size());
   }
 }
+
+TEST_CASE("a flat or reflex corner left on a cut ball is found, frozen quads aside", "[handles]") {
+  // a 2 x 1 strip of quads in z = 0: quad 0 (0,1,4,3), quad 1 (1,2,5,4)
+  Quad_surface s;
+  s.points = {{{0, 0, 0}}, {{1, 0, 0}}, {{2, 0, 0}}, {{0, 1, 0}}, {{1, 1, 0}}, {{2, 1, 0}}};
+  s.quads = {{{0, 1, 4, 3}}, {{1, 2, 5, 4}}};
+  CHECK(internal::flat_surface_corner(s, {}).empty());
+  // one quad over both: (0, 1, 2, 5) has a straight corner at node 1
+  Quad_surface flat = s;
+  flat.quads = {{{0, 1, 2, 5}}};
+  const std::string m = internal::flat_surface_corner(flat, {});
+  CHECK(m.find("quad 0") != std::string::npos);
+  CHECK(m.find("180 degrees at node 1") != std::string::npos);
+  // the same quad frozen (a disc's copy) is not the surface's
+  CHECK(internal::flat_surface_corner(flat, {{{0, 1, 2, 5}}}).empty());
+  // a reflex corner: node 1 pushed inside the quad (0, 1, 2, 5)
+  Quad_surface reflex = flat;
+  reflex.points[1] = {{1.2, 0.6, 0}};
+  const std::string r = internal::flat_surface_corner(reflex, {});
+  CHECK(r.find("at node 1") != std::string::npos);
+  // below the limit: a corner of 170 degrees is kept
+  Quad_surface bent = flat;
+  bent.points[1] = {{1, -0.088, 0}};
+  CHECK(internal::flat_surface_corner(bent, {}).empty());
+}

@@ -111,6 +111,30 @@ inline Status glue_discs(Hex_mesh& mesh, const Cut_solid& cut, const std::vector
   return Status();
 }
 
+/// A corner of a quad of `ball` (not one of `frozen_quads`: the cut
+/// discs' or annuli's copies) whose angle is at least `limit_deg` degrees
+/// (flat, or reflex: above 180 measured against the quad's normal). After
+/// the loop simplification of a cut ball its surface nodes never move
+/// again, and the hex on such a corner has a Jacobian of at most 0 there
+/// (a flat corner: exactly 0): no untangling can make that mesh valid. The
+/// message names the quad, its corner and the angle; empty when none.
+inline std::string flat_surface_corner(const Quad_surface& ball, const std::vector<std::array<int, 4>>& frozen_quads,
+                                       double limit_deg = 179.5) {
+  std::vector<std::array<int, 4>> frozen = frozen_quads;
+  std::sort(frozen.begin(), frozen.end());
+  for (std::size_t q = 0; q < ball.quads.size(); ++q) {
+    if (std::binary_search(frozen.begin(), frozen.end(), ball.quads[q])) continue;
+    for (int c = 0; c < 4; ++c) {
+      const double a = corner_angle(ball, ball.quads[q], c);
+      if (a >= limit_deg)
+        return "quad " + std::to_string(q) + " has a corner of " + std::to_string(int(std::lround(a))) +
+               " degrees at node " + std::to_string(ball.quads[q][std::size_t(c)]) +
+               " (no hex on it can be valid)";
+    }
+  }
+  return std::string();
+}
+
 /// Removes the nodes no hex uses (renumbering the others in order).
 inline void drop_unused_nodes(Hex_mesh& mesh) {
   const std::size_t N = mesh.points.size();
@@ -216,6 +240,14 @@ Result<Make_hex_mesh_result> mesh_cut_solid(Quad_surface& surface, std::size_t g
     if (!s) return s.error();
     r.simplify = s.value();
   }
+  // a flat or reflex corner left by the simplification beside a disc: a
+  // cheap failure (the next try cuts elsewhere) instead of a full one
+  std::vector<std::array<int, 4>> discs_now = disc_quads;
+  for (auto& q : discs_now)
+    for (int& v : q) v = ball_map[std::size_t(v)];
+  const std::string flat = flat_surface_corner(ball, discs_now);
+  if (!flat.empty())
+    return Error(Error_kind::cannot_mesh, "the loop simplification of the cut solid left a flat corner: " + flat);
   r.cuts = cut.cuts;
   for (std::size_t k = 0; k < r.cuts.size(); ++k)
     say("cut " + std::to_string(k + 1) + ": a loop of " + std::to_string(r.cuts[k].loop_edges) + " edges, a disc of " +

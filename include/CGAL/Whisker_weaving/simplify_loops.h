@@ -745,6 +745,8 @@ class Loop_simplifier {
       const State saved = save();
       bool ok = disc_quad ? perform_mirrored(c) : (perform(c), true);
       ok = ok && frozen_intact();
+      ok = ok && (disc_quad || (rim_corners_open(A) && rim_corners_open(Q[(c.diagonal + 1) % 4]) &&
+                                rim_corners_open(Q[(c.diagonal + 3) % 4])));
       if (ok && disc_quad) {
         // fewer self-intersections, or as many with fewer on the discs (a
         // crossing moved off the discs, where the other collapses reach it)
@@ -759,6 +761,21 @@ class Loop_simplifier {
   }
 
   // ---- the frozen region (handles.h: the two copies of a cut disc)
+  // after a collapse that kept node A: no quad of the surface around A
+  // (outside the frozen region) has its four nodes frozen or a corner at
+  // a frozen node of 175 degrees or more (a hex on it cannot be valid:
+  // the frozen nodes never move again)
+  bool rim_corners_open(int A) const {
+    if (A < 0 || std::size_t(A) >= inc_.size()) return true;
+    for (const auto& qc : inc_[std::size_t(A)]) {
+      const auto& R = s_.quads[qc.first];
+      if (is_frozen_quad(R)) continue;
+      if (is_frozen(R[0]) && is_frozen(R[1]) && is_frozen(R[2]) && is_frozen(R[3])) return false;
+      for (int k = 0; k < 4; ++k)
+        if (corner_angle(s_, R, k) >= (is_frozen(R[k]) ? 175.0 : 190.0)) return false;
+    }
+    return true;
+  }
   int frozen_self_intersections(const Surface_stc& stc) const {
     int n = 0;
     for (int q : stc.self_intersection_quads) n += is_frozen_quad(s_.quads[std::size_t(q)]) ? 1 : 0;

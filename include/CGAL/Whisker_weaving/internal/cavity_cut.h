@@ -573,6 +573,14 @@ Result<Meshed_ball> mesh_piece(const Quad_surface& s, const Slab_cut& cut, std::
     if (!sr) return Error(sr.error().kind, piece + ": " + sr.error().message);
     b.simplify = sr.value();
   }
+  // a flat or reflex corner left by the simplification (most often beside
+  // the frozen annulus): cheap, the next plane is tried
+  std::vector<std::array<int, 4>> annulus_now = b.annulus;
+  for (auto& q : annulus_now)
+    for (int& v : q) v = b.ball_map[std::size_t(v)];
+  const std::string flat = flat_surface_corner(b.ball, annulus_now);
+  if (!flat.empty())
+    return Error(Error_kind::cannot_mesh, "the loop simplification of " + piece + " left a flat corner: " + flat);
   cheap = false;
   Result<Woven_ball> woven = weave_and_resolve(b.ball, piece, policy, options, visitor);
   if (!woven) return woven.error();

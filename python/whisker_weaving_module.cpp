@@ -500,6 +500,16 @@ py::dict report_one(const Run& run, double total) {
   rep["surface"] = s;
   rep["weave"] = weave_dict(r.weave);
   rep["degeneracies"] = degeneracies_dict(r);
+  rep["route"] = WW::to_string(r.route);
+  if (r.route == WW::Mesh_route::paired_elements) {
+    py::dict pe;
+    pe["pairs"] = r.paired.pairs;
+    pe["construction_hexes"] = r.paired.construction_hexes;
+    pe["front_quads"] = r.paired.front_quads;
+    pe["front_loops"] = r.paired.front_loops;
+    pe["inner_hexes"] = r.paired.inner_hexes;
+    rep["paired_elements"] = pe;
+  }
   py::dict pad;
   pad["layers"] = r.finish.padding_layers;
   pad["hexes_added"] = r.finish.padding_hexes;

@@ -71,8 +71,11 @@ const char* usage_text =
     "  --report FILE.json     write a JSON report of every stage\n"
     "  --surface-out FILE     write the boundary surface the mesh conforms to\n"
     "                         (.off .obj .vtk): the input itself when unmodified\n"
-    "  --fixed-surface        never modify the input surface; exit 3 with the\n"
-    "                         reason when that makes meshing impossible\n"
+    "  --fixed-surface        never modify the input surface: loops that cross\n"
+    "                         themselves are meshed through a layer of paired\n"
+    "                         elements (the report's route); exit 3 with the\n"
+    "                         reason when meshing is impossible (a node in two\n"
+    "                         quads), exit 1 for an odd quad count\n"
     "  --policy default|none  local rules of the weave (none: the pure algorithm)\n"
     "  --padding N|auto       sheets of hexes added parallel to the surface after\n"
     "                         the weave, before smoothing: more hexes, better ones\n"
@@ -970,6 +973,16 @@ int main(int argc, char** argv) {
     const int padding_layers = fr.padding_layers;
     const std::size_t padding_hexes = fr.padding_hexes, edge_splits = fr.edge_splits,
                       inverted_pillows = fr.inverted_pillowed;
+    js.str("route", WW::to_string(result.route));
+    if (result.route == WW::Mesh_route::paired_elements) {
+      js.open("paired_elements");
+      js.integer("pairs", long(result.paired.pairs));
+      js.integer("construction_hexes", long(result.paired.construction_hexes));
+      js.integer("front_quads", long(result.paired.front_quads));
+      js.integer("front_loops", long(result.paired.front_loops));
+      js.integer("inner_hexes", long(result.paired.inner_hexes));
+      js.close();
+    }
     js.open("padding");
     js.integer("layers", padding_layers);
     js.integer("hexes_added", long(padding_hexes));

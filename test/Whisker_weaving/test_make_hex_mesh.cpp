@@ -9,6 +9,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
 #include <string>
 
 using namespace CGAL::Whisker_weaving;
@@ -92,6 +93,7 @@ TEST_CASE("make_hex_mesh on a box gives the structured grid, also with a fixed s
 TEST_CASE("make_hex_mesh with a fixed surface refuses what it would have to modify", "[make_hex_mesh]") {
   Make_hex_mesh_options o;
   o.fixed_surface = true;
+  o.fixed_surface_pairs = false;  // the paired-element route off: loops crossing themselves are refused
   Quad_surface spindle = load(data + "/corpus/small/octagonal_spindle.off");
   const Quad_surface spindle_in = spindle;
   Result<Make_hex_mesh_result> r = make_hex_mesh(spindle, o);
@@ -99,10 +101,72 @@ TEST_CASE("make_hex_mesh with a fixed surface refuses what it would have to modi
   CHECK(r.error().kind == Error_kind::cannot_mesh);
   CHECK(r.error().message.find("self-intersections") != std::string::npos);
   CHECK(spindle.quads == spindle_in.quads);
+  o.fixed_surface_pairs = true;  // no route for a doublet
   Quad_surface cone = load(data + "/heldout/cone.off");
   Result<Make_hex_mesh_result> c = make_hex_mesh(cone, o);
   REQUIRE_FALSE(c);
   CHECK(c.error().message.find("only two quads") != std::string::npos);
+}
+
+TEST_CASE("make_hex_mesh with a fixed surface meshes self-crossing loops through paired elements",
+          "[make_hex_mesh][paired]") {
+  // Schneiders' pyramid and the octagonal spindle: every quad of the
+  // spindle is a self-intersection of its one loop
+  for (const char* name : {"octagonal_spindle", "schneiders_pyramid"}) {
+    INFO(name);
+    Make_hex_mesh_options o;
+    o.fixed_surface = true;
+    o.finish.threads = 2;
+    Quad_surface s = load(data + "/corpus/small/" + name + ".off");
+    const Quad_surface in = s;
+    Result<Make_hex_mesh_result> r = make_hex_mesh(s, o);
+    REQUIRE(r);
+    const Make_hex_mesh_result& m = r.value();
+    CHECK(m.route == Mesh_route::paired_elements);
+    CHECK(m.paired.pairs * 2 == in.quads.size());
+    CHECK(m.paired.construction_hexes == 4 * in.quads.size());
+    CHECK(m.paired.front_quads == 10 * in.quads.size());
+    // the surface is the input, bit for bit, and the mesh conforms to it
+    CHECK(s.points == in.points);
+    CHECK(s.quads == in.quads);
+    CHECK(m.validity.valid);
+    CHECK(m.validity.euler_characteristic == 1);
+    CHECK(m.quality.inverted == 0);
+    CHECK(m.quality.sj_min > 0.1);
+    // the input nodes are the mesh's first nodes, unmoved
+    for (std::size_t v = 0; v < in.points.size(); ++v) CHECK(m.mesh.points[v] == in.points[v]);
+  }
+}
+
+TEST_CASE("the paired-element layer's front is a sphere with simple loops and no doublet", "[paired]") {
+  for (const char* name : {"octagonal_spindle", "schneiders_pyramid", "eppstein", "fig10"}) {
+    INFO(name);
+    const Quad_surface s = load(data + "/corpus/small/" + name + ".off");
+    Result<internal::Paired_layer> r = internal::paired_layer(s);
+    REQUIRE(r);
+    const internal::Paired_layer& l = r.value();
+    CHECK(l.pairs * 2 == s.quads.size());
+    CHECK(l.mesh.hexes.size() == 4 * s.quads.size());
+    CHECK(l.front.quads.size() == 10 * s.quads.size());
+    CHECK(compute_surface_stc(l.front).self_intersection_quads.empty());
+    CHECK(doublet_nodes(l.front).empty());
+    // a closed sphere: every edge in two quads, V - E + F = 2
+    std::map<std::pair<int, int>, int> edges;
+    for (const auto& q : l.front.quads)
+      for (int k = 0; k < 4; ++k) {
+        const int a = q[std::size_t(k)], b = q[std::size_t((k + 1) % 4)];
+        ++edges[{(std::min)(a, b), (std::max)(a, b)}];
+      }
+    bool two = true;
+    for (const auto& kv : edges) two = two && kv.second == 2;
+    CHECK(two);
+    CHECK(long(l.front.points.size()) - long(edges.size()) + long(l.front.quads.size()) == 2);
+    // the construction with the surface: no non-simplicial meet, no face in three hexes
+    CHECK(find_non_simplicial_meets(l.mesh).empty());
+    // its boundary is the surface plus the front
+    Hex_mesh m = l.mesh;
+    CHECK(check_hex_mesh(m, nullptr, true).faces_in_more_than_two_hexes == 0);
+  }
 }
 
 TEST_CASE("make_hex_mesh with auto padding tries one layer fewer when more layers leave hexes inverted",
@@ -368,10 +432,21 @@ TEST_CASE("make_hex_mesh: the stage visitor sees each stage begin and end, with 
   CHECK(b.second[0].done);
   CHECK_FALSE(b.second[0].simplified);
   CHECK(b.first.value().seconds.count("simplify") == 0);
-  // a refused fixed surface: no stage at all
-  auto f = run(load(data + "/corpus/small/octagonal_spindle.off"), true);
+  // a refused fixed surface (the cone's apex is in two quads): no stage at all
+  auto f = run(load(data + "/heldout/cone.off"), true);
   CHECK_FALSE(f.first);
   CHECK(f.second.empty());
+  // a fixed surface meshed through paired elements: the surface stage ends
+  // without beginning, then the weave (of the layer's front) and the finish
+  auto p = run(load(data + "/corpus/small/octagonal_spindle.off"), true);
+  REQUIRE(p.first);
+  REQUIRE(p.second.size() == 5);
+  CHECK(p.second[0].stage == Pipeline_stage::surface);
+  CHECK(p.second[0].done);
+  CHECK_FALSE(p.second[0].simplified);
+  CHECK(p.second[1].stage == Pipeline_stage::weave);
+  CHECK(p.second[4].stage == Pipeline_stage::finish);
+  CHECK(p.first.value().route == Mesh_route::paired_elements);
 }
 
 TEST_CASE("finish_hex_mesh: the nested stage options reach their stages", "[make_hex_mesh]") {

@@ -25,13 +25,14 @@ enum class Hex_origin : std::uint8_t {
   resolution_pillow = 2,  ///< a pillow of the §5 resolution of degeneracies
   padding = 3,            ///< a padding (boundary) layer under the surface
   edge_split = 4,         ///< a pillow splitting an edge of too many hexes
-  inverted_pillow = 5     ///< a pillow around hexes left inverted by the untangling
+  inverted_pillow = 5,    ///< a pillow around hexes left inverted by the untangling
+  paired_layer = 6        ///< the layer of paired elements on a fixed surface whose loops cross themselves (paired_elements.h)
 };
 
 /// \ingroup PkgWhiskerWeavingRef
 /// The name of an origin, as the manual and the report give it
-/// ("weave", "resolution_pillow", "padding", "edge_split", "inverted_pillow"),
-/// or "unknown".
+/// ("weave", "resolution_pillow", "padding", "edge_split", "inverted_pillow",
+/// "paired_layer"), or "unknown".
 inline const char* hex_origin_name(std::uint8_t o) {
   switch (o) {
     case 1: return "weave";
@@ -39,6 +40,7 @@ inline const char* hex_origin_name(std::uint8_t o) {
     case 3: return "padding";
     case 4: return "edge_split";
     case 5: return "inverted_pillow";
+    case 6: return "paired_layer";
     default: return "unknown";
   }
 }

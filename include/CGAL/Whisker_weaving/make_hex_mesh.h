@@ -18,6 +18,7 @@
 #include <CGAL/Whisker_weaving/hex_mesh_validity.h>
 #include <CGAL/Whisker_weaving/internal/hex_complex.h>
 #include <CGAL/Whisker_weaving/optimize_quality.h>
+#include <CGAL/Whisker_weaving/paired_elements.h>
 #include <CGAL/Whisker_weaving/pillow.h>
 #include <CGAL/Whisker_weaving/quality.h>
 #include <CGAL/Whisker_weaving/resolve_degeneracies.h>
@@ -706,9 +707,15 @@ struct Pipeline_event {
 /// Options of `make_hex_mesh()`.
 struct Make_hex_mesh_options {
   /// never modify the surface: fail when its quad count is odd
-  /// (`Error_kind::odd_quad_count`), when a node is in only two quads or
-  /// when its loops self-intersect (`Error_kind::cannot_mesh`)
+  /// (`Error_kind::odd_quad_count`) or when a node is in only two quads
+  /// (`Error_kind::cannot_mesh`); a surface whose loops self-intersect is
+  /// meshed through the layer of paired elements (`fixed_surface_pairs`)
   bool fixed_surface = false;
+  /// with `fixed_surface`, when loops self-intersect: put the layer of
+  /// paired elements on the surface (paired_elements.h) and weave its
+  /// front, whose loops are simple (`Mesh_route::paired_elements`); false:
+  /// fail with `Error_kind::cannot_mesh` instead
+  bool fixed_surface_pairs = true;
   /// options of the weave
   Weave_options weave;
   /// options of loop simplification
@@ -739,6 +746,17 @@ struct Cut_disc {
 };
 
 /// \ingroup PkgWhiskerWeavingRef
+/// How `make_hex_mesh()` meshed a part (`Make_hex_mesh_result::route`).
+enum class Mesh_route {
+  weave,           ///< the weave of the surface (after loop simplification when the surface may change)
+  paired_elements  ///< a fixed surface whose loops cross themselves: the paired-element layer, then the weave of its front
+};
+
+/// \ingroup PkgWhiskerWeavingRef
+/// The name of a route as the report gives it ("weave", "paired_elements").
+inline const char* to_string(Mesh_route r) { return r == Mesh_route::weave ? "weave" : "paired_elements"; }
+
+/// \ingroup PkgWhiskerWeavingRef
 /// The result of `make_hex_mesh()`.
 struct Make_hex_mesh_result {
   Hex_mesh mesh;                 ///< the hex mesh; its boundary is the surface as modified by the call
@@ -755,7 +773,105 @@ struct Make_hex_mesh_result {
   /// (`make_hex_mesh_of_handlebody()`), or the annulus of a solid with a
   /// cavity; empty for a ball
   std::vector<Cut_disc> cuts;
+  /// which route meshed the part; with `Mesh_route::paired_elements`,
+  /// `weave` and `degeneracies` are those of the front's weave
+  Mesh_route route = Mesh_route::weave;
+  /// the layer of paired elements (`Mesh_route::paired_elements`; zero otherwise)
+  Paired_elements_report paired;
 };
+
+namespace internal {
+/// `make_hex_mesh()` on a fixed `surface` (unit frame) whose loops cross
+/// themselves: the layer of paired elements (paired_elements.h), the weave
+/// of its front with `policy`, §5 on that weave against the front (so that
+/// its boundary is the front, node for node), then `finish_hex_mesh()` of
+/// the whole against `surface`. Fills `r` (mesh, weave, degeneracies,
+/// finish, seconds, route, paired); calls `event` for the weave and the
+/// start of the finish.
+template <class WeavingPolicy, class Visitor, class Event>
+Status mhm_paired_route(const Quad_surface& surface, const WeavingPolicy& policy,
+                        const Make_hex_mesh_options& options, Visitor& visitor, Make_hex_mesh_result& r,
+                        const Event& event) {
+  const std::string prefix = "make_hex_mesh: cannot mesh the fixed surface: ";
+  double t = mhm_now();
+  r.route = Mesh_route::paired_elements;
+  Result<Paired_layer> built = paired_layer(surface);
+  if (!built) return Error(built.error().kind, prefix + built.error().message);
+  Paired_layer& layer = built.value();
+  r.paired.pairs = layer.pairs;
+  r.paired.construction_hexes = layer.mesh.hexes.size();
+  r.paired.front_quads = layer.front.quads.size();
+  const Surface_stc front_stc = compute_surface_stc(layer.front);
+  r.paired.front_loops = front_stc.loops.size();
+  if (!front_stc.self_intersection_quads.empty())  // the construction guarantees simple loops
+    return Error(Error_kind::internal, prefix + "the front of the paired-element layer has " +
+                                           std::to_string(front_stc.self_intersection_quads.size()) +
+                                           " self-intersection quads");
+  r.seconds["paired_layer"] = mhm_now() - t;
+
+  t = mhm_now();
+  event(Pipeline_stage::weave, false);
+  Weave_result w = weave(layer.front, policy, options.weave, visitor);
+  r.weave = w.report;
+  r.degeneracies = w.degeneracies;
+  r.mesh = w.mesh;  // what the stage visitor sees: the front's weave
+  r.seconds["weave"] = mhm_now() - t;
+  event(Pipeline_stage::weave, true);
+  if (!w.report.complete)
+    return Error(Error_kind::cannot_mesh,
+                 prefix + "the weave of the paired-element layer's front did not complete: " + w.report.message);
+
+  // §5 on the front's weave, against the front: its boundary must be the
+  // front node for node before it is joined to the layer
+  t = mhm_now();
+  if (w.degeneracies.total() > 0) {
+    Resolve_options ro;
+    ro.surface_node_map = &w.surface_node_map;
+    ro.max_pillows = options.finish.max_pillows;
+    ro.progress = options.finish.progress;
+    Result<Resolve_report> res = resolve_degeneracies(w.mesh, layer.front, ro);
+    if (!res) return Error(Error_kind::cannot_mesh, prefix + "resolving the degeneracies of the front's weave: " +
+                                                        res.error().message);
+  }
+  const Validity_report inner = check_hex_mesh(w.mesh, &layer.front, true);
+  if (!inner.valid)
+    return Error(Error_kind::cannot_mesh,
+                 prefix + "the weave of the paired-element layer's front is not a valid hex mesh of it after "
+                          "paper section 5 (" +
+                     (inner.problems.empty() ? std::string("invalid") : inner.problems.front()) + ")");
+  Result<std::vector<int>> fmap = surface_node_map(w.mesh, layer.front);
+  if (!fmap) return Error(Error_kind::internal, prefix + fmap.error().message);
+  r.paired.inner_hexes = w.mesh.hexes.size();
+  r.seconds["resolve"] = mhm_now() - t;
+
+  // the whole: the layer (its nodes, the surface's first) and the inner mesh
+  Hex_mesh& M = layer.mesh;
+  tag_new_hexes(M, Hex_origin::paired_layer);
+  std::vector<int> to_mesh(w.mesh.points.size(), -1);
+  for (std::size_t i = 0; i < layer.front.points.size(); ++i)
+    to_mesh[std::size_t(fmap.value()[i])] = layer.front_to_mesh[i];
+  for (std::size_t j = 0; j < to_mesh.size(); ++j)
+    if (to_mesh[j] < 0) {
+      to_mesh[j] = int(M.points.size());
+      M.points.push_back(w.mesh.points[j]);
+    }
+  for (const auto& h : w.mesh.hexes) {
+    std::array<int, 8> g;
+    for (int k = 0; k < 8; ++k) g[std::size_t(k)] = to_mesh[std::size_t(h[std::size_t(k)])];
+    M.hexes.push_back(g);
+  }
+  M.on_surface.assign(M.points.size(), 0);
+  for (std::size_t v = 0; v < surface.points.size(); ++v) M.on_surface[v] = 1;
+  std::vector<int> identity(surface.points.size());
+  for (std::size_t v = 0; v < identity.size(); ++v) identity[v] = int(v);
+
+  event(Pipeline_stage::finish, false);
+  r.mesh = std::move(M);
+  r.finish = finish_hex_mesh(r.mesh, surface, Degeneracy_report(), identity, options.finish);
+  for (const auto& kv : r.finish.seconds) r.seconds[kv.first] += kv.second;
+  return Status();
+}
+}  // namespace internal
 
 /// \ingroup PkgWhiskerWeavingRef
 /// The whole pipeline on a validated, outward-oriented closed genus-0 quad
@@ -797,6 +913,22 @@ Result<Make_hex_mesh_result> make_hex_mesh(Quad_surface& surface, const WeavingP
   const Surface_stc stc = compute_surface_stc(surface);
   const std::vector<int> doublets = doublet_nodes(surface);
   const bool odd = surface.quads.size() % 2 != 0;
+  // a fixed surface whose only obstacle is loops crossing themselves
+  const bool pairs = options.fixed_surface && options.fixed_surface_pairs && !odd && doublets.empty() &&
+                     !stc.self_intersection_quads.empty();
+  if (pairs) {
+    event(Pipeline_stage::surface, true);
+    const Status st = internal::mhm_paired_route(surface, policy, options, visitor, r, event);
+    if (!st.ok()) {
+      give_back(nullptr);
+      return st;
+    }
+    r.quality = compute_quality(r.mesh);
+    r.validity = check_hex_mesh(r.mesh, &surface, false);
+    event(Pipeline_stage::finish, true);
+    give_back(&r.mesh);
+    return r;
+  }
   if (!stc.self_intersection_quads.empty() || odd || !doublets.empty()) {
     if (options.fixed_surface) {
       const Error e = internal::fixed_surface_obstacle(surface, original, stc, doublets);

@@ -59,9 +59,11 @@ for name, regions, interfaces, hexes in MESHED:
               f"{[(r['hexes'], round(r['sj_min'], 3)) for r in rep['regions']]}")
 
 # not meshed yet: exit 3 naming the region, nothing written (the cylinder
-# in potting: its potting region's cuts once searched an annulus forever)
+# in potting: its potting region's cuts once searched an annulus forever;
+# the cylinder itself, a ball, now meshes with its surface fixed through
+# paired elements, and its potting, a solid with a cavity, is refused)
 for name, needles in [("gmsh_plate_pin.msh", ["region 1", "fixed surface"]),
-                      ("gmsh_cylinder_potting.msh", ["region 1", "fixed surface", "section 7"]),
+                      ("gmsh_cylinder_potting.msh", ["region 2", "fixed surface", "cavit"]),
                       ("potting_tight.off", ["region 1"])]:
     with tempfile.TemporaryDirectory() as d:
         rc, out, err = run_program(BIN, [os.path.join(ASM, name), "-o", "m.vtk", "--threads", "2"], d, 900)

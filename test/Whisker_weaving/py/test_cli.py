@@ -66,11 +66,17 @@ with tempfile.TemporaryDirectory() as d:
     rc, out, err = run(["--help"], d)
     check(rc == 0 and "--fixed-surface" in out and "--surface-out" in out, "--help documents the options")
 
-# --fixed-surface on a surface with self-intersecting loops: exit 3, nothing written
+# --fixed-surface on a surface whose one loop crosses itself in every quad:
+# meshed through the layer of paired elements, the report says so
 with tempfile.TemporaryDirectory() as d:
-    rc, out, err = run([os.path.join(DATA, "small", "octagonal_spindle.off"), "--fixed-surface", "-o", "o.vtk"], d)
-    check(rc == 3, f"spindle --fixed-surface: exit 3 (got {rc})")
-    check(not os.path.exists(os.path.join(d, "o.vtk")), "spindle --fixed-surface: no mesh written")
+    rc, out, err = run([os.path.join(DATA, "small", "octagonal_spindle.off"), "--fixed-surface", "-o", "o.vtk",
+                        "--report", "r.json"], d)
+    check(rc == 0, f"spindle --fixed-surface: exit 0 (got {rc}: {err.strip()[-300:]})")
+    check(os.path.exists(os.path.join(d, "o.vtk")), "spindle --fixed-surface: a mesh written")
+    rep = json.load(open(os.path.join(d, "r.json"))) if os.path.exists(os.path.join(d, "r.json")) else {}
+    check(rep.get("route") == "paired_elements", f"spindle --fixed-surface: route paired_elements ({rep.get('route')})")
+    check(rep.get("paired_elements", {}).get("pairs") == 4, f"spindle: 4 pairs ({rep.get('paired_elements')})")
+    check(rep.get("mesh", {}).get("valid") is True, "spindle --fixed-surface: the report says valid")
 
 # --fixed-surface on a surface with a node in two quads (a cone's apex): exit 3, the node named, nothing written
 with tempfile.TemporaryDirectory() as d:

@@ -8,7 +8,7 @@ Exodus II sets (issue 25), checked with independent readers.
   the cell arrays scaled_jacobian, condition and origin must be there, one
   value per cell, scaled_jacobian equal to vtkMeshQuality's HexScaledJacobian
   and condition to its HexCondition (Verdict, as ParaView shows them), origin
-  a Hex_origin value 1..5. The .msh is read with Gmsh's own Python API (one
+  a Hex_origin value 1..6. The .msh is read with Gmsh's own Python API (one
   post-processing view per $ElementData, by element tag) and with meshio.
   The .exo is read with netCDF4: the side set "boundary" must be exactly the
   faces used by one element (found here from the connectivity, with the
@@ -138,7 +138,7 @@ def check_vtk_fields(tag, path, expect_origin=True):
                                                                   out["condition"].max()))
     if "origin" in out:
         o = out["origin"]
-        check(set(np.unique(o).tolist()) <= {1, 2, 3, 4, 5}, "%s: origin values %s in 1..5" % (tag, np.unique(o)))
+        check(set(np.unique(o).tolist()) <= {1, 2, 3, 4, 5, 6}, "%s: origin values %s in 1..6" % (tag, np.unique(o)))
     return out
 
 
@@ -273,7 +273,7 @@ def check_exodus(tag, path, surface_quads=None, surface_nodes=None, variables=("
         d = (np.abs(r["values"]["condition"] - ref) / np.maximum(1, np.abs(ref))).max()
         check(d <= 1e-12, "%s: element variable condition = vtkMeshQuality (max rel diff %.2e)" % (tag, d))
     if "origin" in r["values"]:
-        check(set(np.unique(r["values"]["origin"]).tolist()) <= {1, 2, 3, 4, 5}, "%s: origin values 1..5" % tag)
+        check(set(np.unique(r["values"]["origin"]).tolist()) <= {1, 2, 3, 4, 5, 6}, "%s: origin values 1..6" % tag)
     return r
 
 

@@ -20,7 +20,7 @@ failure (the CI installs pybind11-dev and python3-dev), not a skip.
   vertex index out of range, negative index, NaN, triangles, every file of
   corpus/bad through read_surface), ValueError for arrays of the wrong shape or
   type and bad options, FileNotFoundError for a missing file, CannotMesh (a
-  RuntimeError) where the program exits 3 (fixed_surface on bent_pipe).
+  RuntimeError) where the program exits 3 (fixed_surface on the cone, whose apex is in two quads).
 * meshio in and out: mesh_meshio() on a meshio.Mesh of quads gives a
   meshio.Mesh of hexahedra with the same arrays and the cell data, which
   meshio writes and VTK reads back.
@@ -294,11 +294,14 @@ if "bent_pipe" in results:
           "bent_pipe: threads=1 (in a Python thread) gives the same arrays as the default, bit for bit")
     check(counter[0] > 10000, f"bent_pipe: the main thread ran while meshing (the GIL is released; {counter[0]} loops)")
     check(r.report["surface"]["modified"] is True, "bent_pipe: loop simplification modified the surface")
+    # a fixed surface no hex mesh can have (the cone's apex is in two quads):
     # the program exits 3 with --fixed-surface; the module raises CannotMesh
+    cone = os.path.join(os.environ["WW_TEST_DATA"], "heldout", "cone.off")
     with tempfile.TemporaryDirectory() as d:
-        rc, _, _, _, _ = program(os.path.join(DATA, "good", "bent_pipe.off"), d, ["--fixed-surface"])
-        check(rc == 3, f"bent_pipe --fixed-surface: the program exits 3 (got {rc})")
-    expect_error(ww.CannotMesh, ["fixed", "self-intersection"], "cannot_mesh", ww.mesh, p, q, fixed_surface=True)
+        rc, _, _, _, _ = program(cone, d, ["--fixed-surface"])
+        check(rc == 3, f"cone --fixed-surface: the program exits 3 (got {rc})")
+    pc, qc = ww.read_surface(cone)
+    expect_error(ww.CannotMesh, ["fixed", "two quads"], "cannot_mesh", ww.mesh, pc, qc, fixed_surface=True)
 
 # ---------------------------------------------------------------- two bodies: blocks
 if "box_2x2x2" in results:

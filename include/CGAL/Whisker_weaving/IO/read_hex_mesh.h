@@ -334,11 +334,11 @@ inline bool read_legacy_vtk_hex_blocks(Hex_mesh_tokens& tok, Hex_mesh& m, std::s
   return true;
 }
 
-/// a value of the cell data array `origin` (`Hex_origin`): true for an integer 1..5
+/// a value of the cell data array `origin` (`Hex_origin`): true for an integer 1..6
 inline bool legacy_vtk_origin_value(const std::string& s, std::uint8_t& o) {
   char* end = nullptr;
   const double v = std::strtod(s.c_str(), &end);
-  if (end == s.c_str() || *end != '\0' || !(v >= 1 && v <= 5) || v != std::floor(v)) return false;
+  if (end == s.c_str() || *end != '\0' || !(v >= 1 && v <= 6) || v != std::floor(v)) return false;
   o = static_cast<std::uint8_t>(v);
   return true;
 }
@@ -669,7 +669,7 @@ inline Result<Hex_mesh> read_medit_hex_mesh(const std::string& text, const std::
 /// Origins (`Hex_mesh::origin`, as `write_hex_mesh()` writes them): in
 /// `.vtk`, the cell data array named `origin` (`SCALARS` or `FIELD` array,
 /// any numeric type) is read into `origin` when it has one component and
-/// one value per cell, each an integer 1..5 (a `Hex_origin`); any other
+/// one value per cell, each an integer 1..6 (a `Hex_origin`); any other
 /// `origin` array is skipped like other cell data (`origin` stays empty), so
 /// that files of other programs read as they always did. `.mesh` has no
 /// origins.

@@ -72,7 +72,7 @@ struct Write_options {
   /// so the files never hold an infinity
   bool condition = false;
   /// write `Hex_mesh::origin` (when not empty) as the cell data "origin"
-  /// (.vtk, .vtu, .msh, .exo/.e; not .mesh): the `Hex_origin` value 1..5 of
+  /// (.vtk, .vtu, .msh, .exo/.e; not .mesh): the `Hex_origin` value 1..6 of
   /// every hex (`hex_origin_name()`)
   bool origin = true;
 };
@@ -119,7 +119,7 @@ inline Status check_hex_blocks(const Hex_mesh& m, const std::string& path) {
 inline bool has_hex_blocks(const Hex_mesh& m) { return !m.block.empty() && m.block.size() == m.hexes.size(); }
 
 /// `Error_kind::write_failed` naming `path` when `m.origin` is to be written
-/// (`o.origin`) and is neither empty nor one `Hex_origin` value (1..5) per
+/// (`o.origin`) and is neither empty nor one `Hex_origin` value (1..6) per
 /// hex; ok otherwise
 inline Status check_hex_origins(const Hex_mesh& m, const Write_options& o, const std::string& path) {
   if (!o.origin || m.origin.empty()) return Status();
@@ -129,10 +129,10 @@ inline Status check_hex_origins(const Hex_mesh& m, const Write_options& o, const
                       " entries for " + std::to_string(m.hexes.size()) +
                       " hexes (it must be empty or hold one Hex_origin per hex)");
   for (std::size_t h = 0; h < m.origin.size(); ++h)
-    if (m.origin[h] < 1 || m.origin[h] > 5)
+    if (m.origin[h] < 1 || m.origin[h] > 6)
       return Status(Error_kind::write_failed, "cannot write '" + path + "': hex " + std::to_string(h) +
                                                   " has origin " + std::to_string(int(m.origin[h])) +
-                                                  " (Hex_origin values are 1 to 5)");
+                                                  " (Hex_origin values are 1 to 6)");
   return Status();
 }
 

@@ -198,6 +198,36 @@ Result<Woven_ball> weave_and_resolve(const Quad_surface& ball, const std::string
   return b;
 }
 
+/// `weave_and_resolve()` for a fixed `ball` whose loops cross themselves:
+/// `paired_mesh_of_ball()` (the layer of paired elements, the weave of its
+/// front, §5 on that weave); the ball's nodes are the mesh's first.
+template <class WeavingPolicy, class Visitor>
+Result<Woven_ball> paired_weave_and_resolve(const Quad_surface& ball, const std::string& what,
+                                            const WeavingPolicy& policy, const Make_hex_mesh_options& options,
+                                            Visitor& visitor, Paired_elements_report& paired) {
+  Paired_ball pb;
+  std::map<std::string, double> seconds;
+  const Status st = paired_mesh_of_ball(ball, what, policy, options, visitor, [](bool) {}, pb, seconds);
+  paired = pb.paired;
+  if (!st.ok()) return st;
+  Woven_ball b;
+  b.weave = pb.weave;
+  b.degeneracies = pb.degeneracies;
+  b.mesh = std::move(pb.mesh);
+  b.mesh_of.resize(ball.points.size());
+  for (std::size_t v = 0; v < b.mesh_of.size(); ++v) b.mesh_of[v] = int(v);
+  return b;
+}
+
+/// true when a fixed `ball` (`stc` its loops) needs the paired elements:
+/// its loops cross themselves, and nothing else stops it (an even count, no
+/// node in two quads), and `options` allow them
+inline bool needs_paired_elements(const Quad_surface& ball, const Surface_stc& stc,
+                                  const Make_hex_mesh_options& options) {
+  return options.fixed_surface && options.fixed_surface_pairs && !stc.self_intersection_quads.empty() &&
+         ball.quads.size() % 2 == 0 && doublet_nodes(ball).empty();
+}
+
 /// One try of `make_hex_mesh_of_handlebody()` on the unit-frame `surface`
 /// (its loops already simplified): the cut without the loops `banned`,
 /// the ball meshed with its discs frozen, the discs glued back, the finish.
@@ -232,7 +262,8 @@ Result<Make_hex_mesh_result> mesh_cut_solid(Quad_surface& surface, std::size_t g
   for (std::size_t v = 0; v < ball_map.size(); ++v) ball_map[v] = int(v);
   std::vector<std::array<int, 4>> disc_quads = cut.frozen_quads;
   const Surface_stc stc = compute_surface_stc(ball);
-  if (!stc.self_intersection_quads.empty() || ball.quads.size() % 2 != 0 || !doublet_nodes(ball).empty()) {
+  const bool paired = needs_paired_elements(ball, stc, options);
+  if (!paired && (!stc.self_intersection_quads.empty() || ball.quads.size() % 2 != 0 || !doublet_nodes(ball).empty())) {
     if (options.fixed_surface)
       return Error(Error_kind::cannot_mesh, "cannot mesh the fixed surface: the loops of the cut solid "
                                             "self-intersect or it has a node in only two quads");
@@ -255,7 +286,9 @@ Result<Make_hex_mesh_result> mesh_cut_solid(Quad_surface& surface, std::size_t g
   cheap = false;
   // paper section 5 on the ball: its boundary (the discs' copies included)
   // stays as it is, so the copies still match
-  Result<Woven_ball> woven = weave_and_resolve(ball, "the cut solid", policy, options, visitor);
+  Result<Woven_ball> woven = paired ? paired_weave_and_resolve(ball, "the cut solid", policy, options, visitor, r.paired)
+                                    : weave_and_resolve(ball, "the cut solid", policy, options, visitor);
+  if (paired) r.route = Mesh_route::paired_elements;
   if (!woven) return woven.error();
   r.weave = woven.value().weave;
   r.degeneracies = woven.value().degeneracies;

@@ -781,48 +781,55 @@ struct Make_hex_mesh_result {
 };
 
 namespace internal {
-/// `make_hex_mesh()` on a fixed `surface` (unit frame) whose loops cross
-/// themselves: the layer of paired elements (paired_elements.h), the weave
-/// of its front with `policy`, §5 on that weave against the front (so that
-/// its boundary is the front, node for node), then `finish_hex_mesh()` of
-/// the whole against `surface`. Fills `r` (mesh, weave, degeneracies,
-/// finish, seconds, route, paired); calls `event` for the weave and the
-/// start of the finish.
-template <class WeavingPolicy, class Visitor, class Event>
-Status mhm_paired_route(const Quad_surface& surface, const WeavingPolicy& policy,
-                        const Make_hex_mesh_options& options, Visitor& visitor, Make_hex_mesh_result& r,
-                        const Event& event) {
-  const std::string prefix = "make_hex_mesh: cannot mesh the fixed surface: ";
+/// A fixed ball meshed through the layer of paired elements
+/// (`paired_mesh_of_ball()`): `mesh` has the ball's nodes first, node for
+/// node, and its boundary is the ball.
+struct Paired_ball {
+  Hex_mesh mesh;
+  Weave_report weave;                ///< the weave of the layer's front
+  Degeneracy_report degeneracies;    ///< what that weave left for §5
+  Paired_elements_report paired;     ///< the layer
+};
+
+/// The layer of paired elements on the fixed `ball` (unit frame, loops
+/// crossing themselves; paired_elements.h), the weave of its front with
+/// `policy`, and §5 on that weave against the front (so that its boundary is
+/// the front node for node), joined to the layer. `what` names the ball in
+/// the messages. `on_weave(false)` / `on_weave(true)` are called before and
+/// after the weave, with `out` holding the weave's mesh after it.
+template <class WeavingPolicy, class Visitor, class On_weave>
+Status paired_mesh_of_ball(const Quad_surface& ball, const std::string& what, const WeavingPolicy& policy,
+                           const Make_hex_mesh_options& options, Visitor& visitor, const On_weave& on_weave,
+                           Paired_ball& out, std::map<std::string, double>& seconds) {
+  const std::string prefix = "cannot mesh the fixed surface of " + what + ": ";
   double t = mhm_now();
-  r.route = Mesh_route::paired_elements;
-  Result<Paired_layer> built = paired_layer(surface);
+  Result<Paired_layer> built = paired_layer(ball);
   if (!built) return Error(built.error().kind, prefix + built.error().message);
   Paired_layer& layer = built.value();
-  r.paired.pairs = layer.pairs;
-  r.paired.construction_hexes = layer.mesh.hexes.size();
-  r.paired.front_quads = layer.front.quads.size();
+  out.paired.pairs = layer.pairs;
+  out.paired.construction_hexes = layer.mesh.hexes.size();
+  out.paired.front_quads = layer.front.quads.size();
   const Surface_stc front_stc = compute_surface_stc(layer.front);
-  r.paired.front_loops = front_stc.loops.size();
+  out.paired.front_loops = front_stc.loops.size();
   if (!front_stc.self_intersection_quads.empty())  // the construction guarantees simple loops
     return Error(Error_kind::internal, prefix + "the front of the paired-element layer has " +
                                            std::to_string(front_stc.self_intersection_quads.size()) +
                                            " self-intersection quads");
-  r.seconds["paired_layer"] = mhm_now() - t;
+  seconds["paired_layer"] += mhm_now() - t;
 
   t = mhm_now();
-  event(Pipeline_stage::weave, false);
+  on_weave(false);
   Weave_result w = weave(layer.front, policy, options.weave, visitor);
-  r.weave = w.report;
-  r.degeneracies = w.degeneracies;
-  r.mesh = w.mesh;  // what the stage visitor sees: the front's weave
-  r.seconds["weave"] = mhm_now() - t;
-  event(Pipeline_stage::weave, true);
+  out.weave = w.report;
+  out.degeneracies = w.degeneracies;
+  out.mesh = w.mesh;  // what the stage visitor sees: the front's weave
+  seconds["weave"] += mhm_now() - t;
+  on_weave(true);
   if (!w.report.complete)
     return Error(Error_kind::cannot_mesh,
                  prefix + "the weave of the paired-element layer's front did not complete: " + w.report.message);
 
-  // §5 on the front's weave, against the front: its boundary must be the
-  // front node for node before it is joined to the layer
+  // §5 on the front's weave, against the front
   t = mhm_now();
   if (w.degeneracies.total() > 0) {
     Resolve_options ro;
@@ -841,10 +848,10 @@ Status mhm_paired_route(const Quad_surface& surface, const WeavingPolicy& policy
                      (inner.problems.empty() ? std::string("invalid") : inner.problems.front()) + ")");
   Result<std::vector<int>> fmap = surface_node_map(w.mesh, layer.front);
   if (!fmap) return Error(Error_kind::internal, prefix + fmap.error().message);
-  r.paired.inner_hexes = w.mesh.hexes.size();
-  r.seconds["resolve"] = mhm_now() - t;
+  out.paired.inner_hexes = w.mesh.hexes.size();
+  seconds["resolve"] += mhm_now() - t;
 
-  // the whole: the layer (its nodes, the surface's first) and the inner mesh
+  // the layer (its nodes, the ball's first) and the inner mesh
   Hex_mesh& M = layer.mesh;
   tag_new_hexes(M, Hex_origin::paired_layer);
   std::vector<int> to_mesh(w.mesh.points.size(), -1);
@@ -860,14 +867,45 @@ Status mhm_paired_route(const Quad_surface& surface, const WeavingPolicy& policy
     for (int k = 0; k < 8; ++k) g[std::size_t(k)] = to_mesh[std::size_t(h[std::size_t(k)])];
     M.hexes.push_back(g);
   }
+  tag_new_hexes(M, Hex_origin::weave);
   M.on_surface.assign(M.points.size(), 0);
-  for (std::size_t v = 0; v < surface.points.size(); ++v) M.on_surface[v] = 1;
+  for (std::size_t v = 0; v < ball.points.size(); ++v) M.on_surface[v] = 1;
+  out.mesh = std::move(M);
+  return Status();
+}
+
+/// `make_hex_mesh()` on a fixed `surface` (unit frame) whose loops cross
+/// themselves: `paired_mesh_of_ball()`, then `finish_hex_mesh()` of the
+/// whole against `surface`. Fills `r` (mesh, weave, degeneracies, finish,
+/// seconds, route, paired); calls `event` for the weave and the start of
+/// the finish.
+template <class WeavingPolicy, class Visitor, class Event>
+Status mhm_paired_route(const Quad_surface& surface, const WeavingPolicy& policy,
+                        const Make_hex_mesh_options& options, Visitor& visitor, Make_hex_mesh_result& r,
+                        const Event& event) {
+  r.route = Mesh_route::paired_elements;
+  Paired_ball b;
+  const Status st = paired_mesh_of_ball(
+      surface, "the part", policy, options, visitor,
+      [&](bool done) {
+        if (done) {
+          r.weave = b.weave;
+          r.degeneracies = b.degeneracies;
+          r.mesh = b.mesh;
+          r.paired = b.paired;
+        }
+        event(Pipeline_stage::weave, done);
+      },
+      b, r.seconds);
+  r.paired = b.paired;
+  if (!st.ok()) return Error(st.kind, "make_hex_mesh: " + st.message);
   std::vector<int> identity(surface.points.size());
   for (std::size_t v = 0; v < identity.size(); ++v) identity[v] = int(v);
-
   event(Pipeline_stage::finish, false);
-  r.mesh = std::move(M);
-  r.finish = finish_hex_mesh(r.mesh, surface, Degeneracy_report(), identity, options.finish);
+  r.mesh = std::move(b.mesh);
+  // the front weave's degeneracies decide the automatic padding, as after
+  // the weave of a ball (resolving again finds none left)
+  r.finish = finish_hex_mesh(r.mesh, surface, b.degeneracies, identity, options.finish);
   for (const auto& kv : r.finish.seconds) r.seconds[kv.first] += kv.second;
   return Status();
 }

@@ -564,7 +564,8 @@ Result<Meshed_ball> mesh_piece(const Quad_surface& s, const Slab_cut& cut, std::
   std::iota(b.ball_map.begin(), b.ball_map.end(), 0);
   const std::string piece = "piece " + std::to_string(r + 1) + " of the cut";
   const Surface_stc stc = compute_surface_stc(b.ball);
-  if (!stc.self_intersection_quads.empty() || b.ball.quads.size() % 2 != 0 || !doublet_nodes(b.ball).empty()) {
+  const bool paired = needs_paired_elements(b.ball, stc, options);
+  if (!paired && (!stc.self_intersection_quads.empty() || b.ball.quads.size() % 2 != 0 || !doublet_nodes(b.ball).empty())) {
     if (options.fixed_surface)
       return Error(Error_kind::cannot_mesh, "cannot mesh the fixed surface: the loops of " + piece +
                                                 " self-intersect, its quad count is odd or it has a node in only two quads");
@@ -582,7 +583,9 @@ Result<Meshed_ball> mesh_piece(const Quad_surface& s, const Slab_cut& cut, std::
   if (!flat.empty())
     return Error(Error_kind::cannot_mesh, "the loop simplification of " + piece + " left a flat corner: " + flat);
   cheap = false;
-  Result<Woven_ball> woven = weave_and_resolve(b.ball, piece, policy, options, visitor);
+  Paired_elements_report paired_report;
+  Result<Woven_ball> woven = paired ? paired_weave_and_resolve(b.ball, piece, policy, options, visitor, paired_report)
+                                    : weave_and_resolve(b.ball, piece, policy, options, visitor);
   if (!woven) return woven.error();
   b.weave = woven.value().weave;
   b.degeneracies = woven.value().degeneracies;

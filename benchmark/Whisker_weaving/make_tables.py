@@ -51,6 +51,19 @@ TABLES = {
               "script's own notes below).",
               [PY, "benchmark/Whisker_weaving/speed_table.py", "BUILD", "--no-title", "--sizes", "1k,6k",
                "--threads", "2", "--parts"] + HELDOUT, False),
+    "fixed_surface": ("fixed_surface.md", "A fixed surface: the paired-element route next to the modified surface (issue 21)",
+                      "The `whisker_weave` program on each input with `--fixed-surface` (the surface kept bit for "
+                      "bit; loops crossing themselves go through the layer of paired elements, paired_elements.h) "
+                      "and without it (loop simplification may change the surface), one thread. `hexcheck "
+                      "--surface INPUT` = the independent checker against the input itself, without "
+                      "`--allow-modified-surface`. Bound = the sine of the input's largest quad corner angle, "
+                      "above which no hex on that corner can be. The real parts are few: each takes minutes "
+                      "on this route. filleted_box is a held-out part.",
+                      [PY, "benchmark/Whisker_weaving/fixed_surface_table.py", "BUILD", "SHARED/tools/hexcheck.py",
+                       "--timeout", "1200", "--"] + [f"{DATA}/corpus/small/{n}.off" for n in (
+                           "eppstein", "fig10", "geode_template", "octagonal_spindle", "schneiders_pyramid",
+                           "tetra_dice")] + [f"{DATA}/corpus/good/box_3x4x5.off", f"{DATA}/corpus/good/bent_pipe.off",
+                                             f"{DATA}/heldout/filleted_box.off"], True),
     "solids": ("solids.md", "Several bodies in one input (solids.h)",
                "Inputs of several closed components (`test/Whisker_weaving/data/multi`, made by its "
                "`make_multi.py`): the components validated one by one, told apart by containment and "

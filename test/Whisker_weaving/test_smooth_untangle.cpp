@@ -13,11 +13,17 @@
 
 #include "test_util_blocks.h"
 
+#include <algorithm>
 #include <array>
+#include <chrono>
 #include <cmath>
 #include <cstring>
 #include <functional>
+#include <mutex>
 #include <random>
+#include <stdexcept>
+#include <string>
+#include <thread>
 #include <vector>
 
 namespace WW = CGAL::Whisker_weaving;
@@ -763,4 +769,251 @@ TEST_CASE("smooth reports its progress when asked, and the same result as withou
   CHECK(sweeps == ra.iterations);
   CHECK(passes >= 1);
   CHECK(a.points == b.points);
+}
+
+// ---- parallel_chunks() on the persistent workers of Chunk_pool
+
+namespace {
+
+struct Chunk_record {
+  std::size_t b, e;
+  int t;
+  std::thread::id thread;
+};
+
+// the chunks one parallel_chunks() call ran, sorted by chunk number
+std::vector<Chunk_record> record_chunks(std::size_t n, int nthreads, std::size_t min_items = 2) {
+  std::mutex m;
+  std::vector<Chunk_record> seen;
+  HG::parallel_chunks(n, nthreads, [&](std::size_t b, std::size_t e, int t) {
+    std::lock_guard<std::mutex> lock(m);
+    seen.push_back({b, e, t, std::this_thread::get_id()});
+  }, min_items);
+  std::sort(seen.begin(), seen.end(), [](const Chunk_record& a, const Chunk_record& c) { return a.t < c.t; });
+  return seen;
+}
+
+}  // namespace
+
+TEST_CASE("parallel_chunks: the chunks of the former per-call threads, chunk 0 on the caller", "[smooth][untangle]") {
+  for (int T : {2, 3, 8})
+    for (std::size_t n : {std::size_t(2), std::size_t(5), std::size_t(7), std::size_t(1000), std::size_t(1001)}) {
+      INFO("n " << n << ", " << T << " threads");
+      const std::vector<Chunk_record> seen = record_chunks(n, T);
+      REQUIRE(seen.size() == std::size_t(T));  // every chunk once, empty ones too
+      const std::size_t chunk = (n + std::size_t(T) - 1) / std::size_t(T);
+      std::vector<int> hits(n, 0);
+      for (int t = 0; t < T; ++t) {
+        const Chunk_record& c = seen[std::size_t(t)];
+        CHECK(c.t == t);
+        CHECK(c.b == (std::min)(n, chunk * std::size_t(t)));
+        CHECK(c.e == (std::min)(n, c.b + chunk));
+        for (std::size_t i = c.b; i < c.e; ++i) ++hits[i];
+        if (t > 0) CHECK(c.thread != seen[0].thread);  // on a worker
+      }
+      CHECK(seen[0].thread == std::this_thread::get_id());
+      CHECK(std::count(hits.begin(), hits.end(), 1) == std::ptrdiff_t(n));
+    }
+  // below min_items (or with one thread): one chunk, on the caller
+  const std::vector<Chunk_record> alone = record_chunks(100, 4, 2048);
+  REQUIRE(alone.size() == 1);
+  CHECK((alone[0].b == 0 && alone[0].e == 100 && alone[0].t == 0));
+  CHECK(alone[0].thread == std::this_thread::get_id());
+}
+
+TEST_CASE("parallel_chunks keeps its workers from one call to the next", "[smooth][untangle]") {
+  // the per-call threads of the former code had a new id every call
+  const std::vector<Chunk_record> a = record_chunks(64, 3), b = record_chunks(64, 3);
+  REQUIRE((a.size() == 3 && b.size() == 3));
+  CHECK(a[1].thread == b[1].thread);
+  CHECK(a[2].thread == b[2].thread);
+  CHECK(a[1].thread != a[2].thread);
+  // fewer threads: the first workers; more: the pool grows, the first ones stay
+  const std::vector<Chunk_record> c = record_chunks(64, 2), d = record_chunks(64, 5);
+  CHECK(c[1].thread == a[1].thread);
+  REQUIRE(d.size() == 5);
+  CHECK(d[1].thread == a[1].thread);
+  CHECK(d[2].thread == a[2].thread);
+}
+
+TEST_CASE("parallel_chunks inside a parallel_chunks body runs its chunks on that thread", "[smooth][untangle]") {
+  const int T = 3;
+  const std::size_t n = 30, m = 10;
+  std::mutex mu;
+  std::vector<std::vector<Chunk_record>> inner(T);
+  std::vector<std::thread::id> outer(T);
+  std::vector<long> sums(T, 0);
+  HG::parallel_chunks(n, T, [&](std::size_t, std::size_t, int t) {
+    outer[std::size_t(t)] = std::this_thread::get_id();
+    HG::parallel_chunks(m, T, [&](std::size_t b, std::size_t e, int u) {
+      {
+        std::lock_guard<std::mutex> lock(mu);
+        inner[std::size_t(t)].push_back({b, e, u, std::this_thread::get_id()});
+      }
+      for (std::size_t i = b; i < e; ++i) sums[std::size_t(t)] += long(i);
+    }, 2);
+  }, 2);
+  for (int t = 0; t < T; ++t) {
+    INFO("outer chunk " << t);
+    REQUIRE(inner[std::size_t(t)].size() == std::size_t(T));
+    for (int u = 0; u < T; ++u) {
+      const Chunk_record& c = inner[std::size_t(t)][std::size_t(u)];  // in chunk order: one after the other
+      CHECK(c.t == u);
+      CHECK(c.b == std::size_t(4 * u));
+      CHECK(c.e == (std::min)(m, std::size_t(4 * u + 4)));
+      CHECK(c.thread == outer[std::size_t(t)]);
+    }
+    CHECK(sums[std::size_t(t)] == 45);
+  }
+  // and the pool works normally afterwards
+  CHECK(record_chunks(9, 3).size() == 3);
+}
+
+TEST_CASE("an exception in a chunk comes out of parallel_chunks once every chunk has finished", "[smooth][untangle]") {
+  std::vector<int> done(4, 0);
+  bool thrown = false;
+  try {
+    HG::parallel_chunks(40, 4, [&](std::size_t, std::size_t, int t) {
+      if (t == 2) throw std::runtime_error("chunk 2");
+      std::this_thread::sleep_for(std::chrono::milliseconds(t == 3 ? 50 : 0));
+      done[std::size_t(t)] = 1;
+    }, 2);
+  } catch (const std::runtime_error& e) {
+    thrown = std::string(e.what()) == "chunk 2";
+  }
+  CHECK(thrown);
+  CHECK(done == std::vector<int>({1, 1, 0, 1}));  // the slow chunk 3 had finished
+  // the pool is still usable
+  CHECK(record_chunks(40, 4).size() == 4);
+}
+
+TEST_CASE("parallel_chunks from several threads at once: each gets its chunks, and its pool ends with it",
+          "[smooth][untangle]") {
+  // as make_hex_meshes() does with solids on threads of their own
+  const int callers = 3, T = 3, rounds = 200;
+  std::vector<long> totals(callers, 0);
+  std::vector<std::thread> threads;
+  for (int c = 0; c < callers; ++c)
+    threads.emplace_back([&totals, c] {
+      for (int r = 0; r < rounds; ++r) {
+        std::vector<long> part(T, 0);
+        HG::parallel_chunks(1000, T, [&](std::size_t b, std::size_t e, int t) {
+          for (std::size_t i = b; i < e; ++i) part[std::size_t(t)] += long(i) + c;
+        }, 2);
+        for (long p : part) totals[std::size_t(c)] += p;
+      }
+    });
+  for (auto& th : threads) th.join();  // returns: the callers' pools were shut down at their end
+  for (int c = 0; c < callers; ++c) CHECK(totals[std::size_t(c)] == long(rounds) * (499500L + 1000L * c));
+}
+
+TEST_CASE("smooth's cache of scaled Jacobians stays exact when its moves reuse what acceptable() measured",
+          "[smooth]") {
+  // a move accepted by acceptable() writes the scaled Jacobians it measured
+  // into the cache instead of measuring them again; the cache must equal a
+  // fresh measure of every hex, bit for bit, after each stage
+  for (bool keep_mean : {true, false}) {
+    INFO("keep_mean " << keep_mean);
+    WW::Hex_mesh m = WW::make_block_mesh(12, 12, 12, cylinder_sector);
+    WW::scramble_interior_nodes(m, keep_mean ? 0.3 : 0.6, 71);
+    REQUIRE((inverted_count(m) == 0) == keep_mean);  // the second mesh is tangled: node_local_quality's rule
+    WW::Smooth_options o;
+    o.iterations = 4;
+    o.optimize_passes = 2;
+    o.optimize_threshold = 0.9;
+    o.threads = 2;
+    WW::Smooth_report rep;
+    HG::Smooth_set_up set_up;
+    REQUIRE(HG::smooth_set_up(m, 2, rep, set_up));
+    HG::Smoother s(std::move(set_up), m, o, rep, 2);
+    s.prepare_guarded_moves();
+    CHECK(s.keep_mean == keep_mean);
+    auto cache_exact = [&] {
+      std::vector<double> fresh;
+      HG::sj_stats(m, 1, &fresh);
+      return fresh.size() == s.sj.size() && std::memcmp(fresh.data(), s.sj.data(), fresh.size() * sizeof(double)) == 0;
+    };
+    s.guarded_sweeps();
+    CHECK(rep.moves_accepted > 100);
+    CHECK(cache_exact());
+    s.local_optimisation();
+    CHECK(cache_exact());
+  }
+  // the local optimisation alone (its moves need a valid neighbourhood)
+  WW::Hex_mesh m = WW::make_block_mesh(16, 16, 16, cylinder_sector);
+  WW::scramble_interior_nodes(m, 0.3, 31);
+  REQUIRE(inverted_count(m) == 0);
+  WW::Smooth_options o;
+  o.iterations = 0;
+  o.optimize_passes = 2;
+  o.optimize_threshold = 0.9;
+  o.threads = 2;
+  WW::Smooth_report rep;
+  HG::Smooth_set_up set_up;
+  REQUIRE(HG::smooth_set_up(m, 2, rep, set_up));
+  HG::Smoother s(std::move(set_up), m, o, rep, 2);
+  s.prepare_guarded_moves();
+  s.local_optimisation();
+  CHECK(rep.optimize_moves > 100);
+  std::vector<double> fresh;
+  HG::sj_stats(m, 1, &fresh);
+  CHECK(std::memcmp(fresh.data(), s.sj.data(), fresh.size() * sizeof(double)) == 0);
+}
+
+TEST_CASE("acceptable() stopping at the deciding hex answers as measuring every hex", "[smooth]") {
+  for (bool keep_mean : {true, false}) {
+    INFO("keep_mean " << keep_mean);
+    WW::Hex_mesh m = WW::make_block_mesh(8, 8, 8, shell_sector);
+    WW::scramble_interior_nodes(m, keep_mean ? 0.3 : 0.6, 72);
+    WW::Smooth_options o;
+    o.threads = 1;
+    WW::Smooth_report rep;
+    HG::Smooth_set_up set_up;
+    REQUIRE(HG::smooth_set_up(m, 1, rep, set_up));
+    HG::Smoother s(std::move(set_up), m, o, rep, 1);
+    s.prepare_guarded_moves();
+    REQUIRE(s.keep_mean == keep_mean);
+    std::mt19937 rng(5);
+    std::uniform_real_distribution<double> U(-1, 1);
+    std::size_t yes = 0, no = 0;
+    std::vector<double> at;
+    for (std::size_t v : s.free_nodes) {
+      const std::pair<int, double> q0 = s.cached_quality(v);
+      const double s0 = s.cached_sum(v);
+      const WW::Point_3d p0 = m.points[v];
+      for (int k = 0; k < 6; ++k) {
+        // towards the edge average (often accepted), or a random step of 0.003 to 0.3
+        const double r = 0.003 * std::pow(10.0, k % 3);
+        const WW::Point_3d a = s.edge_average(v);
+        const double f = 0.5 * (k + 1);
+        m.points[v] = k < 2 ? WW::Point_3d{{p0[0] + f * (a[0] - p0[0]), p0[1] + f * (a[1] - p0[1]),
+                                           p0[2] + f * (a[2] - p0[2])}}
+                            : WW::Point_3d{{p0[0] + r * U(rng), p0[1] + r * U(rng), p0[2] + r * U(rng)}};
+        // the rule on every hex (the former code)
+        int bad = 0;
+        double mn = 2.0, sum = 0;
+        std::vector<double> full;
+        for (std::size_t j = s.adj.begin(v); j < s.adj.end(v); ++j) {
+          const double x = HG::hex_scaled_jacobian(m, std::size_t(s.adj.hexes[j]));
+          full.push_back(x);
+          if (!(x > 0)) ++bad;
+          mn = (std::min)(mn, x);
+          sum += x;
+        }
+        const bool expected = keep_mean ? bad == 0 && mn >= q0.second && sum >= s0
+                                        : bad < q0.first || (bad == q0.first && mn >= q0.second);
+        bool measured = false;
+        const bool got = s.acceptable(v, q0, s0, at, measured);
+        CHECK(got == expected);
+        if (got) {
+          CHECK(measured);
+          CHECK((at.size() == full.size() && std::memcmp(at.data(), full.data(), full.size() * sizeof(double)) == 0));
+        }
+        (expected ? yes : no) += 1;
+      }
+      m.points[v] = p0;
+    }
+    CHECK(yes > 20);  // both answers were exercised
+    CHECK(no > 20);
+  }
 }

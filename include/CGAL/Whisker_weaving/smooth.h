@@ -261,25 +261,44 @@ struct Smoother : Smooth_set_up {
       sj[h] = hex_scaled_jacobian(mesh, h);
     }
   }
-  /// acceptance rule of a move of v, given the quality before the move
-  /// (and, with keep_mean, the sum of the incident scaled Jacobians before)
-  bool acceptable(std::size_t v, std::pair<int, double> before, double sum_before) const {
+  /// `update_flags()` from the scaled Jacobians `at[j - adj.begin(v)]` of
+  /// the hexes around v that `acceptable()` measured at v's position
+  void update_flags(std::size_t v, const std::vector<double>& at) {
+    for (std::size_t j = adj.begin(v); j < adj.end(v); ++j)
+      sj[static_cast<std::size_t>(adj.hexes[j])] = at[j - adj.begin(v)];
+  }
+  /// Acceptance rule of a move of v, given the quality before the move
+  /// (and, with keep_mean, the sum of the incident scaled Jacobians before).
+  /// With `smart`, a refused move stops at the first hex that decides it
+  /// (the count of inverted hexes only grows and the minimum only falls,
+  /// hex by hex); an accepted one leaves the scaled Jacobians of the hexes
+  /// around v in `at` (in adjacency order, for `update_flags()`) and sets
+  /// `measured`. The answer is that of measuring every hex.
+  bool acceptable(std::size_t v, std::pair<int, double> before, double sum_before, std::vector<double>& at,
+                  bool& measured) const {
+    measured = false;
     if (!opt.smart) return node_invalid_count(mesh, adj, v) <= before.first;
-    if (keep_mean) {
-      int bad = 0;
-      double mn = 2.0, sum = 0;
-      Vec3 q[8];
-      for (std::size_t k = adj.begin(v); k < adj.end(v); ++k) {
-        gather_hex(mesh.points, mesh.hexes[static_cast<std::size_t>(adj.hexes[k])], q);
-        const double x = hex_scaled_jacobian(q);
-        if (!(x > 0)) ++bad;
-        mn = (std::min)(mn, x);
+    const std::size_t b = adj.begin(v), e = adj.end(v);
+    at.resize(e - b);
+    int bad = 0;
+    double mn = 2.0, sum = 0;
+    Vec3 q[8];
+    for (std::size_t k = b; k < e; ++k) {
+      gather_hex(mesh.points, mesh.hexes[static_cast<std::size_t>(adj.hexes[k])], q);
+      const double x = hex_scaled_jacobian(q);
+      at[k - b] = x;
+      if (!(x > 0)) ++bad;
+      mn = (std::min)(mn, x);
+      if (keep_mean) {  // bad == 0 && mn >= before.second && sum >= sum_before
+        if (bad > 0 || !(mn >= before.second)) return false;
         sum += x;
+      } else if (bad > before.first || (bad == before.first && !(mn >= before.second))) {
+        return false;  // not (bad < before.first || (bad == before.first && mn >= before.second))
       }
-      return bad == 0 && mn >= before.second && sum >= sum_before;
     }
-    auto q = node_local_quality(mesh, adj, v);
-    return q.first < before.first || (q.first == before.first && q.second >= before.second);
+    measured = true;
+    if (keep_mean) return sum >= sum_before;
+    return bad < before.first || mn >= before.second;  // bad <= before.first here
   }
   /// no node of a hex of v moved after `step`
   bool unchanged_since(std::size_t v, std::size_t step) const {
@@ -314,11 +333,16 @@ struct Smoother : Smooth_set_up {
     const double s0 = keep_mean ? cached_sum(v) : 0.0;
     bool ok = false;
     double f = 1.0;
+    thread_local std::vector<double> at;  // the incident scaled Jacobians measured by acceptable()
     for (int tr = 0; tr < 3 && !ok; ++tr, f *= 0.5) {
       mesh.points[v] = add(p0, scale(d, f));
-      if (acceptable(v, q0, s0)) {
+      bool measured = false;
+      if (acceptable(v, q0, s0, at, measured)) {
         ok = true;
-        update_flags(v);
+        if (measured)
+          update_flags(v, at);
+        else
+          update_flags(v);
         tmax[t] = (std::max)(tmax[t], f * len);
       }
     }
@@ -378,6 +402,10 @@ struct Smoother : Smooth_set_up {
       h += std::sqrt(norm2(sub(mesh.points[static_cast<std::size_t>(enb[k])], p0)));
     h /= static_cast<double>((std::max)(std::size_t(1), eoff[v + 1] - eoff[v]));
     std::size_t moved = 0;
+    // the incident scaled Jacobians at the last accepted position (when
+    // acceptable() measured them) and those of the current trial
+    thread_local std::vector<double> accepted_at, trial_at;
+    bool accepted_measured = false;
     for (int step = 0; step < 4; ++step) {
       const Vec3 pc = mesh.points[v];
       Vec3 g{{0, 0, 0}};
@@ -399,9 +427,12 @@ struct Smoother : Smooth_set_up {
       for (int t = 0; t < 8 && !ok; ++t, s *= 0.5) {
         mesh.points[v] = sub(pc, scale(g, s / gn));
         double E1 = node_condition_energy(mesh, adj, v);
-        if (E1 < E0 && acceptable(v, q0, s0)) {
+        bool measured = false;
+        if (E1 < E0 && acceptable(v, q0, s0, trial_at, measured)) {
           ok = true;
           E0 = E1;
+          accepted_at.swap(trial_at);
+          accepted_measured = measured;
         }
       }
       if (!ok) {
@@ -410,7 +441,14 @@ struct Smoother : Smooth_set_up {
       }
       ++moved;
     }
-    update_flags(v);
+    // v is back at p0 (the cache holds its hexes there) or at the last
+    // accepted position
+    if (moved > 0) {
+      if (accepted_measured)
+        update_flags(v, accepted_at);
+      else
+        update_flags(v);
+    }
     return moved;
   }
 

@@ -61,8 +61,8 @@ struct Untangle_options {
   /// than this relative amount in one outer iteration
   double energy_tolerance = 1e-3;
   /// worker threads for the energy/gradient and the final pass on the worst
-  /// hexes (<= 0: all hardware threads); the final pass's result and the
-  /// gradients do not depend on it, the energy sums may in their last bits
+  /// hexes (<= 0: all hardware threads); the result does not depend on it
+  /// (the energies are summed in fixed blocks of hexes, bit for bit the same)
   int threads = 0;
   /// passes of the final local max-min optimisation of the worst hexes (0: none)
   int worst_passes = 8;

@@ -6,8 +6,8 @@
 /// \file internal/hex_geometry.h
 /// Internal helpers shared by `smooth()`, `untangle()` and
 /// `optimize_quality()`: corner Jacobians, a Verdict-style scaled Jacobian,
-/// node/hex adjacency, a small thread pool substitute (`parallel_chunks()` on
-/// `std::thread`), classes of nodes sharing no hex, a local max-min node optimiser, and the pieces common to
+/// node/hex adjacency, `parallel_chunks()` on a pool of persistent worker
+/// threads (`Chunk_pool`), classes of nodes sharing no hex, a local max-min node optimiser, and the pieces common to
 /// the two L-BFGS energies (free nodes, normalised frame, gradient gather,
 /// best-point tracker). Not part of the documented API.
 
@@ -19,14 +19,24 @@
 
 #include <algorithm>
 #include <array>
+#include <atomic>
 #include <chrono>
 #include <cmath>
+#include <condition_variable>
 #include <cstddef>
+#include <cstdint>
+#include <exception>
 #include <functional>
 #include <limits>
+#include <mutex>
 #include <thread>
 #include <utility>
 #include <vector>
+
+#if defined(__unix__) || defined(__APPLE__)
+#include <pthread.h>
+#include <signal.h>
+#endif
 
 namespace CGAL {
 namespace Whisker_weaving {
@@ -191,26 +201,206 @@ inline int thread_count(int requested) {
   return h == 0 ? 1 : static_cast<int>(h);
 }
 
-/// Runs `f(begin, end, thread_id)` on `nthreads` contiguous chunks of [0, n);
-/// on the calling thread alone when n is below `min_items` (the threads are
-/// started per call: the default suits items of a hex or two; items that each
-/// cost a node's neighbourhood pay for threads from a few dozen on).
+/// The persistent workers behind `parallel_chunks()`: started the first
+/// time a thread asks for more than one chunk, then waiting on a condition
+/// variable (after a short spin) for the next call, so an L-BFGS loop no
+/// longer starts and joins threads on every energy evaluation (3.7k calls
+/// on threads for a 5k-hex part, 8.4k for a 48k-hex one, --threads 2; the
+/// caller waited up to a third of their time for threads to start and
+/// finish on a loaded machine). One pool per calling thread
+/// (`of_this_thread()`): the solids of `make_hex_meshes()` meshed on threads
+/// of their own each get their own workers, as they got their own threads
+/// before; the pool is shut down (workers told to stop, then joined) when
+/// that thread ends, the main thread's at exit. Its workers are idle then:
+/// the thread that owns a pool is the only one handing it work, and it
+/// waits for the workers of a call before it returns.
+///
+/// The chunks are those of `parallel_chunks()`, chunk t on worker t (t >= 1)
+/// and chunk 0 on the calling thread. A call made while the thread already
+/// runs a chunk (a `parallel_chunks()` inside a `parallel_chunks()` body, on
+/// a worker or on the caller) runs its chunks one after the other on that
+/// thread, with the same bounds and chunk numbers. An exception thrown by a
+/// chunk is rethrown by the call once every chunk has finished (the first,
+/// in chunk order); if a worker cannot be started, the calling thread runs
+/// that worker's chunks itself.
+class Chunk_pool {
+ public:
+  /// the calling function: runs chunk `t`, [b, e), of the body `body`
+  using Invoker = void (*)(const void* body, std::size_t b, std::size_t e, int t);
+
+  Chunk_pool() = default;
+  Chunk_pool(const Chunk_pool&) = delete;
+  Chunk_pool& operator=(const Chunk_pool&) = delete;
+  ~Chunk_pool() {
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      stop_ = true;
+    }
+    wake_.notify_all();
+    for (auto& w : workers_) w.join();
+  }
+
+  /// the pool of the calling thread
+  static Chunk_pool& of_this_thread() {
+    thread_local Chunk_pool pool;
+    return pool;
+  }
+
+  /// true while the calling thread runs a chunk of a `parallel_chunks()` call
+  static bool& in_chunk() {
+    thread_local bool inside = false;
+    return inside;
+  }
+
+  /// Runs chunk t = [min(n, t chunk), min(n, t chunk + chunk)) of `body` for
+  /// t = 0 .. nthreads-1 (nthreads >= 2), chunk 0 on the calling thread;
+  /// returns when all have finished
+  void run(std::size_t n, std::size_t chunk, int nthreads, const void* body, Invoker invoke) {
+    const int wanted = nthreads - 1;
+    while (static_cast<int>(workers_.size()) < wanted)
+      if (!start_worker()) break;  // no thread: the calling thread runs the chunks of the missing workers
+    const int helpers = (std::min)(wanted, static_cast<int>(workers_.size()));
+    errors_.assign(static_cast<std::size_t>(nthreads), nullptr);
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      job_ = Job{body, invoke, n, chunk, helpers};
+      pending_.store(helpers, std::memory_order_relaxed);
+      generation_.store(generation_.load(std::memory_order_relaxed) + 1, std::memory_order_release);
+    }
+    if (helpers > 0) wake_.notify_all();
+    for (int t = 0; t < nthreads; ++t)
+      if (t == 0 || t > helpers) run_chunk(job_, t);
+    // wait for the workers: a short spin (the next call usually follows
+    // within microseconds), then the condition variable
+    for (int i = 0; i < spin_iterations && pending_.load(std::memory_order_acquire) > 0; ++i) pause();
+    if (pending_.load(std::memory_order_acquire) > 0) {
+      std::unique_lock<std::mutex> lock(mutex_);
+      done_.wait(lock, [this] { return pending_.load(std::memory_order_acquire) == 0; });
+    }
+    for (const std::exception_ptr& e : errors_)
+      if (e) std::rethrow_exception(e);
+  }
+
+ private:
+  struct Job {
+    const void* body = nullptr;
+    Invoker invoke = nullptr;
+    std::size_t n = 0, chunk = 0;
+    int helpers = 0;  ///< workers 1..helpers take part
+  };
+
+  /// spin iterations of a waiting thread before it blocks (a few µs: they
+  /// catch calls that follow each other at once, such as an energy's sum
+  /// and its gradient gather; 2000, about 40 µs, was no faster and cost CPU
+  /// time on a loaded machine)
+  static constexpr int spin_iterations = 200;
+
+  static void pause() {
+#if defined(__x86_64__) || defined(__i386__)
+    __builtin_ia32_pause();
+#else
+    std::this_thread::yield();
+#endif
+  }
+
+  /// Starts worker `workers_.size() + 1`; false when no thread could be
+  /// started. On POSIX systems the worker blocks the asynchronous signals
+  /// (all but those of a fault: SIGSEGV, SIGBUS, SIGFPE, SIGILL, SIGTRAP,
+  /// SIGSYS), so that a signal sent to the process is handled by a thread of
+  /// the program: a program that blocks a signal in its own thread for a
+  /// while (the CLI, around the renaming of its outputs) keeps it pending
+  /// until it unblocks it, as when the workers existed only during a call.
+  bool start_worker() {
+    const int id = static_cast<int>(workers_.size()) + 1;
+#if defined(__unix__) || defined(__APPLE__)
+    sigset_t blocked, old;
+    sigfillset(&blocked);
+    for (int sig : {SIGSEGV, SIGBUS, SIGFPE, SIGILL, SIGTRAP, SIGSYS}) sigdelset(&blocked, sig);
+    pthread_sigmask(SIG_BLOCK, &blocked, &old);  // inherited by the new thread
+#endif
+    bool started = true;
+    try {
+      workers_.emplace_back(&Chunk_pool::work, this, id);
+    } catch (...) {
+      started = false;
+    }
+#if defined(__unix__) || defined(__APPLE__)
+    pthread_sigmask(SIG_SETMASK, &old, nullptr);
+#endif
+    return started;
+  }
+
+  /// chunk t of `job` on this thread, its exception (if any) kept for the caller
+  void run_chunk(const Job& job, int t) {
+    const std::size_t b = (std::min)(job.n, job.chunk * static_cast<std::size_t>(t));
+    const std::size_t e = (std::min)(job.n, b + job.chunk);
+    bool& inside = in_chunk();
+    const bool was_inside = inside;
+    inside = true;
+    try {
+      job.invoke(job.body, b, e, t);
+    } catch (...) {
+      errors_[static_cast<std::size_t>(t)] = std::current_exception();
+    }
+    inside = was_inside;
+  }
+
+  /// worker `id` (1 ..): waits for a call it takes part in, runs its chunk
+  void work(int id) {
+    std::uint64_t seen = 0;
+    for (;;) {
+      for (int i = 0; i < spin_iterations && generation_.load(std::memory_order_acquire) == seen; ++i) pause();
+      Job job;
+      {
+        std::unique_lock<std::mutex> lock(mutex_);
+        wake_.wait(lock, [&] { return stop_ || generation_.load(std::memory_order_acquire) != seen; });
+        if (stop_) return;
+        seen = generation_.load(std::memory_order_relaxed);
+        job = job_;
+      }
+      if (id > job.helpers) continue;
+      run_chunk(job, id);
+      if (pending_.fetch_sub(1, std::memory_order_acq_rel) == 1) {
+        std::lock_guard<std::mutex> lock(mutex_);
+        done_.notify_one();
+      }
+    }
+  }
+
+  std::vector<std::thread> workers_;        ///< worker t is workers_[t - 1]
+  std::mutex mutex_;                        ///< guards job_, stop_ and the waits
+  std::condition_variable wake_, done_;     ///< a new call / the last worker finished
+  Job job_;                                 ///< the current call
+  std::atomic<std::uint64_t> generation_{0};  ///< number of calls so far
+  std::atomic<int> pending_{0};             ///< workers of the current call not finished yet
+  bool stop_ = false;                       ///< shutting down
+  std::vector<std::exception_ptr> errors_;  ///< per chunk, of the current call
+};
+
+/// Runs `f(begin, end, thread_id)` on `nthreads` contiguous chunks of [0, n)
+/// (chunk t: [min(n, t c), min(n, t c + c)) with c = ceil(n / nthreads),
+/// on `Chunk_pool` worker t, chunk 0 on the calling thread); on the calling
+/// thread alone when n is below `min_items` (the default suits items of a
+/// hex or two; items that each cost a node's neighbourhood pay for the
+/// hand-over to the workers from a few dozen on). Inside a chunk of another
+/// call the chunks run one after the other on the calling thread.
 template <class F>
 void parallel_chunks(std::size_t n, int nthreads, const F& f, std::size_t min_items = 2048) {
   if (nthreads <= 1 || n < (std::max)(min_items, std::size_t(2))) {
     f(std::size_t(0), n, 0);
     return;
   }
-  std::vector<std::thread> pool;
-  pool.reserve(static_cast<std::size_t>(nthreads - 1));
   const std::size_t chunk = (n + static_cast<std::size_t>(nthreads) - 1) / static_cast<std::size_t>(nthreads);
-  for (int t = 1; t < nthreads; ++t) {
-    std::size_t b = (std::min)(n, chunk * static_cast<std::size_t>(t));
-    std::size_t e = (std::min)(n, b + chunk);
-    pool.emplace_back([&f, b, e, t] { f(b, e, t); });
+  if (Chunk_pool::in_chunk()) {  // nested: the same chunks, here
+    for (int t = 0; t < nthreads; ++t) {
+      const std::size_t b = (std::min)(n, chunk * static_cast<std::size_t>(t));
+      f(b, (std::min)(n, b + chunk), t);
+    }
+    return;
   }
-  f(std::size_t(0), (std::min)(n, chunk), 0);
-  for (auto& th : pool) th.join();
+  Chunk_pool::of_this_thread().run(n, chunk, nthreads, &f, [](const void* body, std::size_t b, std::size_t e, int t) {
+    (*static_cast<const F*>(body))(b, e, t);
+  });
 }
 
 /// Quality of the neighbourhood of node v: number of incident hexes that are
@@ -601,17 +791,21 @@ class Free_node_hexes {
   /// its 8 corners, `gq` (zeroed) receives its gradient, and the kernel adds
   /// its energy to the running `sum` of the block of `sum_block` hexes it is
   /// in (it is not handed a per-hex subtotal, so each energy keeps its own
-  /// order of additions). A kernel returning false stops its thread; then
-  /// false is returned and the slots are partly stale. Otherwise `E` is the
-  /// sum of the block sums, in block order: the same for any thread count.
+  /// order of additions). A kernel returning false stops its thread, and the
+  /// other threads at their next block (the answer is false whatever they
+  /// would find); then false is returned and the slots are partly stale.
+  /// Otherwise `E` is the sum of the block sums, in block order: the same
+  /// for any thread count.
   template <class Kernel>
   bool sum_over_hexes(const Kernel& kernel, double& E) {
     const int T = (std::max)(nthreads_, 1);
     const std::size_t n = act_.size(), nblocks = (n + sum_block - 1) / sum_block;
     std::vector<double> part(nblocks, 0.0);
     std::vector<char> bad(static_cast<std::size_t>(T), 0);
+    std::atomic<bool> failed{false};
     parallel_chunks(nblocks, T, [&](std::size_t bb, std::size_t be, int t) {
       for (std::size_t blk = bb; blk < be; ++blk) {
+        if (failed.load(std::memory_order_relaxed)) return;
         double sum = 0;
         const std::size_t b = blk * sum_block, e = (std::min)(n, b + sum_block);
         for (std::size_t h = b; h < e; ++h) {
@@ -624,6 +818,7 @@ class Free_node_hexes {
           }
           if (!kernel(q, gq, sum)) {
             bad[static_cast<std::size_t>(t)] = 1;
+            failed.store(true, std::memory_order_relaxed);
             return;
           }
           double* out = &hgrad_[24 * h];

@@ -76,6 +76,10 @@ const char* usage_text =
     "                         elements (the report's route); exit 3 with the\n"
     "                         reason when meshing is impossible (a node in two\n"
     "                         quads), exit 1 for an odd quad count\n"
+    "  --paired-max-quads N   with --fixed-surface: the paired-element layer is\n"
+    "                         tried on surfaces of at most N quads (default 256;\n"
+    "                         0: any size; larger ones take tens of minutes and\n"
+    "                         are not yet meshed validly)\n"
     "  --policy default|none  local rules of the weave (none: the pure algorithm)\n"
     "  --padding N|auto       sheets of hexes added parallel to the surface after\n"
     "                         the weave, before smoothing: more hexes, better ones\n"
@@ -158,6 +162,7 @@ struct Options {
   int padding = -1;  // auto
   int plain_sweeps = -1;  // auto
   int threads = 0;  // 0: all hardware threads
+  long paired_max_quads = -1;  // --paired-max-quads (-1: the library's default)
 };
 
 double now() {
@@ -427,6 +432,14 @@ int main(int argc, char** argv) {
       opt.threads = int(x);
     } else if (a == "--fixed-surface") {
       opt.fixed_surface = true;
+    } else if (a == "--paired-max-quads") {
+      std::string v;
+      if (!value(v)) return usage_error("option --paired-max-quads needs a number of quads");
+      char* end = nullptr;
+      const long x = std::strtol(v.c_str(), &end, 10);
+      if (v.empty() || *end != '\0' || x < 0 || x > 100000000)
+        return usage_error("option --paired-max-quads needs a number of quads from 0 to 100000000, not '" + v + "'");
+      opt.paired_max_quads = long(x);
     } else if (a == "--quiet") {
       opt.quiet = true;
     } else if (a == "--progress") {
@@ -665,6 +678,7 @@ int main(int argc, char** argv) {
       t = now();
       say("meshing %zu regions\n", A.regions.size());
       WW::Make_hex_mesh_options mo;
+      if (opt.paired_max_quads >= 0) mo.paired_elements_max_quads = std::size_t(opt.paired_max_quads);
       mo.finish.padding = opt.padding;
       mo.finish.plain_sweeps = opt.plain_sweeps;
       mo.finish.threads = opt.threads;
@@ -761,6 +775,7 @@ int main(int argc, char** argv) {
       say("meshing %zu solids\n", d.solids.size());
       WW::Make_hex_mesh_options mo;
       mo.fixed_surface = opt.fixed_surface;
+      if (opt.paired_max_quads >= 0) mo.paired_elements_max_quads = std::size_t(opt.paired_max_quads);
       mo.finish.padding = opt.padding;
       mo.finish.plain_sweeps = opt.plain_sweeps;
       mo.finish.threads = opt.threads;
@@ -843,6 +858,7 @@ int main(int argc, char** argv) {
     // reports the stages before.
     WW::Make_hex_mesh_options mo;
     mo.fixed_surface = opt.fixed_surface;
+    if (opt.paired_max_quads >= 0) mo.paired_elements_max_quads = std::size_t(opt.paired_max_quads);
     mo.finish.padding = opt.padding;
     mo.finish.plain_sweeps = opt.plain_sweeps;
     mo.finish.threads = opt.threads;

@@ -221,11 +221,13 @@ Result<Woven_ball> paired_weave_and_resolve(const Quad_surface& ball, const std:
 
 /// true when a fixed `ball` (`stc` its loops) needs the paired elements:
 /// its loops cross themselves, and nothing else stops it (an even count, no
-/// node in two quads), and `options` allow them
+/// node in two quads), and `options` allow them (`fixed_surface_pairs`, the
+/// size limit `paired_elements_max_quads`)
 inline bool needs_paired_elements(const Quad_surface& ball, const Surface_stc& stc,
                                   const Make_hex_mesh_options& options) {
   return options.fixed_surface && options.fixed_surface_pairs && !stc.self_intersection_quads.empty() &&
-         ball.quads.size() % 2 == 0 && doublet_nodes(ball).empty();
+         ball.quads.size() % 2 == 0 && doublet_nodes(ball).empty() &&
+         (options.paired_elements_max_quads == 0 || ball.quads.size() <= options.paired_elements_max_quads);
 }
 
 /// One try of `make_hex_mesh_of_handlebody()` on the unit-frame `surface`

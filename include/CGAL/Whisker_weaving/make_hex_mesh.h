@@ -657,7 +657,8 @@ namespace internal {
 /// are self-intersections of their loops (`Error_kind::cannot_mesh`).
 /// `user_points`: the nodes in the caller's coordinates, for the message.
 inline Error fixed_surface_obstacle(const Quad_surface& surface, const std::vector<Point_3d>& user_points,
-                                    const Surface_stc& stc, const std::vector<int>& doublets) {
+                                    const Surface_stc& stc, const std::vector<int>& doublets,
+                                    const std::string& pairs_note = std::string()) {
   const std::string prefix = "make_hex_mesh: cannot mesh the fixed surface: ";
   if (surface.quads.size() % 2 != 0)
     return Error(Error_kind::odd_quad_count, prefix + "the quad count is odd (" +
@@ -673,7 +674,8 @@ inline Error fixed_surface_obstacle(const Quad_surface& surface, const std::vect
   }
   return Error(Error_kind::cannot_mesh, prefix + std::to_string(stc.self_intersection_quads.size()) +
                                             " quads are self-intersections of their loops, and weaving from "
-                                            "self-intersecting loops is not implemented (section 7 of the paper)");
+                                            "self-intersecting loops is not implemented (section 7 of the paper)" +
+                                            pairs_note);
 }
 }  // namespace internal
 
@@ -716,6 +718,11 @@ struct Make_hex_mesh_options {
   /// front, whose loops are simple (`Mesh_route::paired_elements`); false:
   /// fail with `Error_kind::cannot_mesh` instead
   bool fixed_surface_pairs = true;
+  /// the paired-element route is taken only for surfaces of at most this
+  /// many quads (0: any): on real parts (about 1000 quads) it takes tens of
+  /// minutes and does not give valid meshes yet (benchmark/Whisker_weaving/
+  /// fixed_surface.md), so a larger surface is refused at once instead
+  std::size_t paired_elements_max_quads = 256;
   /// options of the weave
   Weave_options weave;
   /// options of loop simplification
@@ -953,7 +960,9 @@ Result<Make_hex_mesh_result> make_hex_mesh(Quad_surface& surface, const WeavingP
   const bool odd = surface.quads.size() % 2 != 0;
   // a fixed surface whose only obstacle is loops crossing themselves
   const bool pairs = options.fixed_surface && options.fixed_surface_pairs && !odd && doublets.empty() &&
-                     !stc.self_intersection_quads.empty();
+                     !stc.self_intersection_quads.empty() &&
+                     (options.paired_elements_max_quads == 0 ||
+                      surface.quads.size() <= options.paired_elements_max_quads);
   if (pairs) {
     event(Pipeline_stage::surface, true);
     const Status st = internal::mhm_paired_route(surface, policy, options, visitor, r, event);
@@ -969,7 +978,14 @@ Result<Make_hex_mesh_result> make_hex_mesh(Quad_surface& surface, const WeavingP
   }
   if (!stc.self_intersection_quads.empty() || odd || !doublets.empty()) {
     if (options.fixed_surface) {
-      const Error e = internal::fixed_surface_obstacle(surface, original, stc, doublets);
+      const std::string note =
+          options.fixed_surface_pairs && options.paired_elements_max_quads > 0 &&
+                  surface.quads.size() > options.paired_elements_max_quads
+              ? "; the layer of paired elements, which meshes such surfaces with them kept, is tried only up to " +
+                    std::to_string(options.paired_elements_max_quads) + " quads (this surface has " +
+                    std::to_string(surface.quads.size()) + ")"
+              : std::string();
+      const Error e = internal::fixed_surface_obstacle(surface, original, stc, doublets, note);
       give_back(nullptr);
       return e;
     }

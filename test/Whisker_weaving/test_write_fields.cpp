@@ -472,10 +472,10 @@ TEST_CASE("fields: an inverted hex has finite values, as Verdict gives them", "[
 
 TEST_CASE("fields: a bad Hex_mesh::origin is refused, nothing written", "[io][fields]") {
   Temp_dir tmp("ww-test-fields-bad");
-  Hex_mesh short_origin = grid_mesh(), zero = grid_mesh(), six = grid_mesh();
+  Hex_mesh short_origin = grid_mesh(), zero = grid_mesh(), seven = grid_mesh();
   short_origin.origin.pop_back();
   zero.origin[2] = 0;
-  six.origin[5] = 6;
+  seven.origin[5] = 7;  // Hex_origin values are 1..6
   std::vector<std::string> exts = {".vtk", ".vtu", ".msh"};
 #if defined(CGAL_WHISKER_WEAVING_HAS_EXODUS)
   exts.push_back(".exo");
@@ -491,17 +491,17 @@ TEST_CASE("fields: a bad Hex_mesh::origin is refused, nothing written", "[io][fi
     st = WW::write_hex_mesh(p.string(), zero);
     CHECK(st.kind == WW::Error_kind::write_failed);
     CHECK(st.message.find("hex 2 has origin 0") != std::string::npos);
-    st = WW::write_hex_mesh(p.string(), six);
-    CHECK(st.message.find("hex 5 has origin 6") != std::string::npos);
+    st = WW::write_hex_mesh(p.string(), seven);
+    CHECK(st.message.find("hex 5 has origin 7") != std::string::npos);
     CHECK_FALSE(fs::exists(p));
     // not written: not checked
     WW::Write_options o;
     o.origin = false;
-    CHECK(WW::write_hex_mesh(p.string(), six, o).ok());
+    CHECK(WW::write_hex_mesh(p.string(), seven, o).ok());
     CHECK(count_of(file_text(p), "origin") == 0);
   }
   // MEDIT carries no origins: not checked either
-  CHECK(WW::write_hex_mesh((tmp.dir / "six.mesh").string(), six).ok());
+  CHECK(WW::write_hex_mesh((tmp.dir / "seven.mesh").string(), seven).ok());
   CHECK(tmp.count_temporaries() == 0);
 }
 

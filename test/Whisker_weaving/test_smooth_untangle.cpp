@@ -907,57 +907,58 @@ TEST_CASE("parallel_chunks from several threads at once: each gets its chunks, a
   for (int c = 0; c < callers; ++c) CHECK(totals[std::size_t(c)] == long(rounds) * (499500L + 1000L * c));
 }
 
+// `body(smoother, report)` on a Smoother of `m` with `o` (its threads), its guarded moves prepared
+template <class Body>
+void with_prepared_smoother(WW::Hex_mesh& m, const WW::Smooth_options& o, const Body& body) {
+  WW::Smooth_report rep;
+  HG::Smooth_set_up set_up;
+  REQUIRE(HG::smooth_set_up(m, o.threads, rep, set_up));
+  HG::Smoother s(std::move(set_up), m, o, rep, o.threads);
+  s.prepare_guarded_moves();
+  body(s, rep);
+}
+
+// the smoother's cache of scaled Jacobians equals a fresh measure of every hex of `m`, bit for bit
+bool sj_cache_exact(const WW::Hex_mesh& m, const HG::Smoother& s) {
+  std::vector<double> fresh;
+  HG::sj_stats(m, 1, &fresh);
+  return fresh.size() == s.sj.size() && std::memcmp(fresh.data(), s.sj.data(), fresh.size() * sizeof(double)) == 0;
+}
+
 TEST_CASE("smooth's cache of scaled Jacobians stays exact when its moves reuse what acceptable() measured",
           "[smooth]") {
   // a move accepted by acceptable() writes the scaled Jacobians it measured
   // into the cache instead of measuring them again; the cache must equal a
   // fresh measure of every hex, bit for bit, after each stage
+  WW::Smooth_options o;
+  o.iterations = 4;
+  o.optimize_passes = 2;
+  o.optimize_threshold = 0.9;
+  o.threads = 2;
   for (bool keep_mean : {true, false}) {
     INFO("keep_mean " << keep_mean);
     WW::Hex_mesh m = WW::make_block_mesh(12, 12, 12, cylinder_sector);
     WW::scramble_interior_nodes(m, keep_mean ? 0.3 : 0.6, 71);
     REQUIRE((inverted_count(m) == 0) == keep_mean);  // the second mesh is tangled: node_local_quality's rule
-    WW::Smooth_options o;
-    o.iterations = 4;
-    o.optimize_passes = 2;
-    o.optimize_threshold = 0.9;
-    o.threads = 2;
-    WW::Smooth_report rep;
-    HG::Smooth_set_up set_up;
-    REQUIRE(HG::smooth_set_up(m, 2, rep, set_up));
-    HG::Smoother s(std::move(set_up), m, o, rep, 2);
-    s.prepare_guarded_moves();
-    CHECK(s.keep_mean == keep_mean);
-    auto cache_exact = [&] {
-      std::vector<double> fresh;
-      HG::sj_stats(m, 1, &fresh);
-      return fresh.size() == s.sj.size() && std::memcmp(fresh.data(), s.sj.data(), fresh.size() * sizeof(double)) == 0;
-    };
-    s.guarded_sweeps();
-    CHECK(rep.moves_accepted > 100);
-    CHECK(cache_exact());
-    s.local_optimisation();
-    CHECK(cache_exact());
+    with_prepared_smoother(m, o, [&](HG::Smoother& s, const WW::Smooth_report& rep) {
+      CHECK(s.keep_mean == keep_mean);
+      s.guarded_sweeps();
+      CHECK(rep.moves_accepted > 100);
+      CHECK(sj_cache_exact(m, s));
+      s.local_optimisation();
+      CHECK(sj_cache_exact(m, s));
+    });
   }
   // the local optimisation alone (its moves need a valid neighbourhood)
   WW::Hex_mesh m = WW::make_block_mesh(16, 16, 16, cylinder_sector);
   WW::scramble_interior_nodes(m, 0.3, 31);
   REQUIRE(inverted_count(m) == 0);
-  WW::Smooth_options o;
   o.iterations = 0;
-  o.optimize_passes = 2;
-  o.optimize_threshold = 0.9;
-  o.threads = 2;
-  WW::Smooth_report rep;
-  HG::Smooth_set_up set_up;
-  REQUIRE(HG::smooth_set_up(m, 2, rep, set_up));
-  HG::Smoother s(std::move(set_up), m, o, rep, 2);
-  s.prepare_guarded_moves();
-  s.local_optimisation();
-  CHECK(rep.optimize_moves > 100);
-  std::vector<double> fresh;
-  HG::sj_stats(m, 1, &fresh);
-  CHECK(std::memcmp(fresh.data(), s.sj.data(), fresh.size() * sizeof(double)) == 0);
+  with_prepared_smoother(m, o, [&](HG::Smoother& s, const WW::Smooth_report& rep) {
+    s.local_optimisation();
+    CHECK(rep.optimize_moves > 100);
+    CHECK(sj_cache_exact(m, s));
+  });
 }
 
 TEST_CASE("acceptable() stopping at the deciding hex answers as measuring every hex", "[smooth]") {
@@ -967,53 +968,50 @@ TEST_CASE("acceptable() stopping at the deciding hex answers as measuring every 
     WW::scramble_interior_nodes(m, keep_mean ? 0.3 : 0.6, 72);
     WW::Smooth_options o;
     o.threads = 1;
-    WW::Smooth_report rep;
-    HG::Smooth_set_up set_up;
-    REQUIRE(HG::smooth_set_up(m, 1, rep, set_up));
-    HG::Smoother s(std::move(set_up), m, o, rep, 1);
-    s.prepare_guarded_moves();
-    REQUIRE(s.keep_mean == keep_mean);
-    std::mt19937 rng(5);
-    std::uniform_real_distribution<double> U(-1, 1);
-    std::size_t yes = 0, no = 0;
-    std::vector<double> at;
-    for (std::size_t v : s.free_nodes) {
-      const std::pair<int, double> q0 = s.cached_quality(v);
-      const double s0 = s.cached_sum(v);
-      const WW::Point_3d p0 = m.points[v];
-      for (int k = 0; k < 6; ++k) {
-        // towards the edge average (often accepted), or a random step of 0.003 to 0.3
-        const double r = 0.003 * std::pow(10.0, k % 3);
-        const WW::Point_3d a = s.edge_average(v);
-        const double f = 0.5 * (k + 1);
-        m.points[v] = k < 2 ? WW::Point_3d{{p0[0] + f * (a[0] - p0[0]), p0[1] + f * (a[1] - p0[1]),
-                                           p0[2] + f * (a[2] - p0[2])}}
-                            : WW::Point_3d{{p0[0] + r * U(rng), p0[1] + r * U(rng), p0[2] + r * U(rng)}};
-        // the rule on every hex (the former code)
-        int bad = 0;
-        double mn = 2.0, sum = 0;
-        std::vector<double> full;
-        for (std::size_t j = s.adj.begin(v); j < s.adj.end(v); ++j) {
-          const double x = HG::hex_scaled_jacobian(m, std::size_t(s.adj.hexes[j]));
-          full.push_back(x);
-          if (!(x > 0)) ++bad;
-          mn = (std::min)(mn, x);
-          sum += x;
+    with_prepared_smoother(m, o, [&](HG::Smoother& s, const WW::Smooth_report&) {
+      REQUIRE(s.keep_mean == keep_mean);
+      std::mt19937 rng(5);
+      std::uniform_real_distribution<double> U(-1, 1);
+      std::size_t yes = 0, no = 0;
+      std::vector<double> at;
+      for (std::size_t v : s.free_nodes) {
+        const std::pair<int, double> q0 = s.cached_quality(v);
+        const double s0 = s.cached_sum(v);
+        const WW::Point_3d p0 = m.points[v];
+        for (int k = 0; k < 6; ++k) {
+          // towards the edge average (often accepted), or a random step of 0.003 to 0.3
+          const double r = 0.003 * std::pow(10.0, k % 3);
+          const WW::Point_3d a = s.edge_average(v);
+          const double f = 0.5 * (k + 1);
+          m.points[v] = k < 2 ? WW::Point_3d{{p0[0] + f * (a[0] - p0[0]), p0[1] + f * (a[1] - p0[1]),
+                                             p0[2] + f * (a[2] - p0[2])}}
+                              : WW::Point_3d{{p0[0] + r * U(rng), p0[1] + r * U(rng), p0[2] + r * U(rng)}};
+          // the rule on every hex (the former code)
+          int bad = 0;
+          double mn = 2.0, sum = 0;
+          std::vector<double> full;
+          for (std::size_t j = s.adj.begin(v); j < s.adj.end(v); ++j) {
+            const double x = HG::hex_scaled_jacobian(m, std::size_t(s.adj.hexes[j]));
+            full.push_back(x);
+            if (!(x > 0)) ++bad;
+            mn = (std::min)(mn, x);
+            sum += x;
+          }
+          const bool expected = keep_mean ? bad == 0 && mn >= q0.second && sum >= s0
+                                          : bad < q0.first || (bad == q0.first && mn >= q0.second);
+          bool measured = false;
+          const bool got = s.acceptable(v, q0, s0, at, measured);
+          CHECK(got == expected);
+          if (got) {
+            CHECK(measured);
+            CHECK((at.size() == full.size() && std::memcmp(at.data(), full.data(), full.size() * sizeof(double)) == 0));
+          }
+          (expected ? yes : no) += 1;
         }
-        const bool expected = keep_mean ? bad == 0 && mn >= q0.second && sum >= s0
-                                        : bad < q0.first || (bad == q0.first && mn >= q0.second);
-        bool measured = false;
-        const bool got = s.acceptable(v, q0, s0, at, measured);
-        CHECK(got == expected);
-        if (got) {
-          CHECK(measured);
-          CHECK((at.size() == full.size() && std::memcmp(at.data(), full.data(), full.size() * sizeof(double)) == 0));
-        }
-        (expected ? yes : no) += 1;
+        m.points[v] = p0;
       }
-      m.points[v] = p0;
-    }
-    CHECK(yes > 20);  // both answers were exercised
-    CHECK(no > 20);
+      CHECK(yes > 20);  // both answers were exercised
+      CHECK(no > 20);
+    });
   }
 }

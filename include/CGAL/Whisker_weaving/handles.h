@@ -219,17 +219,6 @@ Result<Woven_ball> paired_weave_and_resolve(const Quad_surface& ball, const std:
   return b;
 }
 
-/// true when a fixed `ball` (`stc` its loops) needs the paired elements:
-/// its loops cross themselves, and nothing else stops it (an even count, no
-/// node in two quads), and `options` allow them (`fixed_surface_pairs`, the
-/// size limit `paired_elements_max_quads`)
-inline bool needs_paired_elements(const Quad_surface& ball, const Surface_stc& stc,
-                                  const Make_hex_mesh_options& options) {
-  return options.fixed_surface && options.fixed_surface_pairs && !stc.self_intersection_quads.empty() &&
-         ball.quads.size() % 2 == 0 && doublet_nodes(ball).empty() &&
-         (options.paired_elements_max_quads == 0 || ball.quads.size() <= options.paired_elements_max_quads);
-}
-
 /// One try of `make_hex_mesh_of_handlebody()` on the unit-frame `surface`
 /// (its loops already simplified): the cut without the loops `banned`,
 /// the ball meshed with its discs frozen, the discs glued back, the finish.

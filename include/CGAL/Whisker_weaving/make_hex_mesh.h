@@ -881,6 +881,17 @@ Status paired_mesh_of_ball(const Quad_surface& ball, const std::string& what, co
   return Status();
 }
 
+/// true when a fixed `ball` (`stc` its loops) needs the paired elements:
+/// its loops cross themselves, and nothing else stops it (an even count, no
+/// node in two quads), and `options` allow them (`fixed_surface_pairs`, the
+/// size limit `paired_elements_max_quads`)
+inline bool needs_paired_elements(const Quad_surface& ball, const Surface_stc& stc,
+                                  const Make_hex_mesh_options& options) {
+  return options.fixed_surface && options.fixed_surface_pairs && !stc.self_intersection_quads.empty() &&
+         ball.quads.size() % 2 == 0 && doublet_nodes(ball).empty() &&
+         (options.paired_elements_max_quads == 0 || ball.quads.size() <= options.paired_elements_max_quads);
+}
+
 /// `make_hex_mesh()` on a fixed `surface` (unit frame) whose loops cross
 /// themselves: `paired_mesh_of_ball()`, then `finish_hex_mesh()` of the
 /// whole against `surface`. Fills `r` (mesh, weave, degeneracies, finish,
@@ -959,11 +970,7 @@ Result<Make_hex_mesh_result> make_hex_mesh(Quad_surface& surface, const WeavingP
   const std::vector<int> doublets = doublet_nodes(surface);
   const bool odd = surface.quads.size() % 2 != 0;
   // a fixed surface whose only obstacle is loops crossing themselves
-  const bool pairs = options.fixed_surface && options.fixed_surface_pairs && !odd && doublets.empty() &&
-                     !stc.self_intersection_quads.empty() &&
-                     (options.paired_elements_max_quads == 0 ||
-                      surface.quads.size() <= options.paired_elements_max_quads);
-  if (pairs) {
+  if (internal::needs_paired_elements(surface, stc, options)) {
     event(Pipeline_stage::surface, true);
     const Status st = internal::mhm_paired_route(surface, policy, options, visitor, r, event);
     if (!st.ok()) {

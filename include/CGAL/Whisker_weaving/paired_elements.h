@@ -48,6 +48,7 @@
 #include <CGAL/Whisker_weaving/Error.h>
 #include <CGAL/Whisker_weaving/Hex_mesh.h>
 #include <CGAL/Whisker_weaving/Quad_surface.h>
+#include <CGAL/Whisker_weaving/hex_mesh_validity.h>
 #include <CGAL/Whisker_weaving/internal/vec3.h>
 
 #include <boost/graph/adjacency_list.hpp>
@@ -56,6 +57,7 @@
 #include <algorithm>
 #include <array>
 #include <cstddef>
+#include <cstdint>
 #include <map>
 #include <string>
 #include <utility>
@@ -94,22 +96,13 @@ inline std::array<int, 8> pe_mirrored(const std::array<int, 8>& h) {
 }
 
 /// The face of hex `h` (outward, `hex_faces()` order of nodes) whose node set is `nodes`
-inline std::array<int, 4> pe_face_with(const std::array<int, 8>& h, std::array<int, 4> nodes) {
-  std::sort(nodes.begin(), nodes.end());
-  for (const auto& f : hex_faces()) {
-    std::array<int, 4> ff{{h[std::size_t(f[0])], h[std::size_t(f[1])], h[std::size_t(f[2])], h[std::size_t(f[3])]}};
-    std::array<int, 4> k = ff;
-    std::sort(k.begin(), k.end());
-    if (k == nodes) return ff;
+inline std::array<int, 4> pe_face_with(const std::array<int, 8>& h, const std::array<int, 4>& nodes) {
+  const std::array<int, 4> key = sorted_quad(nodes);
+  for (int lf = 0; lf < 6; ++lf) {
+    const std::array<int, 4> f = hex_face_nodes(h, lf);
+    if (sorted_quad(f) == key) return f;
   }
   return {{-1, -1, -1, -1}};
-}
-
-/// true when the quads `f` and `g` (the same nodes) are traversed the same way
-inline bool pe_same_direction(const std::array<int, 4>& f, const std::array<int, 4>& g) {
-  for (int k = 0; k < 4; ++k)
-    if (f[std::size_t(k)] == g[0]) return f[std::size_t((k + 1) % 4)] == g[1];
-  return false;
 }
 
 /// Builds the layer of paired elements on `surface` (closed, outward
@@ -123,18 +116,16 @@ inline Result<Paired_layer> paired_layer(const Quad_surface& surface) {
   Hex_mesh& M = out.mesh;
   M.points = surface.points;
   // edges: key -> (quad, position of the edge in it); in key order (deterministic)
-  std::map<std::pair<int, int>, std::vector<std::pair<int, int>>> edges;
+  std::map<std::uint64_t, std::vector<std::pair<int, int>>> edges;
   for (std::size_t qi = 0; qi < n; ++qi)
-    for (int k = 0; k < 4; ++k) {
-      const int a = Q[qi][std::size_t(k)], b = Q[qi][std::size_t((k + 1) % 4)];
-      edges[{(std::min)(a, b), (std::max)(a, b)}].push_back({int(qi), k});
-    }
+    for (int k = 0; k < 4; ++k)
+      edges[edge_key(Q[qi][std::size_t(k)], Q[qi][std::size_t((k + 1) % 4)])].push_back({int(qi), k});
   typedef boost::adjacency_list<boost::vecS, boost::vecS, boost::undirectedS> Dual_graph;
   Dual_graph g(n);
   for (const auto& kv : edges) {
     if (kv.second.size() != 2)
-      return Error(Error_kind::internal, "paired_layer: edge (" + std::to_string(kv.first.first) + ", " +
-                                             std::to_string(kv.first.second) + ") is not in two quads");
+      return Error(Error_kind::internal, "paired_layer: edge (" + std::to_string(kv.first >> 32) + ", " +
+                                             std::to_string(kv.first & 0xffffffffu) + ") is not in two quads");
     boost::add_edge(std::size_t(kv.second[0].first), std::size_t(kv.second[1].first), g);
   }
   std::vector<boost::graph_traits<Dual_graph>::vertex_descriptor> mate(n);
@@ -220,25 +211,21 @@ inline Result<Paired_layer> paired_layer(const Quad_surface& surface) {
     // orient it against the standing hex on qa (a shared face is traversed
     // both ways)
     const std::array<int, 4> shared{{x, y, ax, ay}};
-    if (pe_same_direction(pe_face_with(M.hexes[std::size_t(standing[qa])], shared), pe_face_with(h, shared)))
+    if (validity_same_orientation(pe_face_with(M.hexes[std::size_t(standing[qa])], shared), pe_face_with(h, shared)))
       h = pe_mirrored(h);
     M.hexes.push_back(h);
   }
   // the front: the faces of the construction in one hex only, and not on
   // the surface, reversed (outward for the volume inside)
   std::map<std::array<int, 4>, std::pair<int, std::array<int, 4>>> faces;
-  auto sorted = [](std::array<int, 4> f) {
-    std::sort(f.begin(), f.end());
-    return f;
-  };
   for (const auto& h : M.hexes)
-    for (const auto& f : hex_faces()) {
-      const std::array<int, 4> ff{{h[std::size_t(f[0])], h[std::size_t(f[1])], h[std::size_t(f[2])], h[std::size_t(f[3])]}};
-      auto& e = faces[sorted(ff)];
+    for (int lf = 0; lf < 6; ++lf) {
+      const std::array<int, 4> ff = hex_face_nodes(h, lf);
+      auto& e = faces[sorted_quad(ff)];
       ++e.first;
       e.second = ff;
     }
-  for (const auto& q : Q) faces[sorted(q)].first += 2;
+  for (const auto& q : Q) faces[sorted_quad(q)].first += 2;
   std::vector<int> front_index(M.points.size(), -1);
   for (const auto& kv : faces) {
     if (kv.second.first != 1) continue;

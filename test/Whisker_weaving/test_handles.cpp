@@ -213,6 +213,26 @@ TEST_CASE("solids with through-holes: valid meshes of genus 1 and 2", "[handles]
   }
 }
 
+// the genus-5 flange: no sequence of collapses keeps the rim corner rule
+// (Simplify_options::frozen_rim_corners) on its cut ball; the ball is
+// simplified again without it (it was refused, "no collapsible
+// self-intersection quad", while the rule was a hard one)
+TEST_CASE("the genus-5 flange: the rim corner rule yields when it leaves no collapse", "[handles][slow]") {
+  Validated_surface v = read_with_handles(data + "/genus/flange4.off");
+  REQUIRE(v.report.genus == 5);
+  Quad_surface s = v.surface;
+  Make_hex_mesh_options o;
+  o.finish.threads = 2;
+  Result<Make_hex_mesh_result> r = make_hex_mesh_of_handlebody(s, 5, o);
+  REQUIRE(r);
+  const Make_hex_mesh_result& m = r.value();
+  CHECK(m.cuts.size() == 5);
+  CHECK(m.validity.valid);
+  CHECK(m.validity.euler_characteristic == -4);
+  CHECK(m.quality.inverted == 0);
+  CHECK(check_hex_mesh(m.mesh, &s).valid);
+}
+
 TEST_CASE("a flat or reflex corner left on a cut ball is found, frozen quads aside", "[handles]") {
   // a 2 x 1 strip of quads in z = 0: quad 0 (0,1,4,3), quad 1 (1,2,5,4)
   Quad_surface s;

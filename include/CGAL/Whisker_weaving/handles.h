@@ -258,7 +258,20 @@ Result<Make_hex_mesh_result> mesh_cut_solid(Quad_surface& surface, std::size_t g
     if (options.fixed_surface)
       return Error(Error_kind::cannot_mesh, "cannot mesh the fixed surface: the loops of the cut solid "
                                             "self-intersect or it has a node in only two quads");
+    // the rim corner rule first; when it leaves no collapse, again without
+    // it from the cut ball as it was (the genus-5 flange4 needs that: the
+    // finish then repairs its rim; the cavity pieces keep the rule, where a
+    // second run made a worse mesh of a try that failed before)
+    const Quad_surface cut_ball = ball;
+    const std::vector<std::array<int, 4>> cut_disc_quads = disc_quads;
     Result<Simplify_report> s = simplify_loops_frozen(ball, options.simplify, cut.frozen, disc_quads, cut.twins, ball_map);
+    if (!s && s.error().kind == Error_kind::cannot_mesh && options.simplify.frozen_rim_corners) {
+      ball = cut_ball;
+      disc_quads = cut_disc_quads;
+      Simplify_options without = options.simplify;
+      without.frozen_rim_corners = false;
+      s = simplify_loops_frozen(ball, without, cut.frozen, disc_quads, cut.twins, ball_map);
+    }
     if (!s) return s.error();
     r.simplify = s.value();
   }

@@ -59,6 +59,13 @@ struct Simplify_options {
   double open_angles_below_deg = 20.0;
   /// maximum number of collapses; 0: number of self-intersections + 16
   int max_iterations = 0;
+  /// with a frozen region (the cut discs of a handlebody, the annuli of a
+  /// cavity cut): prefer collapses that leave no quad beside it with its four
+  /// nodes frozen or a corner of 175 degrees or more at a frozen node (190
+  /// elsewhere), since the frozen nodes never move again: a collapse that
+  /// leaves one is not taken. (`make_hex_mesh_of_handlebody()` simplifies a
+  /// cut ball again without this rule when no collapse is left with it.)
+  bool frozen_rim_corners = true;
 };
 
 /// \ingroup PkgWhiskerWeavingRef
@@ -745,7 +752,7 @@ class Loop_simplifier {
       const State saved = save();
       bool ok = disc_quad ? perform_mirrored(c) : (perform(c), true);
       ok = ok && frozen_intact();
-      ok = ok && (disc_quad || (rim_corners_open(A) && rim_corners_open(Q[(c.diagonal + 1) % 4]) &&
+      ok = ok && (disc_quad || !opt_.frozen_rim_corners || (rim_corners_open(A) && rim_corners_open(Q[(c.diagonal + 1) % 4]) &&
                                 rim_corners_open(Q[(c.diagonal + 3) % 4])));
       if (ok && disc_quad) {
         // fewer self-intersections, or as many with fewer on the discs (a

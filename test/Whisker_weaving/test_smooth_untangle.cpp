@@ -19,6 +19,7 @@
 #include <cmath>
 #include <cstring>
 #include <functional>
+#include <limits>
 #include <mutex>
 #include <random>
 #include <stdexcept>
@@ -552,6 +553,262 @@ TEST_CASE("the quality kernel with the condition term in its lanes agrees bit fo
       }
   REQUIRE(valid > 0);
   REQUIRE(invalid > 0);
+}
+
+namespace {
+
+using Hex8 = std::array<std::array<double, 3>, 8>;
+
+// bitwise; both NaN counts as equal (the payload of a NaN is not specified)
+bool same_double(double a, double b) { return (std::isnan(a) && std::isnan(b)) || std::memcmp(&a, &b, sizeof a) == 0; }
+
+bool same_gradient(const double a[8][3], const double b[8][3]) {
+  for (int i = 0; i < 8; ++i)
+    for (int k = 0; k < 3; ++k)
+      if (!same_double(a[i][k], b[i][k])) return false;
+  return true;
+}
+
+// the hexes of a scrambled 4x4x4 spherical-shell block (the generators of the
+// two bit-for-bit tests above)
+std::vector<Hex8> scrambled_block_hexes(double amp, unsigned seed) {
+  WW::Hex_mesh m = WW::make_block_mesh(4, 4, 4, shell_sector);
+  WW::scramble_interior_nodes(m, amp, seed);
+  std::vector<Hex8> hexes;
+  for (const auto& h : m.hexes) {
+    Hex8 q;
+    for (int i = 0; i < 8; ++i)
+      for (int a = 0; a < 3; ++a) q[i][a] = m.points[h[i]][a];
+    hexes.push_back(q);
+  }
+  return hexes;
+}
+
+// Hexes for comparing two kernels: the scrambled blocks of the tests above;
+// random points (mostly inverted); perturbed cubes (mostly valid); cubes
+// sheared nearly flat, with normalised determinants around the quality
+// kernel's 1e-12 threshold; a flat hex, a hex shrunk to a point, one with two
+// nodes merged, one node far out, inf and NaN coordinates; and scaled copies
+// from 1e-150 to 1e154, where the products underflow or overflow (1e110: the
+// determinant ~1e330 of the untangle test above) and chi leaves the range of
+// the cube root's bit trick.
+std::vector<Hex8> nasty_hexes() {
+  std::vector<Hex8> hexes = scrambled_block_hexes(1.0, 11);
+  for (const Hex8& h : scrambled_block_hexes(0.6, 5)) hexes.push_back(h);
+  WW::Hex_mesh cube =
+      WW::make_block_mesh(1, 1, 1, [](double u, double v, double w) { return WW::Point_3d{{u, v, w}}; });
+  Hex8 unit;
+  for (int i = 0; i < 8; ++i)
+    for (int a = 0; a < 3; ++a) unit[i][a] = cube.points[cube.hexes[0][i]][a];
+  std::mt19937 rng(2026);
+  std::uniform_real_distribution<double> U(-1.0, 1.0);
+  for (int n = 0; n < 100; ++n) {
+    Hex8 q;
+    for (auto& p : q)
+      for (double& c : p) c = U(rng);
+    hexes.push_back(q);
+  }
+  for (int n = 0; n < 100; ++n) {
+    Hex8 q = unit;
+    const double s = std::pow(10.0, 3 * U(rng)), amp = n < 50 ? 0.1 : 0.3;
+    for (auto& p : q)
+      for (int a = 0; a < 3; ++a) p[a] = s * (p[a] + amp * U(rng)) + 5 * U(rng);
+    hexes.push_back(q);
+  }
+  for (double h : {1e-10, 1e-11, 2e-12, 1.42e-12, 1.41e-12, 1e-12, 1e-13, 1e-16}) {
+    Hex8 q = unit;
+    for (auto& p : q) {
+      p[0] += p[2];  // the top face shifted by 1 along x: the vertical edges nearly in the bottom plane
+      p[2] *= h;
+    }
+    hexes.push_back(q);
+  }
+  Hex8 flat = unit, point = unit, merged = unit, far = unit, with_inf = unit, with_nan = unit;
+  for (auto& p : flat) p[2] = 0;
+  for (auto& p : point) p = {{0.5, 0.5, 0.5}};
+  merged[6] = merged[7];
+  far[6] = {{1e200, -3e199, 7e199}};
+  with_inf[3][1] = std::numeric_limits<double>::infinity();
+  with_nan[5][0] = std::numeric_limits<double>::quiet_NaN();
+  for (const Hex8& q : {flat, point, merged, far, with_inf, with_nan}) hexes.push_back(q);
+  const std::size_t n = hexes.size();
+  for (double s : {1e-150, 1e-100, 1e-60, 1e-30, 1e30, 1e60, 1e100, 1e110, 1e154})
+    for (std::size_t k = 0; k < n; k += 3) {  // a third of them at each scale
+      Hex8 q = hexes[k];
+      for (auto& p : q)
+        for (double& c : p) c *= s;
+      hexes.push_back(q);
+    }
+  return hexes;
+}
+
+// the gradient slots start from arbitrary values: the kernels add to them
+void fill_start_gradient(double g[8][3]) {
+  for (int i = 0; i < 8; ++i)
+    for (int a = 0; a < 3; ++a) g[i][a] = 0.125 * (i + 1) - 0.3 * a;
+}
+
+}  // namespace
+
+TEST_CASE("the AVX2 untangle kernel agrees bit for bit with the portable ones", "[untangle]") {
+  // untangle_hex_avx2() (used by the energy on a CPU with AVX2) against
+  // untangle_hex() (the fallback) on the nasty hexes, eps small and large;
+  // untangle_hex() against untangle_corner() corner by corner on the same
+  // hexes whether the CPU has AVX2 or not
+  static constexpr int F[8][4] = {{0, 1, 3, 4}, {1, 2, 0, 5}, {2, 3, 1, 6}, {3, 0, 2, 7},
+                                  {4, 7, 5, 0}, {5, 4, 6, 1}, {6, 5, 7, 2}, {7, 6, 4, 3}};
+  const std::vector<Hex8> hexes = nasty_hexes();
+  bool avx2 = false;
+#ifdef CGAL_WHISKER_WEAVING_AVX2_KERNELS
+  avx2 = WW::internal::has_avx2();
+#endif
+  if (!avx2) WARN("no AVX2 kernel on this build or CPU: untangle_hex_avx2() not checked, only the fallback");
+  std::size_t calls = 0, differ_fallback = 0, differ_avx2 = 0, nan_energies = 0;
+  for (double eps : {1e-10, 1e-3, 0.3, 40.0})
+    for (double th : {1.0 / 128, 0.5})
+      for (const Hex8& h : hexes) {
+        double q[8][3];
+        for (int i = 0; i < 8; ++i)
+          for (int a = 0; a < 3; ++a) q[i][a] = h[i][a];
+        const double eps2 = eps * eps;
+        double g_ref[8][3], g_hex[8][3], E_ref = 0.375, E_hex = 0.375;
+        fill_start_gradient(g_ref);
+        fill_start_gradient(g_hex);
+        for (int c = 0; c < 8; ++c) {
+          double e1[3], e2[3], e3[3], g1[3] = {0, 0, 0}, g2[3] = {0, 0, 0}, g3[3] = {0, 0, 0};
+          for (int a = 0; a < 3; ++a) {
+            e1[a] = q[F[c][1]][a] - q[F[c][0]][a];
+            e2[a] = q[F[c][2]][a] - q[F[c][0]][a];
+            e3[a] = q[F[c][3]][a] - q[F[c][0]][a];
+          }
+          E_ref += HG::untangle_corner(e1, e2, e3, eps2, 2.0 / eps2, th, g1, g2, g3);
+          for (int a = 0; a < 3; ++a) {
+            g_ref[F[c][1]][a] += g1[a];
+            g_ref[F[c][2]][a] += g2[a];
+            g_ref[F[c][3]][a] += g3[a];
+            g_ref[F[c][0]][a] -= g1[a] + g2[a] + g3[a];
+          }
+        }
+        HG::untangle_hex(q, eps2, 2.0 / eps2, th, g_hex, E_hex);
+        ++calls;
+        if (std::isnan(E_hex)) ++nan_energies;
+        if (!same_double(E_ref, E_hex) || !same_gradient(g_ref, g_hex)) ++differ_fallback;
+#ifdef CGAL_WHISKER_WEAVING_AVX2_KERNELS
+        if (avx2) {
+          double g_avx[8][3], E_avx = 0.375;
+          fill_start_gradient(g_avx);
+          HG::untangle_hex_avx2(q, eps2, 2.0 / eps2, th, g_avx, E_avx);
+          if (!same_double(E_hex, E_avx) || !same_gradient(g_hex, g_avx)) ++differ_avx2;
+        }
+#endif
+      }
+  INFO(calls << " kernel calls, " << nan_energies << " with a NaN energy");
+  CHECK(differ_fallback == 0);
+  CHECK(differ_avx2 == 0);
+  CHECK(nan_energies > 0);  // the overflowing and NaN hexes are in
+  CHECK(calls > 5000);
+}
+
+TEST_CASE("the AVX2 quality kernel agrees bit for bit with the portable ones", "[smooth][optimize_quality]") {
+  // qo_hex_lanes_avx2() (used by the energy on a CPU with AVX2) against
+  // qo_hex_lanes() (the fallback) on the nasty hexes: exponents that are
+  // powers of two (repeated squaring) and not (std::pow), with and without the
+  // penalty and the condition term; the return value, the energy and the
+  // gradient, also where it returns false. And, whether the CPU has AVX2 or
+  // not, qo_hex_lanes() against qo_hex() (+ qo_condition_term()) on the same hexes.
+  const std::vector<Hex8> hexes = nasty_hexes();
+  bool avx2 = false;
+#ifdef CGAL_WHISKER_WEAVING_AVX2_KERNELS
+  avx2 = WW::internal::has_avx2();
+#endif
+  if (!avx2) WARN("no AVX2 kernel on this build or CPU: qo_hex_lanes_avx2() not checked, only the fallback");
+  std::size_t calls = 0, valid = 0, invalid = 0, differ_fallback = 0, differ_avx2 = 0;
+  for (double qexp : {16.0, 8.0, 3.0, 2.5})
+    for (double c : {0.0, 10.0})
+      for (double w : {0.0, 0.0625, 0.5})
+        for (const Hex8& h : hexes) {
+          double q[8][3];
+          for (int i = 0; i < 8; ++i)
+            for (int a = 0; a < 3; ++a) q[i][a] = h[i][a];
+          double g_ref[8][3], g_lanes[8][3], E_ref = -1, E_lanes = -1;
+          fill_start_gradient(g_ref);
+          fill_start_gradient(g_lanes);
+          bool ok_ref = HG::qo_hex(q, qexp, c, 1.0 / 0.9, E_ref, g_ref);
+          if (ok_ref && w > 0) ok_ref = HG::qo_condition_term(q, w, E_ref, g_ref);
+          const bool ok_lanes = HG::qo_hex_lanes(q, qexp, c, 1.0 / 0.9, E_lanes, g_lanes, w);
+          ++calls;
+          ++(ok_lanes ? valid : invalid);
+          // as in the tests above, the energy and the gradient only where they are defined
+          if (ok_ref != ok_lanes || (ok_ref && (!same_double(E_ref, E_lanes) || !same_gradient(g_ref, g_lanes))))
+            ++differ_fallback;
+#ifdef CGAL_WHISKER_WEAVING_AVX2_KERNELS
+          if (avx2) {
+            double g_avx[8][3], E_avx = -1;
+            fill_start_gradient(g_avx);
+            const bool ok_avx = HG::qo_hex_lanes_avx2(q, qexp, c, 1.0 / 0.9, E_avx, g_avx, w);
+            if (ok_avx != ok_lanes || !same_double(E_lanes, E_avx) || !same_gradient(g_lanes, g_avx)) ++differ_avx2;
+          }
+#endif
+        }
+  INFO(calls << " kernel calls, " << valid << " valid, " << invalid << " not");
+  CHECK(differ_fallback == 0);
+  CHECK(differ_avx2 == 0);
+  CHECK(valid > calls / 10);
+  CHECK(invalid > calls / 10);
+}
+
+TEST_CASE("the energies give the same doubles with and without the AVX2 kernels", "[untangle][optimize_quality]") {
+  // Untangle_energy and Quality_energy with use_avx2 (the default on a CPU
+  // with AVX2) and without, on 1 and 2 threads: the energy and the gradient
+  // bit for bit
+  WW::Hex_mesh m = WW::make_block_mesh(10, 10, 10, shell_sector);
+  WW::scramble_interior_nodes(m, 0.45, 43);
+  WW::Hex_mesh mq = WW::make_block_mesh(10, 10, 10, shell_sector);
+  WW::scramble_interior_nodes(mq, 0.3, 44);
+  REQUIRE(inverted_count(m) > 0);
+  REQUIRE(inverted_count(mq) == 0);
+  std::vector<int> var_of_node, node_of_var;
+  HG::number_free_nodes(m, var_of_node, node_of_var);
+  Eigen::VectorXd x(Eigen::Index(3 * node_of_var.size())), xq(x.size());
+  for (std::size_t k = 0; k < node_of_var.size(); ++k)
+    for (int a = 0; a < 3; ++a) {
+      x[Eigen::Index(3 * k + a)] = m.points[std::size_t(node_of_var[k])][a];
+      xq[Eigen::Index(3 * k + a)] = mq.points[std::size_t(node_of_var[k])][a];
+    }
+  if (!WW::internal::has_avx2()) WARN("no AVX2 kernel on this build or CPU: both runs use the fallback");
+  auto same = [&](const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
+    return std::memcmp(a.data(), b.data(), std::size_t(a.size()) * sizeof(double)) == 0;
+  };
+  for (int t : {1, 2}) {
+    double Eu[2], Eq[2], Eqp[2];
+    Eigen::VectorXd Gu[2], Gq[2], Gqp[2];
+    for (int avx = 0; avx < 2; ++avx) {
+      HG::Untangle_energy u(m, var_of_node, node_of_var, 0.5, t);
+      u.eps = 0.1;
+      u.use_avx2 = avx == 1;
+      Gu[avx].resize(x.size());
+      Eu[avx] = u(x, Gu[avx]);
+      HG::Quality_energy q(mq.points, mq.hexes, var_of_node, node_of_var, t);
+      q.condition_weight = 0.1;
+      q.use_avx2 = avx == 1;
+      Gq[avx].resize(x.size());
+      Eq[avx] = q(xq, Gq[avx]);
+      q.penalty = 10;  // with the penalty, and with a soft-min exponent that is not a power of two
+      q.penalty_from = 1.0 / 0.5;
+      q.qexp = 6;
+      Gqp[avx].resize(x.size());
+      Eqp[avx] = q(xq, Gqp[avx]);
+    }
+    REQUIRE(std::isfinite(Eu[0]));
+    REQUIRE(std::isfinite(Eq[0]));
+    REQUIRE(std::isfinite(Eqp[0]));
+    CHECK(std::memcmp(&Eu[0], &Eu[1], sizeof(double)) == 0);
+    CHECK(std::memcmp(&Eq[0], &Eq[1], sizeof(double)) == 0);
+    CHECK(std::memcmp(&Eqp[0], &Eqp[1], sizeof(double)) == 0);
+    CHECK(same(Gu[0], Gu[1]));
+    CHECK(same(Gq[0], Gq[1]));
+    CHECK(same(Gqp[0], Gqp[1]));
+  }
 }
 
 TEST_CASE("quality energy gradient matches finite differences", "[smooth][optimize_quality]") {

@@ -13,6 +13,7 @@
 #include <CGAL/Whisker_weaving/Hex_mesh.h>
 #include <CGAL/Whisker_weaving/internal/hex_geometry.h>
 #include <CGAL/Whisker_weaving/internal/progress.h>
+#include <CGAL/Whisker_weaving/internal/simd.h>
 #include <CGAL/Whisker_weaving/quality.h>
 
 #include <Eigen/Core>
@@ -374,6 +375,148 @@ inline bool qo_hex_lanes(const double q[8][3], double qexp, double c, double M0,
   return true;
 }
 
+#ifdef CGAL_WHISKER_WEAVING_AVX2_KERNELS
+/// `qo_hex_lanes()` compiled for AVX2 (4 doubles per register instead of
+/// SSE2's 2: it was half of a run's time, perf), chosen at run time by
+/// `Quality_energy` when `has_avx2()`. Bit-identical to `qo_hex_lanes()`
+/// (hence to `qo_hex()` and, with `w_condition > 0`, to
+/// `qo_condition_term()` after it): the same IEEE operations in the same
+/// order per lane, no FMA, the same early returns (also on NaN), and the
+/// minimum, the sums over the corners and the gradient additions in the same
+/// serial order, from the lanes stored to memory (the tests check it). The
+/// centre frame, the powers by `std::pow` (when the exponent is not a power
+/// of two) and the roots stay scalar, as there.
+__attribute__((target("avx2"), flatten)) inline bool qo_hex_lanes_avx2(const double q[8][3], double qexp, double c,
+                                                                       double M0, double& E, double gq[8][3],
+                                                                       double w_condition = 0) {
+  using simd::V8;
+  const auto& F = hex_corner_frames();
+  // the corners' edges, lane k = corner k: the same subtractions as qo_hex_lanes(), done in the lanes
+  double o8[3][8], a8[3][8], b8[3][8], c8[3][8];
+  for (int k = 0; k < 8; ++k)
+    for (int i = 0; i < 3; ++i) {
+      o8[i][k] = q[F[k][0]][i];
+      a8[i][k] = q[F[k][1]][i];
+      b8[i][k] = q[F[k][2]][i];
+      c8[i][k] = q[F[k][3]][i];
+    }
+  V8 a[3], b[3], cc[3];
+  for (int i = 0; i < 3; ++i) {
+    const V8 o = simd::load(o8[i]);
+    a[i] = simd::load(a8[i]) - o;
+    b[i] = simd::load(b8[i]) - o;
+    cc[i] = simd::load(c8[i]) - o;
+  }
+  // qo_frame() on the 8 lanes
+  const V8 bc[3] = {b[1] * cc[2] - b[2] * cc[1], b[2] * cc[0] - b[0] * cc[2], b[0] * cc[1] - b[1] * cc[0]};
+  const V8 ca[3] = {cc[1] * a[2] - cc[2] * a[1], cc[2] * a[0] - cc[0] * a[2], cc[0] * a[1] - cc[1] * a[0]};
+  const V8 ab[3] = {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
+  const V8 D = a[0] * bc[0] + a[1] * bc[1] + a[2] * bc[2];
+  const V8 la2 = a[0] * a[0] + a[1] * a[1] + a[2] * a[2];
+  const V8 lb2 = b[0] * b[0] + b[1] * b[1] + b[2] * b[2];
+  const V8 lc2 = cc[0] * cc[0] + cc[1] * cc[1] + cc[2] * cc[2];
+  const V8 L = simd::sqrt(la2 * lb2 * lc2);
+  const V8 zero = simd::broadcast(0.0);
+  if (!simd::all(simd::both(simd::greater(L, zero), simd::greater(D, 1e-12 * L)))) return false;  // also NaN
+  const V8 iL = 1.0 / L, ia = 1.0 / la2, ib = 1.0 / lb2, ic = 1.0 / lc2;
+  const V8 ndc = D * iL;
+  V8 Ga[3][3];  // Ga[j][i]: derivative of the corners' determinants w.r.t. their edge j, component i
+  for (int i = 0; i < 3; ++i) {
+    Ga[0][i] = bc[i] * iL - ndc * a[i] * ia;
+    Ga[1][i] = ca[i] * iL - ndc * b[i] * ib;
+    Ga[2][i] = ab[i] * iL - ndc * cc[i] * ic;
+  }
+  double x[3][3];
+  qo_centre_axes(q, x);
+  double nd8, G8[3][3];
+  if (!qo_frame(x[0], x[1], x[2], nd8, G8[0], G8[1], G8[2])) return false;
+  // qo_soft_min_energy_lanes()
+  double nd[8];
+  simd::store(ndc, nd);
+  double mn = nd[0];
+  for (int k = 1; k < 8; ++k) mn = nd[k] < mn ? nd[k] : mn;
+  mn = nd8 < mn ? nd8 : mn;
+  const int steps = qo_power_of_two_steps(qexp);
+  V8 t = mn / ndc;
+  double t8 = mn / nd8;
+  double tk[8];
+  if (steps == 0) {
+    simd::store(t, tk);
+    for (int k = 0; k < 8; ++k) tk[k] = std::pow(tk[k], qexp);
+    t = simd::load(tk);
+    t8 = std::pow(t8, qexp);
+  } else {
+    for (int i = 0; i < steps; ++i) {
+      t = t * t;
+      t8 *= t8;
+    }
+    simd::store(t, tk);
+  }
+  double S = 0;
+  for (int k = 0; k < 8; ++k) S += tk[k];
+  S += t8;
+  const double M = qo_root_q(S, qexp, steps) / mn;
+  const double ex = M - M0;
+  const bool pen = c > 0 && ex > 0;
+  E = M + (pen ? c * ex * ex * ex : 0.0);
+  const double dE = 1.0 + (pen ? 3.0 * c * ex * ex : 0.0);
+  const double kw = -dE * M;
+  const V8 w = kw * t / (S * ndc);  // dE/dn_k
+  const double w8 = kw * t8 / (S * nd8);
+  double P[3][3][8];
+  for (int j = 0; j < 3; ++j)
+    for (int i = 0; i < 3; ++i) simd::store(w * Ga[j][i], P[j][i]);
+  for (int k = 0; k < 8; ++k) {
+    const int o = F[k][0];
+    for (int i = 0; i < 3; ++i) {
+      const double g1 = P[0][i][k], g2 = P[1][i][k], g3 = P[2][i][k];
+      gq[F[k][1]][i] += g1;
+      gq[F[k][2]][i] += g2;
+      gq[F[k][3]][i] += g3;
+      gq[o][i] -= g1 + g2 + g3;
+    }
+  }
+  qo_add_centre_gradient(w8, G8, gq);
+  if (!(w_condition > 0)) return true;
+  // qo_condition_term() on the 8 lanes, as in qo_hex_lanes()
+  const V8 d12 = a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+  const V8 d23 = b[0] * cc[0] + b[1] * cc[1] + b[2] * cc[2];
+  const V8 d31 = cc[0] * a[0] + cc[1] * a[1] + cc[2] * a[2];
+  const V8 Fr = la2 + lb2 + lc2;
+  const V8 G = (bc[0] * bc[0] + bc[1] * bc[1] + bc[2] * bc[2]) + (ca[0] * ca[0] + ca[1] * ca[1] + ca[2] * ca[2]) +
+               (ab[0] * ab[0] + ab[1] * ab[1] + ab[2] * ab[2]);
+  if (!simd::all(simd::both(simd::both(simd::greater(D, zero), simd::greater(Fr, zero)), simd::greater(G, zero))))
+    return false;
+  const V8 iD = 1.0 / D, iF = 1.0 / Fr, iG = 1.0 / G;
+  const V8 kappa = simd::sqrt(Fr * G) * iD * (1.0 / 3);
+  const V8 sw = w_condition * kappa;
+  double g1[3][8], g2[3][8], g3[3][8];
+  for (int i = 0; i < 3; ++i) {
+    const V8 dG1 = (lc2 + lb2) * a[i] - d31 * cc[i] - d12 * b[i];  // half of dG/de1
+    const V8 dG2 = (la2 + lc2) * b[i] - d12 * a[i] - d23 * cc[i];
+    const V8 dG3 = (lb2 + la2) * cc[i] - d23 * b[i] - d31 * a[i];
+    simd::store(sw * (a[i] * iF + dG1 * iG - bc[i] * iD), g1[i]);
+    simd::store(sw * (b[i] * iF + dG2 * iG - ca[i] * iD), g2[i]);
+    simd::store(sw * (cc[i] * iF + dG3 * iG - ab[i] * iD), g3[i]);
+  }
+  double kap[8];
+  simd::store(kappa, kap);
+  double sum = 0;
+  for (int k = 0; k < 8; ++k) {
+    sum += kap[k];
+    const int o = F[k][0];
+    for (int i = 0; i < 3; ++i) {
+      gq[F[k][1]][i] += g1[i][k];
+      gq[F[k][2]][i] += g2[i][k];
+      gq[F[k][3]][i] += g3[i][k];
+      gq[o][i] -= g1[i][k] + g2[i][k] + g3[i][k];
+    }
+  }
+  E += w_condition * sum;
+  return true;
+}
+#endif  // CGAL_WHISKER_WEAVING_AVX2_KERNELS
+
 /// Adds \f$w\,\sum_k \kappa_k\f$ over the 8 corners of the hex q to E and its
 /// gradient to gq, with \f$\kappa_k = |A_k|_F\,|A_k^{-1}|_F / 3\f$ the
 /// condition number of corner k's edge matrix \f$A_k = (e_1, e_2, e_3)\f$:
@@ -438,21 +581,39 @@ class Quality_energy : public Free_node_hexes {
   double penalty_from = 4;    ///< M_0 = 1 / target
   double condition_weight = 0;  ///< beta: weight of the mean corner condition number
   std::size_t evaluations = 0;  ///< energy/gradient evaluations
+  /// the hexes go through `qo_hex_lanes_avx2()` (true, the default on a CPU with AVX2:
+  /// `has_avx2()`; ignored on one without) or `qo_hex_lanes()` (false); both give the
+  /// same doubles, so this changes only the speed (the tests compare the two)
+  bool use_avx2 = has_avx2();
 
   /// energy (and gradient) at x
   double operator()(const Eigen::VectorXd& x, Eigen::VectorXd& grad) {
     ++evaluations;
     set_x(x);
     double E = 0;
-    const bool valid = sum_over_hexes(
-        [&](const double q[8][3], double gq[8][3], double& sum) {
-          double Eh = 0;
-          if (!qo_hex_lanes(q, qexp, penalty, penalty_from, Eh, gq, condition_weight > 0 ? condition_weight / 8 : 0))
-            return false;
-          sum += Eh;
-          return true;
-        },
-        E);
+    const double wc = condition_weight > 0 ? condition_weight / 8 : 0;
+    bool valid;
+    // the kernel is chosen once per evaluation, not per hex
+#ifdef CGAL_WHISKER_WEAVING_AVX2_KERNELS
+    if (use_avx2 && has_avx2())
+      valid = sum_over_hexes(
+          [&](const double q[8][3], double gq[8][3], double& sum) {
+            double Eh = 0;
+            if (!qo_hex_lanes_avx2(q, qexp, penalty, penalty_from, Eh, gq, wc)) return false;
+            sum += Eh;
+            return true;
+          },
+          E);
+    else
+#endif
+      valid = sum_over_hexes(
+          [&](const double q[8][3], double gq[8][3], double& sum) {
+            double Eh = 0;
+            if (!qo_hex_lanes(q, qexp, penalty, penalty_from, Eh, gq, wc)) return false;
+            sum += Eh;
+            return true;
+          },
+          E);
     if (!valid) {
       grad.setZero();
       return std::numeric_limits<double>::infinity();

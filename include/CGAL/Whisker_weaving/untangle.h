@@ -13,6 +13,7 @@
 #include <CGAL/Whisker_weaving/Hex_mesh.h>
 #include <CGAL/Whisker_weaving/internal/hex_geometry.h>
 #include <CGAL/Whisker_weaving/internal/progress.h>
+#include <CGAL/Whisker_weaving/internal/simd.h>
 #include <CGAL/Whisker_weaving/quality.h>
 #include <CGAL/Whisker_weaving/optimize_quality.h>
 
@@ -268,6 +269,100 @@ inline void untangle_hex(const double q[8][3], double eps2, double two_over_eps2
   }
 }
 
+#ifdef CGAL_WHISKER_WEAVING_AVX2_KERNELS
+/// `untangle_hex()` compiled for AVX2 (4 doubles per register instead of
+/// SSE2's 2), chosen at run time by `Untangle_energy` when `has_avx2()`.
+/// Bit-identical to `untangle_hex()`, hence to `untangle_corner()` corner by
+/// corner: the same IEEE operations in the same order per lane, no FMA, the
+/// cube root's bit trick per lane (AVX2 has no 64-bit integer division) with
+/// the same `std::cbrt` fallback out of its range, and the energies and
+/// gradients added in the same serial order, from the lanes stored to memory
+/// (the tests check it).
+__attribute__((target("avx2"), flatten)) inline void untangle_hex_avx2(const double q[8][3], double eps2,
+                                                                       double two_over_eps2, double theta,
+                                                                       double gq[8][3], double& sum) {
+  using simd::V8;
+  static constexpr int F[8][4] = {{0, 1, 3, 4}, {1, 2, 0, 5}, {2, 3, 1, 6}, {3, 0, 2, 7},
+                                  {4, 7, 5, 0}, {5, 4, 6, 1}, {6, 5, 7, 2}, {7, 6, 4, 3}};
+  // the corners' edges, lane c = corner c: the same subtractions as untangle_hex(), done in the lanes
+  double o8[3][8], p1[3][8], p2[3][8], p3[3][8];
+  for (int c = 0; c < 8; ++c)
+    for (int a = 0; a < 3; ++a) {
+      o8[a][c] = q[F[c][0]][a];
+      p1[a][c] = q[F[c][1]][a];
+      p2[a][c] = q[F[c][2]][a];
+      p3[a][c] = q[F[c][3]][a];
+    }
+  V8 e1[3], e2[3], e3[3];
+  for (int a = 0; a < 3; ++a) {
+    const V8 o = simd::load(o8[a]);
+    e1[a] = simd::load(p1[a]) - o;
+    e2[a] = simd::load(p2[a]) - o;
+    e3[a] = simd::load(p3[a]) - o;
+  }
+  const V8 c1[3] = {e2[1] * e3[2] - e2[2] * e3[1], e2[2] * e3[0] - e2[0] * e3[2], e2[0] * e3[1] - e2[1] * e3[0]};
+  const V8 c2[3] = {e3[1] * e1[2] - e3[2] * e1[1], e3[2] * e1[0] - e3[0] * e1[2], e3[0] * e1[1] - e3[1] * e1[0]};
+  const V8 c3[3] = {e1[1] * e2[2] - e1[2] * e2[1], e1[2] * e2[0] - e1[0] * e2[2], e1[0] * e2[1] - e1[1] * e2[0]};
+  const V8 D = e1[0] * c1[0] + e1[1] * c1[1] + e1[2] * c1[2];
+  const V8 tr = e1[0] * e1[0] + e1[1] * e1[1] + e1[2] * e1[2] + e2[0] * e2[0] + e2[1] * e2[1] + e2[2] * e2[2] +
+                e3[0] * e3[0] + e3[1] * e3[1] + e3[2] * e3[2];
+  const V8 s = simd::sqrt(eps2 + D * D);
+  // D >= 0: chi = (D + s) / 2, then 1 / chi; D < 0: 1 / chi = (s - D) 2 / eps^2, then chi
+  const V8 pos = simd::greater_equal(D, simd::broadcast(0.0));
+  const V8 t = simd::select(pos, 0.5 * (D + s), (s - D) * two_over_eps2);
+  const V8 u = 1.0 / t;
+  const V8 chi = simd::select(pos, t, u), inv_chi = simd::select(pos, u, t);
+  // cube root of chi as in untangle_cbrt(): the bit trick, then the refinement steps
+  double chik[8], rk[8];
+  simd::store(chi, chik);
+  bool slow = false;
+  for (int c = 0; c < 8; ++c) {
+    const double x = chik[c];
+    slow = slow || !(x > 1e-300) || !(x < 1e300);
+    std::uint64_t i;
+    std::memcpy(&i, &x, sizeof i);
+    i = i / 3 + 0x2A9F7893782DA1CEull;
+    std::memcpy(&rk[c], &i, sizeof i);
+  }
+  V8 r = simd::load(rk);
+  for (int k = 0; k < 2; ++k) {
+    const V8 r3 = r * r * r;
+    r = r * (r3 + 2.0 * chi) / (2.0 * r3 + chi);
+  }
+  r = r - (r * r * r - chi) / (3.0 * r * r);
+  if (slow) {
+    simd::store(r, rk);
+    for (int c = 0; c < 8; ++c)
+      if (!(chik[c] > 1e-300) || !(chik[c] < 1e300)) rk[c] = std::cbrt(chik[c]);
+    r = simd::load(rk);
+  }
+  const V8 chip = 0.5 * (1.0 + D / s);
+  const V8 chim23 = r * inv_chi;
+  const V8 f = tr * chim23;
+  const V8 g = (1.0 + D * D) * inv_chi;
+  const double k_f = (1.0 - theta) * (-2.0 / 3.0), k_a = (1.0 - theta) * 2.0, k_e = 1.0 - theta;
+  const V8 dEdD = (k_f * f * chip + theta * (2.0 * D - g * chip)) * inv_chi;
+  const V8 a = k_a * chim23;
+  double G1[3][8], G2[3][8], G3[3][8], Ec[8];
+  for (int k = 0; k < 3; ++k) {
+    simd::store(a * e1[k] + dEdD * c1[k], G1[k]);
+    simd::store(a * e2[k] + dEdD * c2[k], G2[k]);
+    simd::store(a * e3[k] + dEdD * c3[k], G3[k]);
+  }
+  simd::store(k_e * f + theta * g, Ec);
+  for (int c = 0; c < 8; ++c) {
+    sum += Ec[c];
+    const int o = F[c][0], ia = F[c][1], ib = F[c][2], ic = F[c][3];
+    for (int k = 0; k < 3; ++k) {
+      gq[ia][k] += G1[k][c];
+      gq[ib][k] += G2[k][c];
+      gq[ic][k] += G3[k][c];
+      gq[o][k] -= G1[k][c] + G2[k][c] + G3[k][c];
+    }
+  }
+}
+#endif  // CGAL_WHISKER_WEAVING_AVX2_KERNELS
+
 /// The global energy over the active hexes (those with a free node).
 class Untangle_energy : public Free_node_hexes {
  public:
@@ -277,6 +372,10 @@ class Untangle_energy : public Free_node_hexes {
 
   double eps = 1.0;
   std::size_t evaluations = 0;
+  /// the hexes go through `untangle_hex_avx2()` (true, the default on a CPU with AVX2:
+  /// `has_avx2()`; ignored on one without) or `untangle_hex()` (false); both give the
+  /// same doubles, so this changes only the speed (the tests compare the two)
+  bool use_avx2 = has_avx2();
 
   /// energy (and gradient) at x
   double operator()(const Eigen::VectorXd& x, Eigen::VectorXd& grad) {
@@ -286,13 +385,24 @@ class Untangle_energy : public Free_node_hexes {
     double E = 0;
     // never fails (chi > 0 for eps > 0); each corner goes straight into the
     // running sum, not through a per-hex subtotal, which keeps the result
-    // bit-identical to the former corner-by-corner loop
-    sum_over_hexes(
-        [&](const double q[8][3], double gq[8][3], double& sum) {
-          untangle_hex(q, eps2, two_over_eps2, th, gq, sum);
-          return true;
-        },
-        E);
+    // bit-identical to the former corner-by-corner loop; the kernel is
+    // chosen once per evaluation, not per hex
+#ifdef CGAL_WHISKER_WEAVING_AVX2_KERNELS
+    if (use_avx2 && has_avx2())
+      sum_over_hexes(
+          [&](const double q[8][3], double gq[8][3], double& sum) {
+            untangle_hex_avx2(q, eps2, two_over_eps2, th, gq, sum);
+            return true;
+          },
+          E);
+    else
+#endif
+      sum_over_hexes(
+          [&](const double q[8][3], double gq[8][3], double& sum) {
+            untangle_hex(q, eps2, two_over_eps2, th, gq, sum);
+            return true;
+          },
+          E);
     gather_gradient(grad);
     if (!std::isfinite(E)) E = std::numeric_limits<double>::max();
     return E;

@@ -29,7 +29,7 @@ HELDOUT = sorted(os.path.join(DATA, "heldout", f) for f in os.listdir(os.path.jo
                  if f.endswith(".off"))
 GENUS = [f"{DATA}/corpus/genus/torus.off"] + [f"{DATA}/genus/{n}.off" for n in (
     "ring", "block_hole", "plate2", "plate5", "bracket_holes", "tube_handle", "grille3", "flange4",
-    "hollow_sphere", "solid_in_cavity", "box_cavity", "tank_two_cavities")]
+    "hollow_sphere", "solid_in_cavity", "box_cavity", "tank_two_cavities", "cylinder_cavity")]
 
 # name: (file, title, what it measures, command (BUILD and SHARED substituted), needs the checkers)
 TABLES = {

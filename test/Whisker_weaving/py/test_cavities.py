@@ -2,7 +2,7 @@
 
 A solid with one cavity is cut along a quad annulus into two balls, each
 meshed with the annulus left as it is, and the two meshes are joined. For
-each Gmsh part of data/genus (hollow_sphere, solid_in_cavity: tuning parts;
+each Gmsh part of data/genus (hollow_sphere, solid_in_cavity, cylinder_cavity: tuning parts;
 the held-out ones are measured in benchmark/, not here): exit 0; the mesh
 read by VTK has only hexahedra, none inverted; its boundary is the
 --surface-out surface; its Euler characteristic, counted here from the
@@ -27,7 +27,10 @@ def run(args, cwd, timeout=1200):
 
 
 # (file, solids, cavities per solid, expected Euler characteristic)
-PARTS = [("genus/hollow_sphere.off", 1, [1], 2), ("genus/solid_in_cavity.off", 2, [1, 0], 3)]
+# cylinder_cavity: 20 of the first 24 planes leave a piece whose loops
+# cannot be simplified with its annulus frozen; with 9 planes it was refused
+PARTS = [("genus/hollow_sphere.off", 1, [1], 2), ("genus/solid_in_cavity.off", 2, [1, 0], 3),
+         ("genus/cylinder_cavity.off", 1, [1], 2)]
 for rel, solids, cavities, chi in PARTS:
     with tempfile.TemporaryDirectory() as d:
         rc, out, err = run([os.path.join(DATA, rel), "-o", "m.vtk", "--surface-out", "s.off", "--report", "r.json",

@@ -527,11 +527,16 @@ struct Meshed_ball {
   Degeneracy_report degeneracies;
   Simplify_report simplify;
   Weave_report weave;
+  bool paired = false;  // meshed by the layer of paired elements (fixed surface, loops crossing themselves)
+  std::string name;     // "piece r of the cut", for messages
 };
 
-template <class WeavingPolicy, class Visitor>
-Result<Meshed_ball> mesh_piece(const Quad_surface& s, const Slab_cut& cut, std::size_t r, const WeavingPolicy& policy,
-                               const Make_hex_mesh_options& options, Visitor& visitor, bool& cheap) {
+/// Piece `r` of the cut made (its quads and its annuli), its loops
+/// simplified with the annuli frozen, and checked for a flat corner: all
+/// that comes before its weave, so that a plane whose pieces cannot all be
+/// simplified fails before any piece is woven (a cheap try)
+inline Result<Meshed_ball> prepare_piece(const Quad_surface& s, const Slab_cut& cut, std::size_t r,
+                                         const Make_hex_mesh_options& options) {
   Meshed_ball b;
   b.local.assign(cut.points.size(), -1);
   auto id = [&](int v) {
@@ -563,8 +568,10 @@ Result<Meshed_ball> mesh_piece(const Quad_surface& s, const Slab_cut& cut, std::
   b.ball_map.resize(b.ball.points.size());
   std::iota(b.ball_map.begin(), b.ball_map.end(), 0);
   const std::string piece = "piece " + std::to_string(r + 1) + " of the cut";
+  b.name = piece;
   const Surface_stc stc = compute_surface_stc(b.ball);
   const bool paired = needs_paired_elements(b.ball, stc, options);
+  b.paired = paired;
   if (!paired && (!stc.self_intersection_quads.empty() || b.ball.quads.size() % 2 != 0 || !doublet_nodes(b.ball).empty())) {
     if (options.fixed_surface)
       return Error(Error_kind::cannot_mesh, "cannot mesh the fixed surface: the loops of " + piece +
@@ -582,16 +589,23 @@ Result<Meshed_ball> mesh_piece(const Quad_surface& s, const Slab_cut& cut, std::
   const std::string flat = flat_surface_corner(b.ball, annulus_now);
   if (!flat.empty())
     return Error(Error_kind::cannot_mesh, "the loop simplification of " + piece + " left a flat corner: " + flat);
-  cheap = false;
+  return b;
+}
+
+/// The weave of a piece made by `prepare_piece()` and paper section 5 on it
+template <class WeavingPolicy, class Visitor>
+Status weave_piece(Meshed_ball& b, const WeavingPolicy& policy, const Make_hex_mesh_options& options,
+                   Visitor& visitor) {
   Paired_elements_report paired_report;
-  Result<Woven_ball> woven = paired ? paired_weave_and_resolve(b.ball, piece, policy, options, visitor, paired_report)
-                                    : weave_and_resolve(b.ball, piece, policy, options, visitor);
+  Result<Woven_ball> woven = b.paired
+                                 ? paired_weave_and_resolve(b.ball, b.name, policy, options, visitor, paired_report)
+                                 : weave_and_resolve(b.ball, b.name, policy, options, visitor);
   if (!woven) return woven.error();
   b.weave = woven.value().weave;
   b.degeneracies = woven.value().degeneracies;
   b.mesh = std::move(woven.value().mesh);
   b.mesh_of = std::move(woven.value().mesh_of);
-  return b;
+  return Status();
 }
 
 /// One try on the unit-frame `surface` (an outer shell and its cavities)
@@ -612,11 +626,18 @@ Result<Make_hex_mesh_result> mesh_slabs(Quad_surface& surface, const std::vector
   for (std::size_t j = 0; j < cut.annuli.size(); ++j)
     say("cut along an annulus: loops of " + std::to_string(cut.cuts[j].loop_edges) + " edges in all, " +
         std::to_string(cut.annuli[j].size()) + " quads in " + std::to_string(cut.rows[j]) + " rows\n");
+  // every piece made and simplified first: a plane one of whose pieces
+  // cannot be simplified fails before any weave (cheap)
   std::vector<Meshed_ball> pieces;
   for (std::size_t r = 0; r <= cut.annuli.size(); ++r) {
-    Result<Meshed_ball> m = mesh_piece(surface, cut, r, policy, options, visitor, cheap);
+    Result<Meshed_ball> m = prepare_piece(surface, cut, r, options);
     if (!m) return m.error();
     pieces.push_back(std::move(m.value()));
+  }
+  cheap = false;
+  for (Meshed_ball& b : pieces) {
+    const Status st = weave_piece(b, policy, options, visitor);
+    if (!st.ok()) return st;
   }
   // one mesh: the pieces' nodes in turn, each annulus's two copies identified
   Make_hex_mesh_result r;
@@ -728,9 +749,11 @@ Result<Make_hex_mesh_result> mesh_slabs(Quad_surface& surface, const std::vector
 /// cavities (negative), as `decompose_into_solids()` gives a solid's shells.
 /// The solid is cut into balls by parallel planes, one through each cavity
 /// and no other (see above): normal along each coordinate axis of the unit
-/// frame in turn, then the planes moved 0.3 of their cavity's half extent
-/// off its centre each way, until a try gives a valid mesh (at most 3 tries
-/// that reach the weave; the best mesh, fewest inverted hexes, is kept).
+/// frame in turn, then the planes moved 0.3, 0.15, 0.45 and 0.6 of their
+/// cavity's half extent off its centre each way (27 planes at most), until a
+/// try gives a valid mesh. Every piece of a try is made and simplified before
+/// any is woven, and a try that fails there costs little; at most 3 tries
+/// reach the weave. The best mesh (fewest inverted hexes) is kept.
 /// `surface` comes back as the mesh's boundary. Everything is computed in
 /// the surface's unit frame, as in `make_hex_mesh()`.
 template <class WeavingPolicy, class Visitor>
@@ -763,12 +786,15 @@ Result<Make_hex_mesh_result> mesh_solid_with_cavities(Quad_surface& surface, con
   Quad_surface best_surface;
   Error last;
   // planes along each axis through the cavities' centres, then moved off
-  // them: a try that fails before the weave (loops that cannot be simplified
-  // away from the frozen annuli) is cheap; at most 3 full tries
+  // them (by 0.3, 0.15, 0.45 and 0.6 of a cavity's half extent, either way):
+  // a try that fails before the weave (a piece whose loops cannot be
+  // simplified away from the frozen annuli) is cheap; at most 3 full tries.
+  // (A cylinder in a box, of unstructured quads: 12 of the first 21 planes
+  // leave a piece that cannot be simplified.)
   const Point_3d normals[3] = {{{0, 0, 1}}, {{1, 0, 0}}, {{0, 1, 0}}};
-  const double shifts[3] = {0.0, 0.3, -0.3};
+  const double shifts[9] = {0.0, 0.3, -0.3, 0.15, -0.15, 0.45, -0.45, 0.6, -0.6};
   int full = 0;
-  for (int k = 0; k < 9 && full < 3; ++k) {
+  for (int k = 0; k < 27 && full < 3; ++k) {
     Quad_surface s = surface;
     bool cheap = true;
     Result<Make_hex_mesh_result> r =

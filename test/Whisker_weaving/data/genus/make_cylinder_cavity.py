@@ -11,10 +11,17 @@
 # that it bounds a cavity of the box.
 #
 # usage: make_cylinder_cavity.py WHISKER_WEAVE   (written next to this script)
-import collections, os, subprocess, sys, tempfile
+import os
+import subprocess
+import sys
+import tempfile
+
 import gmsh
 
 here = os.path.dirname(os.path.abspath(__file__))
+sys.path.insert(0, here)
+from make_genus import components, read_off, write_off  # noqa: E402
+
 ww = sys.argv[1]
 gmsh.initialize()
 gmsh.option.setNumber("General.Terminal", 0)
@@ -30,41 +37,9 @@ for dim, tag in gmsh.model.getEntities(2):
             quads += [[index[int(x)] for x in q] for q in n.reshape(-1, 4)]
 gmsh.finalize()
 
-parent = list(range(len(points)))
-def root(x):
-    while parent[x] != x:
-        parent[x] = parent[parent[x]]
-        x = parent[x]
-    return x
-for q in quads:
-    for v in q[1:]:
-        parent[root(v)] = root(q[0])
-components = collections.defaultdict(list)
-for q in quads:
-    components[root(q[0])].append(q)
-assert len(components) == 2, "expected two closed components"
-shells = sorted(components.values(), key=len)  # the cylinder first, then the box
-
-def write_off(path, pts, faces):
-    with open(path, "w") as f:
-        f.write("OFF\n%d %d 0\n" % (len(pts), len(faces)))
-        for p in pts:
-            f.write("%.17g %.17g %.17g\n" % tuple(p))
-        for q in faces:
-            f.write("4 %s\n" % " ".join(str(v) for v in q))
-
-def read_off(path):
-    words = open(path).read().split()
-    assert words[0] == "OFF"
-    n, m = int(words[1]), int(words[2])
-    pts = [tuple(float(x) for x in words[4 + 3 * i: 7 + 3 * i]) for i in range(n)]
-    k = 4 + 3 * n
-    faces = []
-    for _ in range(m):
-        c = int(words[k])
-        faces.append([int(x) for x in words[k + 1: k + 1 + c]])
-        k += 1 + c
-    return pts, faces
+comps = components(quads)  # largest first
+assert len(comps) == 2, "expected two closed components"
+shells = [[quads[i] for i in c] for c in reversed(comps)]  # the cylinder first, then the box
 
 simplified = []
 with tempfile.TemporaryDirectory() as tmp:
@@ -80,6 +55,6 @@ with tempfile.TemporaryDirectory() as tmp:
 
 (cyl_p, cyl_f), (box_p, box_f) = simplified
 faces = [q for q in box_f] + [[v + len(box_p) for v in reversed(q)] for q in cyl_f]
-write_off(os.path.join(here, "cylinder_cavity.off"), box_p + cyl_p, faces)
+write_off(os.path.join(here, "cylinder_cavity.off"), list(box_p) + list(cyl_p), faces)
 print("cylinder_cavity.off: %d nodes, %d quads (box %d, cylinder %d)" %
       (len(box_p) + len(cyl_p), len(faces), len(box_f), len(cyl_f)))

@@ -124,13 +124,42 @@ TEST_CASE("foldover-free energy gradient matches finite differences", "[untangle
   }
 }
 
+namespace {
+// untangle_corner() on the 8 corners of q in turn (the reference of the lane
+// kernels): their energies added to E and their gradients to g, corner after
+// corner; `inverted` (when given) counts the corners of negative determinant
+void untangle_by_corners(const double q[8][3], double eps2, double th, double g[8][3], double& E,
+                         int* inverted = nullptr) {
+  static constexpr int F[8][4] = {{0, 1, 3, 4}, {1, 2, 0, 5}, {2, 3, 1, 6}, {3, 0, 2, 7},
+                                  {4, 7, 5, 0}, {5, 4, 6, 1}, {6, 5, 7, 2}, {7, 6, 4, 3}};
+  for (int c = 0; c < 8; ++c) {
+    double e1[3], e2[3], e3[3], g1[3] = {0, 0, 0}, g2[3] = {0, 0, 0}, g3[3] = {0, 0, 0};
+    for (int a = 0; a < 3; ++a) {
+      e1[a] = q[F[c][1]][a] - q[F[c][0]][a];
+      e2[a] = q[F[c][2]][a] - q[F[c][0]][a];
+      e3[a] = q[F[c][3]][a] - q[F[c][0]][a];
+    }
+    if (inverted) {
+      const double D = e1[0] * (e2[1] * e3[2] - e2[2] * e3[1]) + e1[1] * (e2[2] * e3[0] - e2[0] * e3[2]) +
+                       e1[2] * (e2[0] * e3[1] - e2[1] * e3[0]);
+      if (D < 0) ++*inverted;
+    }
+    E += HG::untangle_corner(e1, e2, e3, eps2, 2.0 / eps2, th, g1, g2, g3);
+    for (int a = 0; a < 3; ++a) {
+      g[F[c][1]][a] += g1[a];
+      g[F[c][2]][a] += g2[a];
+      g[F[c][3]][a] += g3[a];
+      g[F[c][0]][a] -= g1[a] + g2[a] + g3[a];
+    }
+  }
+}
+}  // namespace
+
 TEST_CASE("the 8-corner energy kernel agrees bit for bit with the corner-by-corner one", "[untangle]") {
   // untangle_hex() computes the 8 corners in SIMD lanes; it must give the
   // same doubles as untangle_corner() called corner after corner (scrambled
   // hexes with inverted corners, a flat hex, eps small and large, a corner so
   // large that its chi leaves the range of the cube root's bit trick)
-  static constexpr int F[8][4] = {{0, 1, 3, 4}, {1, 2, 0, 5}, {2, 3, 1, 6}, {3, 0, 2, 7},
-                                  {4, 7, 5, 0}, {5, 4, 6, 1}, {6, 5, 7, 2}, {7, 6, 4, 3}};
   WW::Hex_mesh m = WW::make_block_mesh(4, 4, 4, shell_sector);
   WW::scramble_interior_nodes(m, 1.0, 11);
   std::vector<std::array<std::array<double, 3>, 8>> hexes;
@@ -155,24 +184,7 @@ TEST_CASE("the 8-corner energy kernel agrees bit for bit with the corner-by-corn
         for (int a = 0; a < 3; ++a) q[i][a] = h[i][a];
       const double eps2 = eps * eps, th = 1.0 / 128;
       double E_ref = 0, E_hex = 0;
-      for (int c = 0; c < 8; ++c) {
-        double e1[3], e2[3], e3[3], g1[3] = {0, 0, 0}, g2[3] = {0, 0, 0}, g3[3] = {0, 0, 0};
-        for (int a = 0; a < 3; ++a) {
-          e1[a] = q[F[c][1]][a] - q[F[c][0]][a];
-          e2[a] = q[F[c][2]][a] - q[F[c][0]][a];
-          e3[a] = q[F[c][3]][a] - q[F[c][0]][a];
-        }
-        const double D = e1[0] * (e2[1] * e3[2] - e2[2] * e3[1]) + e1[1] * (e2[2] * e3[0] - e2[0] * e3[2]) +
-                         e1[2] * (e2[0] * e3[1] - e2[1] * e3[0]);
-        if (D < 0) ++inverted_corners;
-        E_ref += HG::untangle_corner(e1, e2, e3, eps2, 2.0 / eps2, th, g1, g2, g3);
-        for (int a = 0; a < 3; ++a) {
-          g_ref[F[c][1]][a] += g1[a];
-          g_ref[F[c][2]][a] += g2[a];
-          g_ref[F[c][3]][a] += g3[a];
-          g_ref[F[c][0]][a] -= g1[a] + g2[a] + g3[a];
-        }
-      }
+      untangle_by_corners(q, eps2, th, g_ref, E_ref, &inverted_corners);
       HG::untangle_hex(q, eps2, 2.0 / eps2, th, g_hex, E_hex);
       // bitwise; both NaN counts as equal (the overflowing hex)
       auto same = [](double a, double b) {
@@ -655,8 +667,6 @@ TEST_CASE("the AVX2 untangle kernel agrees bit for bit with the portable ones", 
   // untangle_hex() (the fallback) on the nasty hexes, eps small and large;
   // untangle_hex() against untangle_corner() corner by corner on the same
   // hexes whether the CPU has AVX2 or not
-  static constexpr int F[8][4] = {{0, 1, 3, 4}, {1, 2, 0, 5}, {2, 3, 1, 6}, {3, 0, 2, 7},
-                                  {4, 7, 5, 0}, {5, 4, 6, 1}, {6, 5, 7, 2}, {7, 6, 4, 3}};
   const std::vector<Hex8> hexes = nasty_hexes();
   bool avx2 = false;
 #ifdef CGAL_WHISKER_WEAVING_AVX2_KERNELS
@@ -674,21 +684,7 @@ TEST_CASE("the AVX2 untangle kernel agrees bit for bit with the portable ones", 
         double g_ref[8][3], g_hex[8][3], E_ref = 0.375, E_hex = 0.375;
         fill_start_gradient(g_ref);
         fill_start_gradient(g_hex);
-        for (int c = 0; c < 8; ++c) {
-          double e1[3], e2[3], e3[3], g1[3] = {0, 0, 0}, g2[3] = {0, 0, 0}, g3[3] = {0, 0, 0};
-          for (int a = 0; a < 3; ++a) {
-            e1[a] = q[F[c][1]][a] - q[F[c][0]][a];
-            e2[a] = q[F[c][2]][a] - q[F[c][0]][a];
-            e3[a] = q[F[c][3]][a] - q[F[c][0]][a];
-          }
-          E_ref += HG::untangle_corner(e1, e2, e3, eps2, 2.0 / eps2, th, g1, g2, g3);
-          for (int a = 0; a < 3; ++a) {
-            g_ref[F[c][1]][a] += g1[a];
-            g_ref[F[c][2]][a] += g2[a];
-            g_ref[F[c][3]][a] += g3[a];
-            g_ref[F[c][0]][a] -= g1[a] + g2[a] + g3[a];
-          }
-        }
+        untangle_by_corners(q, eps2, th, g_ref, E_ref);
         HG::untangle_hex(q, eps2, 2.0 / eps2, th, g_hex, E_hex);
         ++calls;
         if (std::isnan(E_hex)) ++nan_energies;

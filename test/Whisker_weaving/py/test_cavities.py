@@ -27,8 +27,9 @@ def run(args, cwd, timeout=1200):
 
 
 # (file, solids, cavities per solid, expected Euler characteristic)
-# cylinder_cavity: 20 of the first 24 planes leave a piece whose loops
-# cannot be simplified with its annulus frozen; with 9 planes it was refused
+# cylinder_cavity: of its first 26 planes, 20 leave a piece whose loops
+# cannot be simplified with its annulus frozen, and only the 27th (the last)
+# gives a valid mesh; with 9 planes it was refused
 PARTS = [("genus/hollow_sphere.off", 1, [1], 2), ("genus/solid_in_cavity.off", 2, [1, 0], 3),
          ("genus/cylinder_cavity.off", 1, [1], 2)]
 for rel, solids, cavities, chi in PARTS:

@@ -789,8 +789,10 @@ Result<Make_hex_mesh_result> mesh_solid_with_cavities(Quad_surface& surface, con
   // them (by 0.3, 0.15, 0.45 and 0.6 of a cavity's half extent, either way):
   // a try that fails before the weave (a piece whose loops cannot be
   // simplified away from the frozen annuli) is cheap; at most 3 full tries.
-  // (A cylinder in a box, of unstructured quads: 12 of the first 21 planes
-  // leave a piece that cannot be simplified.)
+  // (A box with a cylindrical cavity of unstructured quads,
+  // data/genus/cylinder_cavity.off: of its first 26 planes, 20 leave a piece
+  // that cannot be simplified, 4 give loops too different for an annulus, 1
+  // a flat corner, 1 a mesh with inverted hexes; the 27th, the last, a valid mesh.)
   const Point_3d normals[3] = {{{0, 0, 1}}, {{1, 0, 0}}, {{0, 1, 0}}};
   const double shifts[9] = {0.0, 0.3, -0.3, 0.15, -0.15, 0.45, -0.45, 0.6, -0.6};
   int full = 0;

@@ -167,7 +167,7 @@ struct Mesh_options {
   bool fixed_surface = false;
   bool allow_invalid = false;
   std::string policy = "default";
-  int padding = -1;       // auto
+  int padding = -1;       // auto (-2: fewest)
   int plain_sweeps = -1;  // auto
   int threads = 0;        // all hardware threads
 };
@@ -202,7 +202,13 @@ Mesh_options make_options(bool fixed_surface, int threads, const std::string& po
     throw py::value_error("threads must be from 1 to 1024, or 0 for all hardware threads, not " +
                           std::to_string(threads));
   o.threads = threads;
-  o.padding = auto_or_count(padding, "padding", 10);
+  if (py::isinstance<py::str>(padding) && padding.cast<std::string>() == "fewest")
+    o.padding = -2;  // Finish_options::unpadded_first
+  else if (py::isinstance<py::str>(padding) && padding.cast<std::string>() != "auto")
+    throw py::value_error("padding must be 'auto', 'fewest', None or a whole number from 0 to 10, not '" +
+                          padding.cast<std::string>() + "'");
+  else
+    o.padding = auto_or_count(padding, "padding", 10);
   o.plain_sweeps = auto_or_count(plain_sweeps, "plain_sweeps", 10000);
   return o;
 }
@@ -249,7 +255,8 @@ void run_assembly(const WW::Polygon_soup& soup, const Mesh_options& opt, const P
   run.regions = std::move(a.value());
   run.seconds["validate"] = now() - t0;
   WW::Make_hex_mesh_options mo;
-  mo.finish.padding = opt.padding;
+  mo.finish.padding = (std::max)(opt.padding, -1);
+  mo.finish.unpadded_first = opt.padding == -2;
   mo.finish.plain_sweeps = opt.plain_sweeps;
   mo.finish.threads = opt.threads;
   const double t = now();
@@ -307,7 +314,8 @@ void run_pipeline(const WW::Polygon_soup& soup, const Mesh_options& opt, const P
   run.notes.insert(run.notes.end(), d.notes.begin(), d.notes.end());
   WW::Make_hex_mesh_options mo;
   mo.fixed_surface = opt.fixed_surface;
-  mo.finish.padding = opt.padding;
+  mo.finish.padding = (std::max)(opt.padding, -1);
+  mo.finish.unpadded_first = opt.padding == -2;
   mo.finish.plain_sweeps = opt.plain_sweeps;
   mo.finish.threads = opt.threads;
   run.several = d.shells.size() > 1 || d.shells.front().report.genus > 0;
@@ -921,7 +929,7 @@ PYBIND11_MODULE(whisker_weaving, m) {
       "the region, the report lists the regions and interfaces).\n"
       "fixed_surface: never modify the surface (CannotMesh when that makes meshing impossible);\n"
       "threads: worker threads (0: all; the mesh is the same with any number); policy: 'default' or\n"
-      "'none' (the pure algorithm); padding: layers added under the surface (0-10; None/'auto');\n"
+      "'none' (the pure algorithm); padding: layers added under the surface (0-10; None/'auto'; 'fewest': none first, kept when it meets the quality goals);\n"
       "plain_sweeps: unguarded smoothing sweeps (0-10000; None/'auto'); allow_invalid: return a mesh\n"
       "that is not valid (valid == False) instead of raising CannotMesh.\n"
       "Raises InvalidSurface (ValueError) naming the defect of a rejected input, ValueError for arrays of\n"

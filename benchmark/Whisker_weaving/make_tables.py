@@ -86,6 +86,17 @@ TABLES = {
                    "`test/Whisker_weaving/data/assemblies` and two larger ones the script makes.",
                    [PY, "benchmark/Whisker_weaving/assemblies_table.py", "BUILD", "SHARED/tools/blockcheck.py",
                     "SHARED/tools/hexcheck.py"], True),
+    "padding": ("padding.md", "Padding: the default next to the fewest layers that meet the goals (issue 24)",
+                "The `whisker_weave` program with `--padding auto` (the default: two padding layers after a "
+                "weave with degeneracies, a third when the goals are missed) and with `--padding fewest` (first "
+                "no padding, kept when valid with scaled Jacobian min >= 0.2 and mean > 0.7; else the default's "
+                "attempts, the better mesh kept), one thread, on the corpus' real and small parts and the "
+                "held-out parts. Max hexes/node = the most hexes at one node of the mesh.",
+                [PY, "benchmark/Whisker_weaving/padding_table.py", "BUILD"] + [
+                    f"{DATA}/corpus/good/{n}.off" for n in ("bent_pipe", "box_holes", "cylinder", "l_bracket")] + [
+                    f"{DATA}/corpus/small/{n}.off" for n in ("eppstein", "fig10", "geode_template",
+                                                              "octagonal_spindle", "schneiders_pyramid")] + HELDOUT,
+                False),
     "weave": ("weave.md", "The weave alone: speed, memory, growth",
               "`weave()` on regular box surfaces of n x n x n quads per side (each yields exactly n³ hexes): "
               "building the front, curve weights, shrinking every curve, extracting the mesh and counting "

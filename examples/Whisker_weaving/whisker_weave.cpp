@@ -81,7 +81,8 @@ const char* usage_text =
     "                         0: any size; larger ones take tens of minutes and\n"
     "                         are not yet meshed validly)\n"
     "  --policy default|none  local rules of the weave (none: the pure algorithm)\n"
-    "  --padding N|auto       sheets of hexes added parallel to the surface after\n"
+    "  --padding N|auto|fewest\n"
+    "                         sheets of hexes added parallel to the surface after\n"
     "                         the weave, before smoothing: more hexes, better ones\n"
     "                         near the boundary. auto (default): 2 when the weave\n"
     "                         left degeneracies to resolve, else 0 (a box stays\n"
@@ -89,7 +90,10 @@ const char* usage_text =
     "                         layer, then with one fewer, if hexes are still\n"
     "                         inverted at the end; if the mesh is valid but its\n"
     "                         scaled Jacobian min < 0.2 or mean <= 0.7, once more\n"
-    "                         with one more layer, keeping the better mesh\n"
+    "                         with one more layer, keeping the better mesh.\n"
+    "                         fewest: first no padding, kept when valid with\n"
+    "                         min >= 0.2 and mean > 0.7 (a third to a half fewer\n"
+    "                         hexes); else as auto, keeping the better mesh\n"
     "  --plain-sweeps N|auto  unguarded Laplacian sweeps (0-10000) before the first\n"
     "                         smoothing, when the weave's placement leaves hexes\n"
     "                         inverted (a 48k-quad sphere needs them to untangle).\n"
@@ -159,7 +163,7 @@ struct Options {
   bool fixed_surface = false, quiet = false, write_invalid = false;
   bool force_progress = false;  // --progress: also when stderr is not a terminal
   std::string policy = "default";
-  int padding = -1;  // auto
+  int padding = -1;  // auto (-2: fewest)
   int plain_sweeps = -1;  // auto
   int threads = 0;  // 0: all hardware threads
   long paired_max_quads = -1;  // --paired-max-quads (-1: the library's default)
@@ -414,9 +418,12 @@ int main(int argc, char** argv) {
         return usage_error("unknown policy '" + opt.policy + "' (default or none)");
     } else if (a == "--padding") {
       std::string v;
-      if (!value(v)) return usage_error("option --padding needs a number of layers or auto");
-      if (!whole_number_or_auto(v, 10, opt.padding))
-        return usage_error("option --padding needs auto or a number of layers from 0 to 10, not '" + v + "'");
+      if (!value(v)) return usage_error("option --padding needs a number of layers, auto or fewest");
+      if (v == "fewest")
+        opt.padding = -2;
+      else if (!whole_number_or_auto(v, 10, opt.padding))
+        return usage_error("option --padding needs auto, fewest or a number of layers from 0 to 10, not '" + v +
+                           "'");
     } else if (a == "--plain-sweeps") {
       std::string v;
       if (!value(v)) return usage_error("option --plain-sweeps needs a number of sweeps or auto");
@@ -679,7 +686,8 @@ int main(int argc, char** argv) {
       say("meshing %zu regions\n", A.regions.size());
       WW::Make_hex_mesh_options mo;
       if (opt.paired_max_quads >= 0) mo.paired_elements_max_quads = std::size_t(opt.paired_max_quads);
-      mo.finish.padding = opt.padding;
+      mo.finish.padding = (std::max)(opt.padding, -1);
+      mo.finish.unpadded_first = opt.padding == -2;
       mo.finish.plain_sweeps = opt.plain_sweeps;
       mo.finish.threads = opt.threads;
       if (progress) mo.finish.progress = [](const std::string& line) { std::fputs(line.c_str(), stderr); };
@@ -776,7 +784,8 @@ int main(int argc, char** argv) {
       WW::Make_hex_mesh_options mo;
       mo.fixed_surface = opt.fixed_surface;
       if (opt.paired_max_quads >= 0) mo.paired_elements_max_quads = std::size_t(opt.paired_max_quads);
-      mo.finish.padding = opt.padding;
+      mo.finish.padding = (std::max)(opt.padding, -1);
+      mo.finish.unpadded_first = opt.padding == -2;
       mo.finish.plain_sweeps = opt.plain_sweeps;
       mo.finish.threads = opt.threads;
       if (progress) mo.finish.progress = [](const std::string& line) { std::fputs(line.c_str(), stderr); };
@@ -859,7 +868,8 @@ int main(int argc, char** argv) {
     WW::Make_hex_mesh_options mo;
     mo.fixed_surface = opt.fixed_surface;
     if (opt.paired_max_quads >= 0) mo.paired_elements_max_quads = std::size_t(opt.paired_max_quads);
-    mo.finish.padding = opt.padding;
+    mo.finish.padding = (std::max)(opt.padding, -1);
+    mo.finish.unpadded_first = opt.padding == -2;
     mo.finish.plain_sweeps = opt.plain_sweeps;
     mo.finish.threads = opt.threads;
     if (progress) mo.finish.progress = [](const std::string& line) { std::fputs(line.c_str(), stderr); };

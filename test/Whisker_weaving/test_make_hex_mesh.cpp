@@ -237,6 +237,48 @@ TEST_CASE("make_hex_mesh with auto padding tries one layer more when the quality
   CHECK(pipe.value().finish.notes.empty());
 }
 
+TEST_CASE("make_hex_mesh with unpadded_first keeps the unpadded mesh when it meets the quality goals",
+          "[make_hex_mesh]") {
+  // held-out hex_prism: without padding min >= 0.2 and mean > 0.7 (measured
+  // 0.253 / 0.803 with 4946 hexes; 7230 hexes with the default two layers)
+  Make_hex_mesh_options fewest;
+  fewest.finish.unpadded_first = true;
+  const Quad_surface prism = load(data + "/heldout/hex_prism.off");
+  Quad_surface s1 = prism, s2 = prism;
+  Result<Make_hex_mesh_result> r = make_hex_mesh(s1, fewest);
+  REQUIRE(r);
+  const Make_hex_mesh_result& m = r.value();
+  CHECK(m.validity.valid);
+  CHECK(m.quality.inverted == 0);
+  CHECK(m.finish.padding_layers == 0);
+  CHECK(m.finish.padding_hexes == 0);
+  CHECK(m.quality.sj_min >= 0.2);
+  CHECK(m.quality.sj_mean > 0.7);
+  Result<Make_hex_mesh_result> p = make_hex_mesh(s2);
+  REQUIRE(p);
+  CHECK(p.value().validity.valid);
+  CHECK(p.value().finish.padding_layers == 2);
+  CHECK(m.mesh.hexes.size() < p.value().mesh.hexes.size());
+
+  // corpus bent_pipe: below the mean goal without padding (0.654), so the
+  // padded attempts follow from the resolved mesh: the result is the
+  // default's mesh, node for node, and a note says why
+  Quad_surface b1 = load(data + "/corpus/good/bent_pipe.off"), b2 = b1;
+  Result<Make_hex_mesh_result> a = make_hex_mesh(b1, fewest);
+  Result<Make_hex_mesh_result> b = make_hex_mesh(b2);
+  REQUIRE(a);
+  REQUIRE(b);
+  CHECK(a.value().validity.valid);
+  CHECK(a.value().finish.padding_layers == 2);
+  CHECK(a.value().mesh.hexes == b.value().mesh.hexes);
+  CHECK(a.value().mesh.points == b.value().mesh.points);
+  bool said = false;
+  for (const std::string& n : a.value().finish.notes)
+    if (n.find("below the quality goals without padding; kept the mesh with 2 padding layer(s)") != std::string::npos)
+      said = true;
+  CHECK(said);
+}
+
 TEST_CASE("make_hex_mesh keeps the padding attempt with the fewest inverted hexes when none is valid",
           "[make_hex_mesh]") {
   // make_random_simple_surface(11) has a surface quad with a reflex corner:

@@ -88,12 +88,29 @@ struct Finish_options {
   /// scaled Jacobians miss `goal_sj_min` or `goal_sj_mean`, padding and
   /// improvement are redone from the resolved mesh with one layer more, and
   /// the better of the two valid meshes is kept, ranked by (min(minimum,
-  /// `goal_sj_min`), mean). Costs a second attempt on such parts (l_bracket:
+  /// `goal_sj_min`), mean) in lexicographic order. Costs a second attempt on such parts (l_bracket:
   /// 0.246 / 0.681 with 2 layers, 0.247 / 0.705 with 3;
   /// benchmark/Whisker_weaving/quality.md)
   bool retry_below_goals = true;
+  /// with auto padding after a weave that left degeneracies: first an
+  /// attempt without padding; a valid mesh that meets `goal_sj_min` and
+  /// `goal_sj_mean` is returned as it is (the fewest hexes: a third to a
+  /// half fewer on the held-out parts that reach the goals so). Otherwise
+  /// the padded attempts described at `padding` and `retry_below_goals`
+  /// follow from the resolved mesh, as without this option (the same
+  /// mesh), and a valid unpadded mesh is kept only when it ranks better than
+  /// their result (`goal_min_tolerance`). Off by default: on the parts that
+  /// miss the goals unpadded the attempt costs time for nothing (held-out
+  /// and corpus parts: 236 s without, 304 s with; CLI `--padding fewest`)
+  bool unpadded_first = false;
   /// see `retry_below_goals`
   double goal_sj_min = 0.2;
+  /// see `unpadded_first`: of two meshes whose minima (each capped at
+  /// `goal_sj_min`) are within this of each other, the one with the higher
+  /// mean is better (a cone's unpadded mesh, min 0.057 / mean 0.580, is not
+  /// better than its padded one, 0.056 / 0.725). The padded attempts among
+  /// themselves are ranked in lexicographic order (`retry_below_goals`)
+  double goal_min_tolerance = 0.005;
   /// see `retry_below_goals`
   double goal_sj_mean = 0.7;
   /// at most this many pillows in the §5 resolution (bounds its one-by-one pass)
@@ -506,6 +523,116 @@ inline std::vector<int> finish_padding_schedule(const Finish_options& options, i
 }
 }  // namespace internal
 
+namespace internal {
+/// A valid mesh of `finish_hex_mesh()` below the quality goals, kept while
+/// another padding count is tried
+struct Finish_candidate {
+  Hex_mesh mesh;
+  Finish_report rep;
+  std::pair<double, double> key;  ///< `finish_goal_key()` of mesh
+};
+
+/// (min(minimum, `goal_sj_min`), mean) of a mesh's quality
+inline std::pair<double, double> finish_goal_key(const Quality_report& q, const Finish_options& options) {
+  return std::make_pair((std::min)(q.sj_min, options.goal_sj_min), q.sj_mean);
+}
+
+/// key a ranks better than key b: a higher capped minimum, or one within
+/// `tol` of b's and a higher mean (`tol` = 0: lexicographic order, the rank
+/// of `Finish_options::retry_below_goals`; `goal_min_tolerance`: the rank
+/// of `Finish_options::unpadded_first`)
+inline bool finish_better(const std::pair<double, double>& a, const std::pair<double, double>& b, double tol) {
+  return a.first > b.first + tol || (a.first >= b.first - tol && a.second > b.second);
+}
+
+/// The padded attempts of `finish_hex_mesh()` on the resolved `mesh`: the
+/// padding (`Finish_options::padding`, or `auto_layers`), and with auto
+/// padding one layer more when hexes stay inverted or the goals are missed,
+/// then one fewer (see there)
+inline void finish_padded(Hex_mesh& mesh, const Quad_surface& surface, int auto_layers, const Finish_options& options,
+                          Finish_report& rep) {
+  const Finish_say say{options.progress};
+  std::vector<int> schedule = internal::finish_padding_schedule(options, auto_layers);
+  const bool goal_retry = options.padding < 0 && auto_layers > 0 && options.retry_below_goals;
+  int attempts = int(schedule.size());
+  const Hex_mesh resolved_mesh = attempts > 1 || goal_retry ? mesh : Hex_mesh();
+  // the first attempt's valid mesh, while the one with a layer more runs
+  // (`retry_below_goals`)
+  std::unique_ptr<Finish_candidate> below_goals;
+  // when no attempt succeeds, the one that left the fewest hexes inverted is
+  // returned (not merely the last one tried; the first of equals)
+  struct Attempt {
+    int index;
+    Hex_mesh mesh;
+    Finish_report rep;
+    std::size_t inverted;
+  };
+  std::unique_ptr<Attempt> best;
+  int last_attempt = 0;
+  for (int attempt = 0; attempt < attempts; ++attempt) {
+    const int wanted = schedule[std::size_t(attempt)];
+    last_attempt = attempt;
+    if (attempt > 0) {
+      mesh = resolved_mesh;
+      rep.edge_splits = 0;
+      rep.inverted_pillowed = 0;
+    }
+    const std::size_t left = finish_attempt(mesh, surface, wanted, options, rep);
+    if (!rep.topology_valid) break;
+    if (left == 0 && goal_retry && attempt == 0) {
+      const Quality_report q = compute_quality(mesh);
+      if (q.sj_min < options.goal_sj_min || q.sj_mean <= options.goal_sj_mean) {
+        say("  scaled Jacobian min %.3f, mean %.3f with %d padding layer%s, below the goals (%.2f, %.2f): again "
+            "from the resolved mesh with %d, keeping the better\n",
+            q.sj_min, q.sj_mean, wanted, wanted == 1 ? "" : "s", options.goal_sj_min, options.goal_sj_mean,
+            wanted + 1);
+        below_goals.reset(new Finish_candidate{mesh, rep, finish_goal_key(q, options)});
+        schedule = {wanted, wanted + 1};
+        attempts = 2;
+        continue;
+      }
+    }
+    if (left == 0 || attempts == 1) break;
+    if (!best || left < best->inverted) best.reset(new Attempt{attempt, mesh, rep, left});
+    if (attempt + 1 >= attempts) break;
+    say("  %zu hexes still inverted with %d padding layer%s: again from the resolved mesh with %d\n", left, wanted,
+        wanted == 1 ? "" : "s", schedule[std::size_t(attempt) + 1]);
+  }
+  if (below_goals) {
+    // the attempt with one layer more ran: keep it only when valid and better
+    const bool valid_now = rep.topology_valid && inverted_hexes(mesh).empty();
+    if (!valid_now || !finish_better(finish_goal_key(compute_quality(mesh), options), below_goals->key, 0.0)) {
+      const std::map<std::string, double> seconds = rep.seconds;
+      const std::string why = valid_now ? "it was not better" : "it was not valid";
+      mesh = std::move(below_goals->mesh);
+      rep = std::move(below_goals->rep);
+      rep.seconds = seconds;  // both attempts' time
+      rep.notes.push_back("below the quality goals with " + std::to_string(rep.padding_layers) +
+                          " padding layer(s); one more was tried and not kept (" + why + ")");
+    } else {
+      rep.notes.push_back("below the quality goals with " + std::to_string(schedule[0]) +
+                          " padding layer(s); kept the mesh with " + std::to_string(rep.padding_layers) +
+                          ", which is better");
+    }
+    return;
+  }
+  if (best && best->index != last_attempt &&
+      (!rep.topology_valid || inverted_hexes(mesh).size() >= best->inverted)) {
+    mesh = std::move(best->mesh);
+    // the kept attempt's counts, with every attempt's seconds and notes
+    Finish_report kept = std::move(best->rep);
+    kept.seconds = std::move(rep.seconds);
+    kept.notes = std::move(rep.notes);
+    kept.topology_valid = true;
+    rep = std::move(kept);
+    rep.notes.push_back("no padding count left every hex valid; kept the mesh with " +
+                        std::to_string(rep.padding_layers) + " layer(s), which has the fewest inverted hexes (" +
+                        std::to_string(best->inverted) + ")");
+  }
+}
+}  // namespace internal
+
+
 /// \ingroup PkgWhiskerWeavingRef
 /// Turns the hex complex `mesh` woven inside `surface` (`weave()`'s mesh,
 /// its `degeneracies` and `surface_node_map`) into a hex mesh whose boundary
@@ -562,90 +689,51 @@ inline Finish_report finish_hex_mesh(Hex_mesh& mesh, const Quad_surface& surface
   // fewer than the automatic count is tried last (small random surfaces: one
   // of 300 was valid with one layer, not with two or three).
   const int auto_layers = degeneracies.total() > 0 ? std::max(0, options.auto_padding_layers) : 0;
-  std::vector<int> schedule = internal::finish_padding_schedule(options, auto_layers);
-  const bool goal_retry = options.padding < 0 && auto_layers > 0 && options.retry_below_goals;
-  int attempts = int(schedule.size());
-  const Hex_mesh resolved_mesh = attempts > 1 || goal_retry ? mesh : Hex_mesh();
-  // the first attempt's valid mesh, while the one with a layer more runs
-  // (`retry_below_goals`)
-  struct Below_goals {
-    Hex_mesh mesh;
-    Finish_report rep;
-    std::pair<double, double> key;  // goal_key of mesh
-  };
-  std::unique_ptr<Below_goals> below_goals;
-  auto goal_key = [&](const Quality_report& q) {
-    return std::make_pair((std::min)(q.sj_min, options.goal_sj_min), q.sj_mean);
-  };
-  // when no attempt succeeds, the one that left the fewest hexes inverted is
-  // returned (not merely the last one tried; the first of equals)
-  struct Attempt {
-    int index;
-    Hex_mesh mesh;
-    Finish_report rep;
-    std::size_t inverted;
-  };
-  std::unique_ptr<Attempt> best;
-  int last_attempt = 0;
-  for (int attempt = 0; attempt < attempts; ++attempt) {
-    const int wanted = schedule[std::size_t(attempt)];
-    last_attempt = attempt;
-    if (attempt > 0) {
-      mesh = resolved_mesh;
-      rep.edge_splits = 0;
-      rep.inverted_pillowed = 0;
-    }
-    const std::size_t left = internal::finish_attempt(mesh, surface, wanted, options, rep);
-    if (!rep.topology_valid) break;
-    if (left == 0 && goal_retry && attempt == 0) {
+  // Unpadded first (`unpadded_first`): some parts reach the goals without
+  // padding, with a third to a half fewer hexes (held-out capsule: 2696
+  // hexes, sj 0.250 / 0.743, against 4824 with two layers); the attempt
+  // costs a third to a half of a padded one; a mesh below the goals stays a
+  // candidate
+  std::unique_ptr<internal::Finish_candidate> unpadded;
+  if (options.padding < 0 && auto_layers > 0 && options.unpadded_first) {
+    const Hex_mesh resolved = mesh;
+    const std::size_t left = internal::finish_attempt(mesh, surface, 0, options, rep);
+    if (rep.topology_valid && left == 0) {
       const Quality_report q = compute_quality(mesh);
-      if (q.sj_min < options.goal_sj_min || q.sj_mean <= options.goal_sj_mean) {
-        say("  scaled Jacobian min %.3f, mean %.3f with %d padding layer%s, below the goals (%.2f, %.2f): again "
-            "from the resolved mesh with %d, keeping the better\n",
-            q.sj_min, q.sj_mean, wanted, wanted == 1 ? "" : "s", options.goal_sj_min, options.goal_sj_mean,
-            wanted + 1);
-        below_goals.reset(new Below_goals{mesh, rep, goal_key(q)});
-        schedule = {wanted, wanted + 1};
-        attempts = 2;
-        continue;
-      }
-    }
-    if (left == 0 || attempts == 1) break;
-    if (!best || left < best->inverted) best.reset(new Attempt{attempt, mesh, rep, left});
-    if (attempt + 1 >= attempts) break;
-    say("  %zu hexes still inverted with %d padding layer%s: again from the resolved mesh with %d\n", left, wanted,
-        wanted == 1 ? "" : "s", schedule[std::size_t(attempt) + 1]);
-  }
-  if (below_goals) {
-    // the attempt with one layer more ran: keep it only when valid and better
-    const bool valid_now = rep.topology_valid && inverted_hexes(mesh).empty();
-    if (!valid_now || !(goal_key(compute_quality(mesh)) > below_goals->key)) {
-      const std::map<std::string, double> seconds = rep.seconds;
-      const std::string why = valid_now ? "it was not better" : "it was not valid";
-      mesh = std::move(below_goals->mesh);
-      rep = std::move(below_goals->rep);
-      rep.seconds = seconds;  // both attempts' time
-      rep.notes.push_back("below the quality goals with " + std::to_string(rep.padding_layers) +
-                          " padding layer(s); one more was tried and not kept (" + why + ")");
+      if (q.sj_min >= options.goal_sj_min && q.sj_mean > options.goal_sj_mean) return rep;
+      say("  scaled Jacobian min %.3f, mean %.3f without padding, below the goals (%.2f, %.2f): again from the "
+          "resolved mesh with %d padding layer%s, keeping the better\n",
+          q.sj_min, q.sj_mean, options.goal_sj_min, options.goal_sj_mean, auto_layers, auto_layers == 1 ? "" : "s");
+      unpadded.reset(new internal::Finish_candidate{mesh, rep, internal::finish_goal_key(q, options)});
     } else {
-      rep.notes.push_back("below the quality goals with " + std::to_string(schedule[0]) +
-                          " padding layer(s); kept the mesh with " + std::to_string(rep.padding_layers) +
-                          ", which is better");
+      say("  %s without padding: again from the resolved mesh with %d padding layer%s\n",
+          rep.topology_valid ? (std::to_string(left) + " hexes still inverted").c_str() : "an invalid topology",
+          auto_layers, auto_layers == 1 ? "" : "s");
     }
-    return rep;
+    mesh = resolved;
+    rep.edge_splits = 0;
+    rep.inverted_pillowed = 0;
   }
-  if (best && best->index != last_attempt &&
-      (!rep.topology_valid || inverted_hexes(mesh).size() >= best->inverted)) {
-    mesh = std::move(best->mesh);
-    // the kept attempt's counts, with every attempt's seconds and notes
-    Finish_report kept = std::move(best->rep);
-    kept.seconds = std::move(rep.seconds);
-    kept.notes = std::move(rep.notes);
-    kept.topology_valid = true;
-    rep = std::move(kept);
-    rep.notes.push_back("no padding count left every hex valid; kept the mesh with " +
-                        std::to_string(rep.padding_layers) + " layer(s), which has the fewest inverted hexes (" +
-                        std::to_string(best->inverted) + ")");
+  internal::finish_padded(mesh, surface, auto_layers, options, rep);
+  if (unpadded) {
+    // the padded result replaces the unpadded one only when valid and better
+    const bool valid = rep.topology_valid && inverted_hexes(mesh).empty();
+    if (!valid || !internal::finish_better(internal::finish_goal_key(compute_quality(mesh), options), unpadded->key,
+                                           options.goal_min_tolerance)) {
+      const std::string why = valid ? "it was not better" : "it was not valid";
+      const int layers = rep.padding_layers;
+      const std::map<std::string, double> seconds = rep.seconds;  // every attempt's time
+      std::vector<std::string> notes = rep.notes;
+      mesh = std::move(unpadded->mesh);
+      rep = std::move(unpadded->rep);
+      rep.seconds = seconds;
+      rep.notes = std::move(notes);
+      rep.notes.push_back("below the quality goals without padding; the mesh with " + std::to_string(layers) +
+                          " padding layer(s) was not kept (" + why + ")");
+    } else {
+      rep.notes.push_back("below the quality goals without padding; kept the mesh with " +
+                          std::to_string(rep.padding_layers) + " padding layer(s), which is better");
+    }
   }
   return rep;
 }

@@ -172,7 +172,11 @@ for rel, args, extra_layers in (("good/box_2x2x2.off", ["--padding", "2"], 2),
                                 ("small/fig10.off", ["--padding", "0"], 0),
                                 ("small/fig10.off", ["--padding", "1"], 1),
                                 ("small/fig10.off", ["--padding", "2"], 2),
-                                ("small/fig10.off", [], 3)):
+                                ("small/fig10.off", [], 3),
+                                # fewest: fig10 misses the goals unpadded (as with auto:
+                                # three layers); a box needs none either way
+                                ("small/fig10.off", ["--padding", "fewest"], 3),
+                                ("good/box_2x2x2.off", ["--padding", "fewest"], 0)):
     name = os.path.basename(rel)[:-4]
     with tempfile.TemporaryDirectory() as d:
         rc, out, err = run([os.path.join(DATA, rel), "--report", "r.json", "--surface-out", "s.off"] + args, d)

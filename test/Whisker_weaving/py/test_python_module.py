@@ -264,6 +264,9 @@ if "box_2x2x2" in results:
           f"box_2x2x2, padding=1: a valid mesh with more hexes ({len(rpad.hexes)})")
     if rpad.origin.size:
         check(3 in set(rpad.origin.tolist()), "box_2x2x2, padding=1: some hexes have origin 3 (padding)")
+    rfew = ww.mesh(p, q, padding="fewest")
+    check(same(rfew.hexes, r.hexes) and same(rfew.points, r.points),
+          "box_2x2x2, padding='fewest': the default's regular mesh (no degeneracy, no padding)")
 
 if "box_2x2x2_one_flipped" in results:
     p, q, r = results["box_2x2x2_one_flipped"]
@@ -357,7 +360,7 @@ if "box_2x2x2" in results:
     expect_error(ww.InvalidSurface, ["empty"], None, ww.mesh, [], [])
     expect_error(ValueError, ["policy", "bogus"], None, ww.mesh, p, q, policy="bogus")
     expect_error(ValueError, ["padding", "11"], None, ww.mesh, p, q, padding=11)
-    expect_error(ValueError, ["padding", "lots"], None, ww.mesh, p, q, padding="lots")
+    expect_error(ValueError, ["padding", "lots", "fewest"], None, ww.mesh, p, q, padding="lots")
     expect_error(ValueError, ["plain_sweeps"], None, ww.mesh, p, q, plain_sweeps=-1)
     expect_error(ValueError, ["threads"], None, ww.mesh, p, q, threads=-1)
     # an odd quad count: rejected under fixed_surface, as by the program (exit 1)

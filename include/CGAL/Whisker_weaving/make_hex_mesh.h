@@ -412,12 +412,17 @@ inline Untangle_report finish_inverted_pillows(Finish_untangler& u, const Quad_s
     const std::size_t hexes_before = mesh.hexes.size();
     std::size_t n = 0;
     bool kept = false;
+    std::string why;  // what the check found wrong after a refused pillow
     if (internal::pillow_check_nodes(mesh).ok()) {
       // the pillow through a complex, undone by its journal when refused
       internal::Hex_complex cx(mesh);
       const internal::Hex_complex::Mark mark = cx.checkpoint();
       n = pillow_inverted_hexes(cx);
-      kept = n > 0 && check_hex_mesh(mesh, &surface, true).valid;
+      if (n > 0) {
+        const Validity_report check = check_hex_mesh(mesh, &surface, true);
+        kept = check.valid;
+        if (!kept && !check.problems.empty()) why = " (" + check.problems.front() + ")";
+      }
       if (kept) cx.commit();
       else cx.rollback(mark);
     }
@@ -425,7 +430,7 @@ inline Untangle_report finish_inverted_pillows(Finish_untangler& u, const Quad_s
       if (n > 0)
         rep.notes.push_back("the pillow around " + std::to_string(ur.inverted_after) +
                             " inverted hexes and their face neighbours (" + std::to_string(n) +
-                            " hexes) made the topology invalid; undone");
+                            " hexes) made the topology invalid" + why + "; undone");
       break;
     }
     tag_new_hexes(mesh, Hex_origin::inverted_pillow);  // after the complex: it does not journal `origin`

@@ -187,7 +187,7 @@ struct Finish_report {
   bool resolved = false;
   /// the report of `resolve_degeneracies()` (when `resolved`)
   Resolve_report resolve;
-  /// padding layers inserted (in the last attempt)
+  /// padding layers of the mesh returned (0 when `unpadded_first` kept the unpadded one)
   int padding_layers = 0;
   /// hexes those layers added
   std::size_t padding_hexes = 0;
@@ -661,7 +661,13 @@ inline void finish_padded(Hex_mesh& mesh, const Quad_surface& surface, int auto_
 ///  6. with automatic padding, if hexes are still inverted, steps 2-5 again
 ///     from the resolved mesh with one more layer, then with one layer fewer
 ///     than the automatic count; when none leaves every hex valid, the
-///     attempt with the fewest inverted hexes is kept (a note says so).
+///     attempt with the fewest inverted hexes is kept (a note says so);
+///     a valid mesh below the quality goals is redone with one layer more
+///     (`Finish_options::retry_below_goals`).
+///
+/// With `Finish_options::unpadded_first`, steps 2-5 run first without
+/// padding; that mesh is returned when it is valid and meets the goals, and
+/// otherwise step 6's attempts follow from the resolved mesh.
 ///
 /// \pre `mesh` is a complete weave of `surface` (`Weave_report::complete`);
 /// `degeneracies` and `surface_node_map` are the weave's.

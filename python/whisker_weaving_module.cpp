@@ -190,6 +190,17 @@ int auto_or_count(const py::object& v, const char* name, long hi) {
   return n.cast<int>();
 }
 
+/// The library's options from the module's (the fixed surface is the
+/// caller's: an assembly forces it)
+WW::Make_hex_mesh_options library_options(const Mesh_options& opt) {
+  WW::Make_hex_mesh_options mo;
+  mo.finish.padding = (std::max)(opt.padding, -1);
+  mo.finish.unpadded_first = opt.padding == -2;
+  mo.finish.plain_sweeps = opt.plain_sweeps;
+  mo.finish.threads = opt.threads;
+  return mo;
+}
+
 Mesh_options make_options(bool fixed_surface, int threads, const std::string& policy, const py::object& padding,
                           const py::object& plain_sweeps, bool allow_invalid) {
   Mesh_options o;
@@ -254,11 +265,7 @@ void run_assembly(const WW::Polygon_soup& soup, const Mesh_options& opt, const P
   }
   run.regions = std::move(a.value());
   run.seconds["validate"] = now() - t0;
-  WW::Make_hex_mesh_options mo;
-  mo.finish.padding = (std::max)(opt.padding, -1);
-  mo.finish.unpadded_first = opt.padding == -2;
-  mo.finish.plain_sweeps = opt.plain_sweeps;
-  mo.finish.threads = opt.threads;
+  const WW::Make_hex_mesh_options mo = library_options(opt);
   const double t = now();
   WW::Result<WW::Assembly_mesh_result> mr = opt.policy == "none"
                                                 ? WW::make_hex_mesh_of_assembly(run.regions, WW::Null_weaving_policy(), mo)
@@ -312,12 +319,8 @@ void run_pipeline(const WW::Polygon_soup& soup, const Mesh_options& opt, const P
   WW::Solid_decomposition& d = run.decomposition;
   for (const WW::Shell& sh : d.shells) run.notes.insert(run.notes.end(), sh.report.notes.begin(), sh.report.notes.end());
   run.notes.insert(run.notes.end(), d.notes.begin(), d.notes.end());
-  WW::Make_hex_mesh_options mo;
+  WW::Make_hex_mesh_options mo = library_options(opt);
   mo.fixed_surface = opt.fixed_surface;
-  mo.finish.padding = (std::max)(opt.padding, -1);
-  mo.finish.unpadded_first = opt.padding == -2;
-  mo.finish.plain_sweeps = opt.plain_sweeps;
-  mo.finish.threads = opt.threads;
   run.several = d.shells.size() > 1 || d.shells.front().report.genus > 0;
   if (run.several) {
     // ---------------------------------------------------------------- several components, or handles

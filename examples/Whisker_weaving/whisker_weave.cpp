@@ -169,6 +169,19 @@ struct Options {
   long paired_max_quads = -1;  // --paired-max-quads (-1: the library's default)
 };
 
+/// The library's options from the command line's (the fixed surface is the
+/// caller's: an assembly forces it)
+WW::Make_hex_mesh_options mesh_options(const Options& opt, bool progress) {
+  WW::Make_hex_mesh_options mo;
+  if (opt.paired_max_quads >= 0) mo.paired_elements_max_quads = std::size_t(opt.paired_max_quads);
+  mo.finish.padding = (std::max)(opt.padding, -1);
+  mo.finish.unpadded_first = opt.padding == -2;
+  mo.finish.plain_sweeps = opt.plain_sweeps;
+  mo.finish.threads = opt.threads;
+  if (progress) mo.finish.progress = [](const std::string& line) { std::fputs(line.c_str(), stderr); };
+  return mo;
+}
+
 double now() {
   using namespace std::chrono;
   return duration<double>(steady_clock::now().time_since_epoch()).count();
@@ -684,13 +697,7 @@ int main(int argc, char** argv) {
                              "given (an interface must stay the same for the regions on both sides)\n");
       t = now();
       say("meshing %zu regions\n", A.regions.size());
-      WW::Make_hex_mesh_options mo;
-      if (opt.paired_max_quads >= 0) mo.paired_elements_max_quads = std::size_t(opt.paired_max_quads);
-      mo.finish.padding = (std::max)(opt.padding, -1);
-      mo.finish.unpadded_first = opt.padding == -2;
-      mo.finish.plain_sweeps = opt.plain_sweeps;
-      mo.finish.threads = opt.threads;
-      if (progress) mo.finish.progress = [](const std::string& line) { std::fputs(line.c_str(), stderr); };
+      const WW::Make_hex_mesh_options mo = mesh_options(opt, progress);
       WW::Result<WW::Assembly_mesh_result> mr = opt.policy == "none"
                                                     ? WW::make_hex_mesh_of_assembly(A, WW::Null_weaving_policy(), mo)
                                                     : WW::make_hex_mesh_of_assembly(A, WW::Default_weaving_policy(), mo);
@@ -781,14 +788,8 @@ int main(int argc, char** argv) {
                                WW::check_even(d.shells[k].report).message + " (--fixed-surface forbids making it even)");
       t = now();
       say("meshing %zu solids\n", d.solids.size());
-      WW::Make_hex_mesh_options mo;
+      WW::Make_hex_mesh_options mo = mesh_options(opt, progress);
       mo.fixed_surface = opt.fixed_surface;
-      if (opt.paired_max_quads >= 0) mo.paired_elements_max_quads = std::size_t(opt.paired_max_quads);
-      mo.finish.padding = (std::max)(opt.padding, -1);
-      mo.finish.unpadded_first = opt.padding == -2;
-      mo.finish.plain_sweeps = opt.plain_sweeps;
-      mo.finish.threads = opt.threads;
-      if (progress) mo.finish.progress = [](const std::string& line) { std::fputs(line.c_str(), stderr); };
       WW::Result<WW::Make_hex_meshes_result> mr = opt.policy == "none"
                                                       ? WW::make_hex_meshes(d, WW::Null_weaving_policy(), mo)
                                                       : WW::make_hex_meshes(d, WW::Default_weaving_policy(), mo);
@@ -865,14 +866,8 @@ int main(int argc, char** argv) {
     // Its stage visitor prints the progress lines and writes each section of
     // the report when its stage ends, so that a run that fails later still
     // reports the stages before.
-    WW::Make_hex_mesh_options mo;
+    WW::Make_hex_mesh_options mo = mesh_options(opt, progress);
     mo.fixed_surface = opt.fixed_surface;
-    if (opt.paired_max_quads >= 0) mo.paired_elements_max_quads = std::size_t(opt.paired_max_quads);
-    mo.finish.padding = (std::max)(opt.padding, -1);
-    mo.finish.unpadded_first = opt.padding == -2;
-    mo.finish.plain_sweeps = opt.plain_sweeps;
-    mo.finish.threads = opt.threads;
-    if (progress) mo.finish.progress = [](const std::string& line) { std::fputs(line.c_str(), stderr); };
     bool surface_begun = false, surface_done = false, weave_done = false;
     std::size_t woven_hexes = 0;
     WW::Weave_report R;

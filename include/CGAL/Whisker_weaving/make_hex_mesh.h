@@ -707,7 +707,7 @@ inline Finish_report finish_hex_mesh(Hex_mesh& mesh, const Quad_surface& surface
   // candidate
   std::unique_ptr<internal::Finish_candidate> unpadded;
   if (options.padding < 0 && auto_layers > 0 && options.unpadded_first) {
-    const Hex_mesh resolved = mesh;
+    Hex_mesh resolved = mesh;
     const std::size_t left = internal::finish_attempt(mesh, surface, 0, options, rep);
     if (rep.topology_valid && left == 0) {
       const Quality_report q = compute_quality(mesh);
@@ -721,7 +721,7 @@ inline Finish_report finish_hex_mesh(Hex_mesh& mesh, const Quad_surface& surface
           rep.topology_valid ? (std::to_string(left) + " hexes still inverted").c_str() : "an invalid topology",
           auto_layers, auto_layers == 1 ? "" : "s");
     }
-    mesh = resolved;
+    mesh = std::move(resolved);
     rep.edge_splits = 0;
     rep.inverted_pillowed = 0;
   }

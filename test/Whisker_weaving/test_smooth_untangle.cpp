@@ -660,6 +660,17 @@ void fill_start_gradient(double g[8][3]) {
     for (int a = 0; a < 3; ++a) g[i][a] = 0.125 * (i + 1) - 0.3 * a;
 }
 
+// true when this build and CPU run the AVX2 kernels; else a warning that
+// `kernel` is not checked, only its portable fallback
+bool avx2_kernel_checked(const char* kernel) {
+  bool avx2 = false;
+#ifdef CGAL_WHISKER_WEAVING_AVX2_KERNELS
+  avx2 = WW::internal::has_avx2();
+#endif
+  if (!avx2) WARN("no AVX2 kernel on this build or CPU: " << kernel << " not checked, only the fallback");
+  return avx2;
+}
+
 }  // namespace
 
 TEST_CASE("the AVX2 untangle kernel agrees bit for bit with the portable ones", "[untangle]") {
@@ -668,11 +679,7 @@ TEST_CASE("the AVX2 untangle kernel agrees bit for bit with the portable ones", 
   // untangle_hex() against untangle_corner() corner by corner on the same
   // hexes whether the CPU has AVX2 or not
   const std::vector<Hex8> hexes = nasty_hexes();
-  bool avx2 = false;
-#ifdef CGAL_WHISKER_WEAVING_AVX2_KERNELS
-  avx2 = WW::internal::has_avx2();
-#endif
-  if (!avx2) WARN("no AVX2 kernel on this build or CPU: untangle_hex_avx2() not checked, only the fallback");
+  [[maybe_unused]] const bool avx2 = avx2_kernel_checked("untangle_hex_avx2()");
   std::size_t calls = 0, differ_fallback = 0, differ_avx2 = 0, nan_energies = 0;
   for (double eps : {1e-10, 1e-3, 0.3, 40.0})
     for (double th : {1.0 / 128, 0.5})
@@ -713,11 +720,7 @@ TEST_CASE("the AVX2 quality kernel agrees bit for bit with the portable ones", "
   // gradient, also where it returns false. And, whether the CPU has AVX2 or
   // not, qo_hex_lanes() against qo_hex() (+ qo_condition_term()) on the same hexes.
   const std::vector<Hex8> hexes = nasty_hexes();
-  bool avx2 = false;
-#ifdef CGAL_WHISKER_WEAVING_AVX2_KERNELS
-  avx2 = WW::internal::has_avx2();
-#endif
-  if (!avx2) WARN("no AVX2 kernel on this build or CPU: qo_hex_lanes_avx2() not checked, only the fallback");
+  [[maybe_unused]] const bool avx2 = avx2_kernel_checked("qo_hex_lanes_avx2()");
   std::size_t calls = 0, valid = 0, invalid = 0, differ_fallback = 0, differ_avx2 = 0;
   for (double qexp : {16.0, 8.0, 3.0, 2.5})
     for (double c : {0.0, 10.0})

@@ -49,8 +49,8 @@ TABLES = {
               "Per part: seconds per stage, hexes per second, peak memory and quality, next to Gmsh's all-hex "
               "subdivision of the same surface in the same run (the column definitions follow the table "
               "script's own notes below).",
-              [PY, "benchmark/Whisker_weaving/speed_table.py", "BUILD", "--no-title", "--sizes", "1k,6k",
-               "--threads", "2", "--parts"] + HELDOUT, False),
+              [PY, "benchmark/Whisker_weaving/speed_table.py", "BUILD", "--no-title", "--sizes", "1k,6k,25k,50k",
+               "--threads", "2", "--gmsh-timeout", "300", "--parts"] + HELDOUT, False),
     "fixed_surface": ("fixed_surface.md", "A fixed surface: the paired-element route next to the modified surface (issue 21)",
                       "The `whisker_weave` program on each input with `--fixed-surface` (the surface kept bit for "
                       "bit; loops crossing themselves go through the layer of paired elements, paired_elements.h) "

@@ -3,7 +3,8 @@
 subdivision (tets, then Mesh.SubdivisionAlgorithm = 2) on the same surfaces.
 
 usage: speed_table.py BUILD_DIR [--sizes 1k,6k,25k,50k] [--parts FILE...]
-                      [--threads N] [--no-gmsh] [--no-title] [--gmsh-max-gb G] > speed.md
+                      [--threads N] [--no-gmsh] [--no-title] [--gmsh-max-gb G]
+                      [--gmsh-timeout S] > speed.md
 
 For each part -- the Gmsh unit spheres of about the given numbers of quads
 (made on the fly into a temporary folder with the make_sphere.py recipe;
@@ -21,7 +22,9 @@ Gmsh model is freed. Needs Debian's python3-gmsh (4.8) and numpy.
 --gmsh-max-gb bounds the address space of the Gmsh process (default 16 GB):
 Gmsh makes about 400 hexes per input quad on these surfaces, so a 50k quad
 surface asks for about 20M hexes; past the bound it fails and is printed as
-a failure instead of taking the machine's memory.
+a failure instead of taking the machine's memory. --gmsh-timeout stops the
+Gmsh process (and its process group) after S seconds of wall time: on the 25k
+sphere its generate(3) ran for more than 12 minutes at 4 GB and growing.
 """
 import datetime
 import json
@@ -164,6 +167,9 @@ def gmsh_child(path, out, threads):
     gmsh.model.mesh.generate(3)
     t_mesh = time.perf_counter()
     peak_kb = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss  # kB on Linux
+    # what a timeout during the rest (the scaled Jacobian of millions of hexes) leaves to the table
+    json.dump({"mesh_seconds": t_mesh - t_load, "peak_mb_after_mesh": peak_kb / 1024.0, "partial": True},
+              open(out, "w"))
     boundary = sum(len(n) // gmsh.model.mesh.getElementProperties(t)[3]
                    for t, _, n in zip(*gmsh.model.mesh.getElements(2)))
     other = {}
@@ -193,21 +199,30 @@ def gmsh_child(path, out, threads):
 # ---------------------------------------------------------------------------------------------
 # the table
 
-def timed(cmd, limit_bytes=None):
-    """(returncode, wall seconds, peak RSS MB, stderr tail) of cmd run under /usr/bin/time."""
+def timed(cmd, limit_bytes=None, timeout=None):
+    """(returncode, wall seconds, peak RSS MB, stderr tail) of cmd run under /usr/bin/time; returncode
+    "timeout" when it ran longer than `timeout` seconds (then its whole process group is killed)."""
     with tempfile.NamedTemporaryFile("r", suffix=".time") as tf:
-        pre = None
-        if limit_bytes:
-            pre = lambda: resource.setrlimit(resource.RLIMIT_AS, (limit_bytes, limit_bytes))
-        p = subprocess.run(["/usr/bin/time", "-o", tf.name, "-f", "%e %M"] + cmd, capture_output=True,
-                           text=True, preexec_fn=pre)
+        def pre():
+            os.setsid()  # a process group of its own: a timeout kills /usr/bin/time and its child
+            if limit_bytes:
+                resource.setrlimit(resource.RLIMIT_AS, (limit_bytes, limit_bytes))
+        p = subprocess.Popen(["/usr/bin/time", "-o", tf.name, "-f", "%e %M"] + cmd, stdout=subprocess.PIPE,
+                             stderr=subprocess.PIPE, text=True, preexec_fn=pre)
+        try:
+            _, stderr = p.communicate(timeout=timeout)
+        except subprocess.TimeoutExpired:
+            os.killpg(p.pid, 9)
+            p.communicate()
+            return "timeout", timeout, None, f"stopped after {timeout:g} s (--gmsh-timeout)"
+        p.stderr_text = stderr
         last = [l for l in open(tf.name).read().splitlines() if l.strip()]
         try:
             wall, kb = last[-1].split()
             wall, mb = float(wall), float(kb) / 1024.0
         except (IndexError, ValueError):
             wall, mb = None, None
-        err = " ".join((p.stderr or "").strip().splitlines()[-2:])
+        err = " ".join((p.stderr_text or "").strip().splitlines()[-2:])
         return p.returncode, wall, mb, err
 
 
@@ -241,6 +256,7 @@ def main(argv):
         return 2
     build, sizes, parts, threads, gmsh_on, max_gb = argv[0], ["1k", "6k", "25k", "50k"], [], 1, True, 16.0
     title = True
+    gmsh_timeout = None
     i = 1
     while i < len(argv):
         a = argv[i]
@@ -264,6 +280,9 @@ def main(argv):
             i += 1
         elif a == "--gmsh-max-gb":
             max_gb = float(argv[i + 1])
+            i += 2
+        elif a == "--gmsh-timeout":
+            gmsh_timeout = float(argv[i + 1])
             i += 2
         else:
             print(f"unknown option {a}\n{__doc__}", file=sys.stderr)
@@ -317,7 +336,10 @@ def main(argv):
     print("- Gmsh's tets are sized by the boundary edges and each gives 4 hexes, so from the same surface it "
           "makes far more hexes than we do (about 400 per input quad on the 1k sphere, we about 6): compare "
           "the µs per hex as well as the seconds.")
-    print(f"- the Gmsh process' address space is limited to {max_gb:g} GB (--gmsh-max-gb); past it, it fails.\n")
+    print(f"- the Gmsh process' address space is limited to {max_gb:g} GB (--gmsh-max-gb); past it, it fails."
+          + (f" It is stopped after {gmsh_timeout:g} s of wall time (--gmsh-timeout); then its columns say so, and "
+             f"the ratio is a bound: our total s / {gmsh_timeout:g} s, Gmsh's generate(3) having taken longer "
+             f"than that" if gmsh_timeout else "") + "\n")
     sys.stdout.flush()
 
     rows = []
@@ -351,12 +373,22 @@ def main(argv):
                 if os.path.exists(gj):
                     os.remove(gj)
                 grc, gwall, gmb, gerr = timed([sys.executable, os.path.abspath(__file__), "--gmsh-child", path, gj,
-                                               str(threads)], int(max_gb * 2**30))
+                                               str(threads)], int(max_gb * 2**30), gmsh_timeout)
                 try:
                     g = json.load(open(gj))
                 except (OSError, ValueError):
                     g = {}
-                if grc != 0 or not g:
+                if grc == "timeout" and g.get("partial"):
+                    notes.append(f"- {name}: Gmsh's generate(3) took {g['mesh_seconds']:.0f} s; the process was "
+                                 f"stopped at {gmsh_timeout:g} s (--gmsh-timeout) before its hexes were counted and "
+                                 "their scaled Jacobian computed")
+                    g = {"mesh_seconds": g["mesh_seconds"], "peak_mb_after_mesh": g["peak_mb_after_mesh"],
+                         "wall": None}
+                elif grc == "timeout":
+                    notes.append(f"- {name}: **Gmsh did not finish in {gmsh_timeout:g} s** and was stopped "
+                                 "(--gmsh-timeout)")
+                    g = {"timeout": gmsh_timeout}
+                elif grc != 0 or not g or g.get("partial"):
                     notes.append(f"- {name}: **Gmsh failed, exit status {grc}** ({gerr or 'no message'})")
                     g = {"failed": grc}
                 else:
@@ -378,6 +410,9 @@ def main(argv):
                 row += ["not run"] * 7 + ["-"]
             elif "failed" in g:
                 row += [f"failed (exit {g['failed']})"] + ["-"] * 7
+            elif "timeout" in g:
+                row += ["-", f"> {g['timeout']:g}", f"> {g['timeout']:g}"] + ["-"] * 4
+                row += [f"< {sec['total'] / g['timeout']:.2f}" if ok and sec.get("total") else "-"]
             else:
                 row += [fmt(g.get("hexes")), fmt(g.get("mesh_seconds"), 2), fmt(g.get("wall"), 2),
                         fmt(g.get("peak_mb_after_mesh"), 0), fmt(g.get("sj_min")), fmt(g.get("sj_mean")),

@@ -97,6 +97,16 @@ TABLES = {
                     f"{DATA}/corpus/small/{n}.off" for n in ("eppstein", "fig10", "geode_template",
                                                               "octagonal_spindle", "schneiders_pyramid")] + HELDOUT,
                 False),
+    "thin_walls": ("thin_walls.md", "Thin walls: parts whose walls are one or two quads thick (issue 24)",
+                   "The `whisker_weave` program, one thread, with the default padding and with `--padding 0`, on "
+                   "the parts of `test/Whisker_weaving/data/thin` (made by its make_thin.py; nothing was tuned on "
+                   "them); hexcheck = the independent checker on the written mesh against the input "
+                   "(`--allow-modified-surface`: loop simplification changes the surface). Hexes pillowed "
+                   "around inverted = the hexes of the pillows around hexes the untangling left inverted "
+                   "(`pillow_inverted_hexes()`).",
+                   [PY, "benchmark/Whisker_weaving/thin_walls_table.py", "BUILD", "SHARED/tools/hexcheck.py",
+                    "--timeout", "1200", "--"] + [f"{DATA}/thin/{n}.off" for n in (
+                        "thin_plate", "cup", "thin_angle", "ribbed_plate", "bowl")], True),
     "weave": ("weave.md", "The weave alone: speed, memory, growth",
               "`weave()` on regular box surfaces of n x n x n quads per side (each yields exactly n³ hexes): "
               "building the front, curve weights, shrinking every curve, extracting the mesh and counting "

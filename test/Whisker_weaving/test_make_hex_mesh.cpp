@@ -279,6 +279,27 @@ TEST_CASE("make_hex_mesh with unpadded_first keeps the unpadded mesh when it mee
   CHECK(said);
 }
 
+TEST_CASE("make_hex_mesh on a wall one quad thick: the pillows around inverted hexes close their pinches",
+          "[make_hex_mesh][thin]") {
+  // thin/thin_angle (two plates 0.2 thick at a right angle, one quad
+  // across): hexes stay inverted after the untangling with 2, 3 and 1
+  // padding layers. The set of each pillow around them and their face
+  // neighbours touches itself along edges; before the set was closed
+  // (pillow_close_set()) every such pillow put four hexes on a face, was
+  // undone, and no valid mesh came out. Now rounds of pillows free them.
+  Make_hex_mesh_options o;
+  o.finish.threads = 2;
+  Quad_surface s = load(data + "/thin/thin_angle.off");
+  const Quad_surface input = s;
+  Result<Make_hex_mesh_result> r = make_hex_mesh(s, o);
+  REQUIRE(r);
+  const Make_hex_mesh_result& m = r.value();
+  CHECK(m.validity.valid);
+  CHECK(m.quality.inverted == 0);
+  CHECK(m.finish.inverted_pillowed > 0);
+  CHECK(m.mesh.hexes.size() > input.quads.size());
+}
+
 TEST_CASE("make_hex_mesh keeps the padding attempt with the fewest inverted hexes when none is valid",
           "[make_hex_mesh]") {
   // make_random_simple_surface(11) has a surface quad with a reflex corner:

@@ -220,6 +220,46 @@ TEST_CASE("pillow_inverted_hexes pillows the inverted hexes and their face neigh
   CHECK(inverted_hexes(m).empty());
 }
 
+TEST_CASE("pillow_close_set removes the pinches of a shrink set; the pillow is then valid") {
+  // 2 x 2 x 1: hexes 0 (i 0, j 0), 1 (1, 0), 2 (0, 1), 3 (1, 1); 0 and 3 share the middle edge only
+  const Hex_mesh m = make_block(2, 2, 1);
+  const Quad_surface s = block_surface(m);
+  {
+    Hex_mesh raw = m;
+    REQUIRE(pillow_hexes(raw, {0, 3}).ok());
+    const Validity_report v = check_hex_mesh(raw, &s, true);
+    CHECK_FALSE(v.valid);  // the pinch: the faces of the copied edge in four hexes
+  }
+  Hex_mesh work = m;
+  internal::Hex_complex cx(work);
+  std::vector<int> set{0, 3};
+  CHECK(internal::pillow_close_set(cx, set, 100));
+  // of the two fans outside the set around the edge, the first (hex 1) stays out
+  CHECK(set == std::vector<int>{0, 2, 3});
+  {
+    Hex_mesh closed = m;
+    REQUIRE(pillow_hexes(closed, set).ok());
+    const Validity_report v = check_hex_mesh(closed, &s, true);
+    INFO(problems(v));
+    CHECK(v.valid);
+  }
+  // a set without pinches is left as it is
+  std::vector<int> plain{0, 1};
+  CHECK(internal::pillow_close_set(cx, plain, 100));
+  CHECK(plain == std::vector<int>{0, 1});
+  // 2 x 2 x 2: hexes 0 and 7 share the centre node only; its other hexes are one fan
+  // outside, so the whole star joins (a pillow of the block: its boundary layer)
+  const Hex_mesh m8 = make_block(2, 2, 2);
+  Hex_mesh work8 = m8;
+  internal::Hex_complex cx8(work8);
+  std::vector<int> corners{0, 7};
+  CHECK(internal::pillow_close_set(cx8, corners, 100));
+  CHECK(corners == std::vector<int>{0, 1, 2, 3, 4, 5, 6, 7});
+  // the bound: growing past max_size returns false
+  std::vector<int> capped{0, 7};
+  CHECK_FALSE(internal::pillow_close_set(cx8, capped, 3));
+}
+
 TEST_CASE("boundary_layer on a 2x2x2 block gives 8 + 24 hexes") {
   Hex_mesh m = make_block(2, 2, 2);
   const Quad_surface s = block_surface(m);

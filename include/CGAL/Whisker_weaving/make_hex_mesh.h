@@ -163,8 +163,11 @@ struct Finish_options {
   /// see `hard_untangling`; also the rings untangled around a new pillow
   int local_untangling_rings = 3;
   /// pillows around the hexes still inverted after the repair splits
-  /// (`pillow_inverted_hexes()`), at most this many rounds
-  int inverted_pillow_rounds = 2;
+  /// (`pillow_inverted_hexes()`), at most this many rounds; a round after
+  /// which as many hexes or more are inverted is undone, and ends them (a
+  /// thin wall, thin_angle: 45, 22, 19, 16, 3, 1, 0 over 7 rounds; on a
+  /// mesh no pillow helps, cup, each round left more)
+  int inverted_pillow_rounds = 8;
   /// the quality optimisation of the whole mesh after a local repair left it
   /// valid (`untangle()` runs its own on a mesh it leaves valid)
   Quality_optimize_options quality;
@@ -410,6 +413,11 @@ inline Untangle_report finish_inverted_pillows(Finish_untangler& u, const Quad_s
   const Finish_options& options = u.options;
   for (int round = 0; round < options.inverted_pillow_rounds && ur.inverted_after > 0; ++round) {
     const std::size_t hexes_before = mesh.hexes.size();
+    // to undo a round that leaves as many hexes inverted or more
+    Hex_mesh before_round = mesh;
+    const Untangle_report ur_before = ur;
+    const bool fixed_locally_before = u.fixed_locally;
+    const std::size_t pillowed_before = rep.inverted_pillowed;
     std::size_t n = 0;
     bool kept = false;
     std::string why;  // what the check found wrong after a refused pillow
@@ -450,6 +458,15 @@ inline Untangle_report finish_inverted_pillows(Finish_untangler& u, const Quad_s
       u.fixed_locally = true;
     } else {
       ur = u.usual_then_hard();
+    }
+    if (ur.inverted_after >= ur_before.inverted_after) {
+      rep.notes.push_back("the pillow around " + std::to_string(ur_before.inverted_after) +
+                          " inverted hexes left " + std::to_string(ur.inverted_after) + " inverted; undone");
+      mesh = std::move(before_round);
+      ur = ur_before;
+      u.fixed_locally = fixed_locally_before;
+      rep.inverted_pillowed = pillowed_before;
+      break;
     }
   }
   return ur;

@@ -26,8 +26,10 @@
 #include <map>
 #include <memory>
 #include <optional>
+#include <set>
 #include <string>
 #include <unordered_map>
+#include <utility>
 #include <vector>
 
 namespace CGAL {
@@ -596,6 +598,98 @@ inline Status boundary_layer(Hex_mesh& mesh, const Quad_surface& surface, const 
 /// `pillow_inverted_hexes()` on the mesh of `cx`: the face neighbours come
 /// from its face incidences. O(inverted hexes) expected beyond finding them
 /// (O(H)) and the pillow.
+namespace internal {
+
+/// The fans of `hexes` (all having node v, and node w too when w >= 0): the
+/// classes of hexes joined through the faces they share that contain v (and
+/// w). Per hex its fan's index (`fan`), and the number of fans.
+inline int pillow_fans(const Hex_complex& cx, const std::vector<int>& hexes, int v, int w, std::vector<int>& fan) {
+  const std::size_t n = hexes.size();
+  std::vector<int> parent(n);
+  for (std::size_t i = 0; i < n; ++i) parent[i] = static_cast<int>(i);
+  auto root = [&](int x) {
+    while (parent[static_cast<std::size_t>(x)] != x) x = parent[static_cast<std::size_t>(x)] = parent[static_cast<std::size_t>(parent[static_cast<std::size_t>(x)])];
+    return x;
+  };
+  std::map<std::array<int, 4>, int> first;  // face -> the first hex seen with it
+  for (std::size_t i = 0; i < n; ++i) {
+    const auto& c = cx.mesh().hexes[static_cast<std::size_t>(hexes[i])];
+    for (int lf = 0; lf < 6; ++lf) {
+      const auto f = hex_face_nodes(c, lf);
+      if (std::find(f.begin(), f.end(), v) == f.end()) continue;
+      if (w >= 0 && std::find(f.begin(), f.end(), w) == f.end()) continue;
+      const auto inserted = first.emplace(sorted_quad(f), static_cast<int>(i));
+      if (!inserted.second) parent[static_cast<std::size_t>(root(static_cast<int>(i)))] = root(inserted.first->second);
+    }
+  }
+  std::map<int, int> index;
+  fan.assign(n, -1);
+  for (std::size_t i = 0; i < n; ++i)
+    fan[i] = index.emplace(root(static_cast<int>(i)), static_cast<int>(index.size())).first->second;
+  return static_cast<int>(index.size());
+}
+
+/// One step of `pillow_close_set()` at node v (w = -1) or edge (v, w), whose
+/// hexes are `around`: when the hexes outside the set fall into several
+/// fans, all but the largest (the first on a tie) join the set; when the
+/// set's hexes fall into several fans with one fan outside, that fan joins
+/// too. True when the set grew.
+inline bool pillow_close_at(const Hex_complex& cx, const std::vector<int>& around, int v, int w,
+                            std::vector<char>& in_set) {
+  std::vector<int> inside, outside;
+  for (int h : around) (in_set[static_cast<std::size_t>(h)] ? inside : outside).push_back(h);
+  if (inside.empty() || outside.empty()) return false;
+  std::vector<int> fan_in, fan_out;
+  const int n_in = pillow_fans(cx, inside, v, w, fan_in);
+  const int n_out = pillow_fans(cx, outside, v, w, fan_out);
+  if (n_out > 1) {
+    std::vector<int> size(static_cast<std::size_t>(n_out), 0);
+    for (int f : fan_out) ++size[static_cast<std::size_t>(f)];
+    const int largest = static_cast<int>(std::max_element(size.begin(), size.end()) - size.begin());
+    for (std::size_t i = 0; i < outside.size(); ++i)
+      if (fan_out[i] != largest) in_set[static_cast<std::size_t>(outside[i])] = 1;
+    return true;
+  }
+  if (n_in > 1) {
+    for (int h : outside) in_set[static_cast<std::size_t>(h)] = 1;
+    return true;
+  }
+  return false;
+}
+
+/// Grows the shrink set `set` (increasing on return) until, around each
+/// node and each edge of its hexes, its hexes form at most one fan and the
+/// other hexes at most one fan (`pillow_close_at()`, nodes after edges, in
+/// increasing order, until nothing grows). Then the set's boundary is a
+/// surface without pinches, and the pillow's single copy per node glues no
+/// faces wrongly: a set whose hexes touch along an edge only gives that
+/// edge's faces four hexes each. Returns false, `set` grown so far, when it
+/// passes `max_size` hexes or 50 rounds.
+inline bool pillow_close_set(const Hex_complex& cx, std::vector<int>& set, std::size_t max_size) {
+  std::vector<char> in_set(cx.number_of_hexes(), 0);
+  for (int h : set) in_set[static_cast<std::size_t>(h)] = 1;
+  for (int round = 0; round < 50; ++round) {
+    std::set<int> nodes;
+    std::set<std::pair<int, int>> edges;
+    for (int h : set) {
+      const auto& c = cx.mesh().hexes[static_cast<std::size_t>(h)];
+      nodes.insert(c.begin(), c.end());
+      for (const auto& e : hex_edges()) edges.insert(std::minmax(c[e[0]], c[e[1]]));
+    }
+    bool grew = false;
+    for (const auto& e : edges) grew = pillow_close_at(cx, cx.hexes_of_edge(e.first, e.second), e.first, e.second, in_set) || grew;
+    for (int v : nodes) grew = pillow_close_at(cx, cx.hexes_of_node(v), v, -1, in_set) || grew;
+    set.clear();
+    for (std::size_t h = 0; h < in_set.size(); ++h)
+      if (in_set[h]) set.push_back(static_cast<int>(h));
+    if (!grew) return true;
+    if (set.size() > max_size) return false;
+  }
+  return false;
+}
+
+}  // namespace internal
+
 inline std::size_t pillow_inverted_hexes(internal::Hex_complex& cx, const Pillow_options& options = {}) {
   const std::vector<int> bad = inverted_hexes(cx.mesh());
   if (bad.empty()) return 0;
@@ -607,6 +701,10 @@ inline std::size_t pillow_inverted_hexes(internal::Hex_complex& cx, const Pillow
     }
   std::sort(set.begin(), set.end());
   set.erase(std::unique(set.begin(), set.end()), set.end());
+  // without pinches (a thin wall's inverted hexes touch along edges); a set
+  // that would grow past 4 times its size + 100 is pillowed as it was
+  std::vector<int> closed = set;
+  if (internal::pillow_close_set(cx, closed, 4 * set.size() + 100)) set.swap(closed);
   return pillow_hexes(cx, set, options).ok() ? set.size() : 0;
 }
 
@@ -614,7 +712,12 @@ inline std::size_t pillow_inverted_hexes(internal::Hex_complex& cx, const Pillow
 /// Pillows the inverted hexes of `mesh` (`inverted_hexes()`) together with
 /// the hexes that share a face with one of them: one sheet around that set
 /// (`pillow_hexes()`), so that the nodes of the inverted hexes get copies
-/// the untangler can move apart from the rest of the mesh.
+/// the untangler can move apart from the rest of the mesh. The set is first
+/// grown until it has no pinch (`internal::pillow_close_set()`: around each
+/// of its nodes and edges, one fan of its hexes and one of the others), at
+/// most to 4 times its size + 100 hexes: in a wall one or two hexes thick the
+/// inverted hexes and their neighbours touch along edges, and the pillow of
+/// such a set put four hexes on a face.
 ///
 /// This is for hexes that no motion of the interior nodes repairs: on a
 /// held-out part (t_boxes) one hex kept a corner determinant of about

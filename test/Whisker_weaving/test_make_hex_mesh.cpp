@@ -300,6 +300,32 @@ TEST_CASE("make_hex_mesh on a wall one quad thick: the pillows around inverted h
   CHECK(m.mesh.hexes.size() > input.quads.size());
 }
 
+TEST_CASE("make_hex_mesh: a pillow round around inverted hexes that leaves more of them does not end the rounds",
+          "[make_hex_mesh]") {
+  // make_random_simple_surface(53), 2 padding layers: 1 hex inverted after
+  // the untangling, 2 after the first pillow round, none after the second.
+  // Rounds stop only after inverted_pillow_patience (2) rounds in a row
+  // without a new fewest; with a patience of 1 this attempt keeps its one
+  // inverted hex (the state before the rounds is kept, a note says so).
+  Quad_surface s = make_random_simple_surface(53), s1 = s;
+  Make_hex_mesh_options o;
+  o.finish.threads = 1;
+  Result<Make_hex_mesh_result> r = make_hex_mesh(s, o);
+  REQUIRE(r);
+  CHECK(r.value().validity.valid);
+  CHECK(r.value().quality.inverted == 0);
+  CHECK(r.value().finish.inverted_pillowed > 0);
+  o.finish.inverted_pillow_patience = 1;
+  Result<Make_hex_mesh_result> r1 = make_hex_mesh(s1, o);
+  REQUIRE(r1);
+  CHECK_FALSE(r1.value().validity.valid);
+  bool said = false;
+  for (const std::string& n : r1.value().finish.notes)
+    if (n.find("the pillows around inverted hexes left 2 inverted, more than the 1 after 0 round(s)") != std::string::npos)
+      said = true;
+  CHECK(said);
+}
+
 TEST_CASE("make_hex_mesh keeps the padding attempt with the fewest inverted hexes when none is valid",
           "[make_hex_mesh]") {
   // make_random_simple_surface(11) has a surface quad with a reflex corner:

@@ -163,11 +163,13 @@ struct Finish_options {
   /// see `hard_untangling`; also the rings untangled around a new pillow
   int local_untangling_rings = 3;
   /// pillows around the hexes still inverted after the repair splits
-  /// (`pillow_inverted_hexes()`), at most this many rounds; a round after
-  /// which as many hexes or more are inverted is undone, and ends them (a
-  /// thin wall, thin_angle: 45, 22, 19, 16, 3, 1, 0 over 7 rounds; on a
-  /// mesh no pillow helps, cup, each round left more)
+  /// (`pillow_inverted_hexes()`), at most this many rounds (a wall one quad
+  /// thick, thin_angle: 45, 22, 19, 16, 3, 1, 0 inverted over 7 rounds)
   int inverted_pillow_rounds = 8;
+  /// the rounds stop after this many in a row that did not lower the number
+  /// of inverted hexes below the fewest so far, and the state with the fewest
+  /// is kept (random surface 53: 1, then 2, then 0; cup: more after each)
+  int inverted_pillow_patience = 2;
   /// the quality optimisation of the whole mesh after a local repair left it
   /// valid (`untangle()` runs its own on a mesh it leaves valid)
   Quality_optimize_options quality;
@@ -411,13 +413,23 @@ inline Untangle_report finish_inverted_pillows(Finish_untangler& u, const Quad_s
                                                Finish_report& rep) {
   Hex_mesh& mesh = u.mesh;
   const Finish_options& options = u.options;
+  // the state with the fewest inverted hexes so far (the input first), kept
+  // when the rounds end above it
+  struct Best {
+    Hex_mesh mesh;
+    Untangle_report ur;
+    bool fixed_locally;
+    std::size_t pillowed;
+    int round;
+  };
+  std::unique_ptr<Best> best;
+  int worse = 0;  // rounds in a row that did not lower the count
   for (int round = 0; round < options.inverted_pillow_rounds && ur.inverted_after > 0; ++round) {
     const std::size_t hexes_before = mesh.hexes.size();
-    // to undo a round that leaves as many hexes inverted or more
-    Hex_mesh before_round = mesh;
-    const Untangle_report ur_before = ur;
-    const bool fixed_locally_before = u.fixed_locally;
-    const std::size_t pillowed_before = rep.inverted_pillowed;
+    if (!best || ur.inverted_after < best->ur.inverted_after) {
+      best.reset(new Best{mesh, ur, u.fixed_locally, rep.inverted_pillowed, round});
+      worse = 0;
+    }
     std::size_t n = 0;
     bool kept = false;
     std::string why;  // what the check found wrong after a refused pillow
@@ -459,15 +471,16 @@ inline Untangle_report finish_inverted_pillows(Finish_untangler& u, const Quad_s
     } else {
       ur = u.usual_then_hard();
     }
-    if (ur.inverted_after >= ur_before.inverted_after) {
-      rep.notes.push_back("the pillow around " + std::to_string(ur_before.inverted_after) +
-                          " inverted hexes left " + std::to_string(ur.inverted_after) + " inverted; undone");
-      mesh = std::move(before_round);
-      ur = ur_before;
-      u.fixed_locally = fixed_locally_before;
-      rep.inverted_pillowed = pillowed_before;
-      break;
-    }
+    if (ur.inverted_after >= best->ur.inverted_after && ++worse >= options.inverted_pillow_patience) break;
+  }
+  if (best && ur.inverted_after > best->ur.inverted_after) {
+    rep.notes.push_back("the pillows around inverted hexes left " + std::to_string(ur.inverted_after) +
+                        " inverted, more than the " + std::to_string(best->ur.inverted_after) + " after " +
+                        std::to_string(best->round) + " round(s); kept that");
+    mesh = std::move(best->mesh);
+    ur = best->ur;
+    u.fixed_locally = best->fixed_locally;
+    rep.inverted_pillowed = best->pillowed;
   }
   return ur;
 }

@@ -595,9 +595,6 @@ inline Status boundary_layer(Hex_mesh& mesh, const Quad_surface& surface, const 
   return boundary_layer(cx, surface, node_map, options);
 }
 
-/// `pillow_inverted_hexes()` on the mesh of `cx`: the face neighbours come
-/// from its face incidences. O(inverted hexes) expected beyond finding them
-/// (O(H)) and the pillow.
 namespace internal {
 
 /// The fans of `hexes` (all having node v, and node w too when w >= 0): the
@@ -690,6 +687,9 @@ inline bool pillow_close_set(const Hex_complex& cx, std::vector<int>& set, std::
 
 }  // namespace internal
 
+/// `pillow_inverted_hexes()` on the mesh of `cx`: the face neighbours come
+/// from its face incidences. O(inverted hexes) expected beyond finding them
+/// (O(H)) and the pillow.
 inline std::size_t pillow_inverted_hexes(internal::Hex_complex& cx, const Pillow_options& options = {}) {
   const std::vector<int> bad = inverted_hexes(cx.mesh());
   if (bad.empty()) return 0;

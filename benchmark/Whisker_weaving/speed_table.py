@@ -215,14 +215,13 @@ def timed(cmd, limit_bytes=None, timeout=None):
             os.killpg(p.pid, 9)
             p.communicate()
             return "timeout", timeout, None, f"stopped after {timeout:g} s (--gmsh-timeout)"
-        p.stderr_text = stderr
         last = [l for l in open(tf.name).read().splitlines() if l.strip()]
         try:
             wall, kb = last[-1].split()
             wall, mb = float(wall), float(kb) / 1024.0
         except (IndexError, ValueError):
             wall, mb = None, None
-        err = " ".join((p.stderr_text or "").strip().splitlines()[-2:])
+        err = " ".join((stderr or "").strip().splitlines()[-2:])
         return p.returncode, wall, mb, err
 
 

@@ -16,6 +16,7 @@
 #include <CGAL/Whisker_weaving/Hex_mesh.h>
 #include <CGAL/Whisker_weaving/Quad_surface.h>
 #include <CGAL/Whisker_weaving/internal/hex_complex.h>
+#include <CGAL/Whisker_weaving/internal/union_find.h>
 #include <CGAL/Whisker_weaving/internal/vec3.h>
 #include <CGAL/Whisker_weaving/quality.h>
 
@@ -602,27 +603,22 @@ namespace internal {
 /// w). Per hex its fan's index (`fan`), and the number of fans.
 inline int pillow_fans(const Hex_complex& cx, const std::vector<int>& hexes, int v, int w, std::vector<int>& fan) {
   const std::size_t n = hexes.size();
-  std::vector<int> parent(n);
-  for (std::size_t i = 0; i < n; ++i) parent[i] = static_cast<int>(i);
-  auto root = [&](int x) {
-    while (parent[static_cast<std::size_t>(x)] != x) x = parent[static_cast<std::size_t>(x)] = parent[static_cast<std::size_t>(parent[static_cast<std::size_t>(x)])];
-    return x;
-  };
-  std::map<std::array<int, 4>, int> first;  // face -> the first hex seen with it
+  Union_find fans(n);
+  std::map<std::array<int, 4>, std::size_t> first;  // face -> the first hex seen with it
   for (std::size_t i = 0; i < n; ++i) {
     const auto& c = cx.mesh().hexes[static_cast<std::size_t>(hexes[i])];
     for (int lf = 0; lf < 6; ++lf) {
       const auto f = hex_face_nodes(c, lf);
       if (std::find(f.begin(), f.end(), v) == f.end()) continue;
       if (w >= 0 && std::find(f.begin(), f.end(), w) == f.end()) continue;
-      const auto inserted = first.emplace(sorted_quad(f), static_cast<int>(i));
-      if (!inserted.second) parent[static_cast<std::size_t>(root(static_cast<int>(i)))] = root(inserted.first->second);
+      const auto inserted = first.emplace(sorted_quad(f), i);
+      if (!inserted.second) fans.unite(i, inserted.first->second);
     }
   }
-  std::map<int, int> index;
+  std::map<std::size_t, int> index;  // fans numbered in the order of their first hex
   fan.assign(n, -1);
   for (std::size_t i = 0; i < n; ++i)
-    fan[i] = index.emplace(root(static_cast<int>(i)), static_cast<int>(index.size())).first->second;
+    fan[i] = index.emplace(fans.find(i), static_cast<int>(index.size())).first->second;
   return static_cast<int>(index.size());
 }
 

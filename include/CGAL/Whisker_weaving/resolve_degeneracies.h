@@ -16,6 +16,7 @@
 #include <CGAL/Whisker_weaving/internal/hex_complex.h>
 #include <CGAL/Whisker_weaving/internal/progress.h>
 #include <CGAL/Whisker_weaving/internal/topology_defects.h>
+#include <CGAL/Whisker_weaving/internal/union_find.h>
 #include <CGAL/Whisker_weaving/internal/vec3.h>
 #include <CGAL/Whisker_weaving/pillow.h>
 
@@ -748,20 +749,9 @@ inline std::size_t rd_split_nodes_by_gluing(Hex_complex& cx, const Rd_pairing& p
   std::sort(local.begin(), local.end());
   local.erase(std::unique(local.begin(), local.end()), local.end());
   auto at = [&](int h) { return 8 * static_cast<int>(std::lower_bound(local.begin(), local.end(), h) - local.begin()); };
-  std::vector<int> parent(8 * local.size());
-  for (std::size_t i = 0; i < parent.size(); ++i) parent[i] = static_cast<int>(i);
-  auto find = [&](int x) {
-    while (parent[static_cast<std::size_t>(x)] != x) {
-      parent[static_cast<std::size_t>(x)] = parent[static_cast<std::size_t>(parent[static_cast<std::size_t>(x)])];
-      x = parent[static_cast<std::size_t>(x)];
-    }
-    return x;
-  };
-  auto unite = [&](int a, int b) {
-    a = find(a);
-    b = find(b);
-    if (a != b) parent[static_cast<std::size_t>(std::max(a, b))] = std::min(a, b);
-  };
+  Union_find corners(8 * local.size());
+  auto find = [&](int x) { return static_cast<int>(corners.find(static_cast<std::size_t>(x))); };
+  auto unite = [&](int a, int b) { corners.unite(static_cast<std::size_t>(a), static_cast<std::size_t>(b)); };
   // the corners of face lf of hex h and of face lg of hex g with the same node
   auto glue = [&](int h, int lf, int g, int lg) {
     const auto& A = mesh.hexes[static_cast<std::size_t>(h)];

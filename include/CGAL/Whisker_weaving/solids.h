@@ -28,6 +28,7 @@
 #include <CGAL/Whisker_weaving/handles.h>
 #include <CGAL/Whisker_weaving/internal/cavity_cut.h>
 #include <CGAL/Whisker_weaving/internal/handle_cuts.h>
+#include <CGAL/Whisker_weaving/internal/union_find.h>
 #include <CGAL/Whisker_weaving/make_hex_mesh.h>
 #include <CGAL/Whisker_weaving/validate_surface.h>
 

@@ -11,6 +11,7 @@
 
 #include <CGAL/Whisker_weaving/Error.h>
 #include <CGAL/Whisker_weaving/Quad_surface.h>
+#include <CGAL/Whisker_weaving/internal/union_find.h>
 #include <CGAL/Whisker_weaving/internal/validate_surface/soup.h>
 #include <CGAL/Whisker_weaving/internal/vec3.h>
 
@@ -18,7 +19,6 @@
 #include <array>
 #include <cstddef>
 #include <limits>
-#include <numeric>
 #include <string>
 #include <utility>
 #include <vector>
@@ -26,26 +26,6 @@
 namespace CGAL {
 namespace Whisker_weaving {
 namespace internal {
-
-class Union_find {
- public:
-  explicit Union_find(std::size_t n) : parent_(n) { std::iota(parent_.begin(), parent_.end(), std::size_t(0)); }
-  std::size_t find(std::size_t x) {
-    while (parent_[x] != x) {
-      parent_[x] = parent_[parent_[x]];
-      x = parent_[x];
-    }
-    return x;
-  }
-  void unite(std::size_t a, std::size_t b) {
-    a = find(a);
-    b = find(b);
-    if (a != b) parent_[(std::max)(a, b)] = (std::min)(a, b);
-  }
-
- private:
-  std::vector<std::size_t> parent_;
-};
 
 /// One use of an edge by a quad: the quad lists `lo -> hi` when `forward`.
 struct Edge_use {

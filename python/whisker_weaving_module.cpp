@@ -932,7 +932,7 @@ PYBIND11_MODULE(whisker_weaving, m) {
       "the region, the report lists the regions and interfaces).\n"
       "fixed_surface: never modify the surface (CannotMesh when that makes meshing impossible);\n"
       "threads: worker threads (0: all; the mesh is the same with any number); policy: 'default' or\n"
-      "'none' (the pure algorithm); padding: layers added under the surface (0-10; None/'auto'; 'fewest': none first, kept when it meets the quality goals);\n"
+      "'none' (the pure algorithm); padding: layers added under the surface (0-10; None/'auto'; 'fewest': none, then 1 layer, the first kept that meets the quality goals);\n"
       "plain_sweeps: unguarded smoothing sweeps (0-10000; None/'auto'); allow_invalid: return a mesh\n"
       "that is not valid (valid == False) instead of raising CannotMesh.\n"
       "Raises InvalidSurface (ValueError) naming the defect of a rejected input, ValueError for arrays of\n"

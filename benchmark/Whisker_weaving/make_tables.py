@@ -89,8 +89,8 @@ TABLES = {
     "padding": ("padding.md", "Padding: the default next to the fewest layers that meet the goals (issue 24)",
                 "The `whisker_weave` program with `--padding auto` (the default: two padding layers after a "
                 "weave with degeneracies, a third when the goals are missed) and with `--padding fewest` (first "
-                "no padding, kept when valid with scaled Jacobian min >= 0.2 and mean > 0.7; else the default's "
-                "attempts, the better mesh kept), one thread, on the corpus' real and small parts and the "
+                "no padding, then one layer, the first kept that is valid with scaled Jacobian min >= 0.2 and "
+                "mean > 0.7; else the default's attempts, the better mesh kept), one thread, on the corpus' real and small parts and the "
                 "held-out parts. Max hexes/node = the most hexes at one node of the mesh.",
                 [PY, "benchmark/Whisker_weaving/padding_table.py", "BUILD"] + [
                     f"{DATA}/corpus/good/{n}.off" for n in ("bent_pipe", "box_holes", "cylinder", "l_bracket")] + [

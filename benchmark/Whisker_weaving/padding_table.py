@@ -1,6 +1,7 @@
 #!/usr/bin/python3
 """The padding of the default (`--padding auto`) next to `--padding fewest`
-(no padding first, kept when it meets the quality goals), per part: padding
+(no padding first, then one layer, the first kept that meets the quality
+goals), per part: padding
 layers, hexes, the largest number of hexes at a node, scaled Jacobian min /
 mean, seconds; one thread, the runs one after the other.
 
@@ -38,26 +39,29 @@ def main(argv):
         return 2
     exe = os.path.join(argv[0], "bin", "whisker_weave")
     print("| part | auto: layers, hexes, max hexes/node, sj min / mean, s | fewest: the same | hexes fewest/auto | "
-          "mean fewest - auto | seconds fewest/auto | fewest meets the goals unpadded |")
+          "mean fewest - auto | seconds fewest/auto | fewest meets the goals with fewer layers than auto |")
     print("|---|---|---|---|---|---|---|")
     total = {"auto": 0.0, "fewest": 0.0}
-    unpadded_goal = parts = 0
+    unpadded_goal = fewer_goal = parts = 0
     for surface in argv[1:]:
         a, f = run(exe, surface, "auto"), run(exe, surface, "fewest")
         total["auto"] += a["s"]
         total["fewest"] += f["s"]
         parts += 1
         ok = f["exit"] == 0 and a["exit"] == 0
-        met = ok and f["layers"] == 0 and f["min"] >= GOAL_MIN and f["mean"] > GOAL_MEAN
-        unpadded_goal += met
+        goals = ok and f["min"] >= GOAL_MIN and f["mean"] > GOAL_MEAN
+        met = goals and f["layers"] < a["layers"]
+        unpadded_goal += goals and f["layers"] == 0
+        fewer_goal += met
         name = os.path.splitext(os.path.basename(surface))[0]
         ratios = (f"{f['hexes'] / a['hexes']:.2f} | {f['mean'] - a['mean']:+.3f} | {f['s'] / max(a['s'], 1e-3):.2f}"
                   if ok else "- | - | -")
-        print(f"| {name} | {cell(a)} | {cell(f)} | {ratios} | {'yes' if met else 'no'} |")
+        print(f"| {name} | {cell(a)} | {cell(f)} | {ratios} | {('yes, ' + str(f['layers'])) if met else 'no'} |")
         sys.stdout.flush()
     print()
     print(f"- parts meshed without padding by `fewest`, meeting min >= {GOAL_MIN} and mean > {GOAL_MEAN}: "
           f"{unpadded_goal} of {parts}")
+    print(f"- parts meshed by `fewest` with fewer layers than `auto`, meeting the goals: {fewer_goal} of {parts}")
     print(f"- seconds, all parts: auto {total['auto']:.1f}, fewest {total['fewest']:.1f}")
     return 0
 

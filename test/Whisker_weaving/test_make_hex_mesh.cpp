@@ -260,21 +260,43 @@ TEST_CASE("make_hex_mesh with unpadded_first keeps the unpadded mesh when it mee
   CHECK(p.value().finish.padding_layers == 2);
   CHECK(m.mesh.hexes.size() < p.value().mesh.hexes.size());
 
-  // corpus bent_pipe: below the mean goal without padding (0.654), so the
-  // padded attempts follow from the resolved mesh: the result is the
-  // default's mesh, node for node, and a note says why
+  // corpus bent_pipe: below the mean goal without padding (0.654), with one
+  // layer above it (measured 0.244 / 0.715 with 1731 hexes, against 2253
+  // with the default two layers): the one-layer mesh is kept
   Quad_surface b1 = load(data + "/corpus/good/bent_pipe.off"), b2 = b1;
   Result<Make_hex_mesh_result> a = make_hex_mesh(b1, fewest);
   Result<Make_hex_mesh_result> b = make_hex_mesh(b2);
   REQUIRE(a);
   REQUIRE(b);
   CHECK(a.value().validity.valid);
-  CHECK(a.value().finish.padding_layers == 2);
-  CHECK(a.value().mesh.hexes == b.value().mesh.hexes);
-  CHECK(a.value().mesh.points == b.value().mesh.points);
+  CHECK(a.value().finish.padding_layers == 1);
+  CHECK(a.value().quality.sj_min >= 0.2);
+  CHECK(a.value().quality.sj_mean > 0.7);
+  CHECK(b.value().finish.padding_layers == 2);
+  CHECK(a.value().mesh.hexes.size() < b.value().mesh.hexes.size());
   bool said = false;
   for (const std::string& n : a.value().finish.notes)
-    if (n.find("below the quality goals without padding; kept the mesh with 2 padding layer(s)") != std::string::npos)
+    if (n.find("below the quality goals with fewer padding layers; kept the mesh with 1 layer(s), which meets them") !=
+        std::string::npos)
+      said = true;
+  CHECK(said);
+
+  // Schneiders' pyramid: below the goals with 0 and 1 layers (mean 0.39,
+  // 0.54), so the padded attempts follow from the resolved mesh: the result
+  // is the default's mesh (3 layers), node for node, and a note says why
+  Quad_surface y1 = load(data + "/corpus/small/schneiders_pyramid.off"), y2 = y1;
+  Result<Make_hex_mesh_result> c = make_hex_mesh(y1, fewest);
+  Result<Make_hex_mesh_result> d = make_hex_mesh(y2);
+  REQUIRE(c);
+  REQUIRE(d);
+  CHECK(c.value().validity.valid);
+  CHECK(c.value().finish.padding_layers == d.value().finish.padding_layers);
+  CHECK(c.value().mesh.hexes == d.value().mesh.hexes);
+  CHECK(c.value().mesh.points == d.value().mesh.points);
+  said = false;
+  for (const std::string& n : c.value().finish.notes)
+    if (n.find("below the quality goals with fewer than 2 padding layers; kept the mesh with 3 padding layer(s)") !=
+        std::string::npos)
       said = true;
   CHECK(said);
 }

@@ -92,16 +92,19 @@ struct Finish_options {
   /// 0.246 / 0.681 with 2 layers, 0.247 / 0.705 with 3;
   /// benchmark/Whisker_weaving/quality.md)
   bool retry_below_goals = true;
-  /// with auto padding after a weave that left degeneracies: first an
-  /// attempt without padding; a valid mesh that meets `goal_sj_min` and
-  /// `goal_sj_mean` is returned as it is (the fewest hexes: a third to a
-  /// half fewer on the held-out parts that reach the goals so). Otherwise
-  /// the padded attempts described at `padding` and `retry_below_goals`
-  /// follow from the resolved mesh, as without this option (the same
-  /// mesh), and a valid unpadded mesh is kept only when it ranks better than
-  /// their result (`goal_min_tolerance`). Off by default: on the parts that
-  /// miss the goals unpadded the attempt costs time for nothing (held-out
-  /// and corpus parts: 236 s without, 304 s with; CLI `--padding fewest`)
+  /// with auto padding after a weave that left degeneracies: first
+  /// attempts with fewer layers than `auto_padding_layers`, 0, 1, ..., each
+  /// from the resolved mesh; the first valid mesh that meets `goal_sj_min`
+  /// and `goal_sj_mean` is returned as it is (the fewest hexes: bent_pipe,
+  /// box_holes and cylinder meet the goals with 1 layer, a quarter fewer
+  /// hexes than with 2; some held-out parts with none, a third to a half
+  /// fewer). Otherwise the padded attempts described at `padding` and
+  /// `retry_below_goals` follow from the resolved mesh, as without this
+  /// option (the same mesh), and the best valid mesh of the fewer layers is
+  /// kept only when it ranks better than their result
+  /// (`goal_min_tolerance`). Off by default: on the parts that miss the
+  /// goals with fewer layers the attempts cost time for nothing (CLI
+  /// `--padding fewest`; benchmark/Whisker_weaving/padding.md)
   bool unpadded_first = false;
   /// see `retry_below_goals`
   double goal_sj_min = 0.2;
@@ -696,7 +699,8 @@ inline void finish_padded(Hex_mesh& mesh, const Quad_surface& surface, int auto_
 ///     (`Finish_options::retry_below_goals`).
 ///
 /// With `Finish_options::unpadded_first`, steps 2-5 run first without
-/// padding; that mesh is returned when it is valid and meets the goals, and
+/// padding, then with 1, ... layers, up to one fewer than the automatic
+/// count; the first valid mesh that meets the goals is returned, and
 /// otherwise step 6's attempts follow from the resolved mesh.
 ///
 /// \pre `mesh` is a complete weave of `surface` (`Weave_report::complete`);
@@ -737,23 +741,53 @@ inline Finish_report finish_hex_mesh(Hex_mesh& mesh, const Quad_surface& surface
   // candidate
   std::unique_ptr<internal::Finish_candidate> unpadded;
   if (options.padding < 0 && auto_layers > 0 && options.unpadded_first) {
-    Hex_mesh resolved = mesh;
-    const std::size_t left = internal::finish_attempt(mesh, surface, 0, options, rep);
-    if (rep.topology_valid && left == 0) {
-      const Quality_report q = compute_quality(mesh);
-      if (q.sj_min >= options.goal_sj_min && q.sj_mean > options.goal_sj_mean) return rep;
-      say("  scaled Jacobian min %.3f, mean %.3f without padding, below the goals (%.2f, %.2f): again from the "
-          "resolved mesh with %d padding layer%s, keeping the better\n",
-          q.sj_min, q.sj_mean, options.goal_sj_min, options.goal_sj_mean, auto_layers, auto_layers == 1 ? "" : "s");
-      unpadded.reset(new internal::Finish_candidate{mesh, rep, internal::finish_goal_key(q, options)});
-    } else {
-      say("  %s without padding: again from the resolved mesh with %d padding layer%s\n",
-          rep.topology_valid ? (std::to_string(left) + " hexes still inverted").c_str() : "an invalid topology",
-          auto_layers, auto_layers == 1 ? "" : "s");
+    // 0, 1, ..., auto_layers - 1 layers, each from the resolved mesh; the
+    // first that meets the goals is returned, the best valid one below them
+    // is a candidate (bent_pipe, box_holes, cylinder meet them with 1 layer:
+    // a quarter fewer hexes than with 2)
+    const Hex_mesh resolved = mesh;
+    const Finish_report resolved_rep = rep;
+    std::map<std::string, double> seconds;
+    std::vector<std::string> notes;
+    for (int layers = 0; layers < auto_layers; ++layers) {
+      if (layers > 0) {
+        mesh = resolved;
+        rep = resolved_rep;
+        rep.seconds = seconds;
+        rep.notes = notes;
+      }
+      const std::size_t left = internal::finish_attempt(mesh, surface, layers, options, rep);
+      seconds = rep.seconds;
+      notes = rep.notes;
+      const std::string with = layers == 0 ? std::string("without padding")
+                                           : "with " + std::to_string(layers) + " padding layer" + (layers > 1 ? "s" : "");
+      if (rep.topology_valid && left == 0) {
+        const Quality_report q = compute_quality(mesh);
+        if (q.sj_min >= options.goal_sj_min && q.sj_mean > options.goal_sj_mean) {
+          if (unpadded) {
+            rep.seconds = seconds;
+            rep.notes.push_back("below the quality goals with fewer padding layers; kept the mesh with " +
+                                std::to_string(layers) + " layer(s), which meets them");
+          }
+          return rep;
+        }
+        say("  scaled Jacobian min %.3f, mean %.3f %s, below the goals (%.2f, %.2f): again from the resolved "
+            "mesh with %d padding layer%s, keeping the better\n",
+            q.sj_min, q.sj_mean, with.c_str(), options.goal_sj_min, options.goal_sj_mean, layers + 1,
+            layers + 1 == 1 ? "" : "s");
+        const std::pair<double, double> key = internal::finish_goal_key(q, options);
+        if (!unpadded || internal::finish_better(key, unpadded->key, options.goal_min_tolerance))
+          unpadded.reset(new internal::Finish_candidate{mesh, rep, key});
+      } else {
+        say("  %s %s: again from the resolved mesh with %d padding layer%s\n",
+            rep.topology_valid ? (std::to_string(left) + " hexes still inverted").c_str() : "an invalid topology",
+            with.c_str(), layers + 1, layers + 1 == 1 ? "" : "s");
+      }
     }
-    mesh = std::move(resolved);
-    rep.edge_splits = 0;
-    rep.inverted_pillowed = 0;
+    mesh = resolved;
+    rep = resolved_rep;
+    rep.seconds = seconds;
+    rep.notes = notes;
   }
   internal::finish_padded(mesh, surface, auto_layers, options, rep);
   if (unpadded) {
@@ -769,11 +803,14 @@ inline Finish_report finish_hex_mesh(Hex_mesh& mesh, const Quad_surface& surface
       rep = std::move(unpadded->rep);
       rep.seconds = seconds;
       rep.notes = std::move(notes);
-      rep.notes.push_back("below the quality goals without padding; the mesh with " + std::to_string(layers) +
-                          " padding layer(s) was not kept (" + why + ")");
+      rep.notes.push_back("below the quality goals with fewer than " + std::to_string(auto_layers) +
+                          " padding layers; kept the best of those, with " + std::to_string(rep.padding_layers) +
+                          " layer(s): the mesh with " + std::to_string(layers) + " padding layer(s) was not kept (" +
+                          why + ")");
     } else {
-      rep.notes.push_back("below the quality goals without padding; kept the mesh with " +
-                          std::to_string(rep.padding_layers) + " padding layer(s), which is better");
+      rep.notes.push_back("below the quality goals with fewer than " + std::to_string(auto_layers) +
+                          " padding layers; kept the mesh with " + std::to_string(rep.padding_layers) +
+                          " padding layer(s), which is better");
     }
   }
   return rep;

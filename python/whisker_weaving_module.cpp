@@ -237,6 +237,8 @@ struct Run {
   bool several = false;  // make_hex_meshes() (several components, or handles)
   bool assembly = false;  // make_hex_mesh_of_assembly() (regions sharing interface quads)
   WW::Assembly regions;   // the assembly's decomposition
+  WW::Assembly meshed;    // the assembly as meshed (its loops made simple, unless the surface is fixed)
+  WW::Simplify_report assembly_simplify;  // what making its loops simple did
   // one solid (genus 0)
   WW::Surface_report surface_report;
   std::size_t loops = 0, self_intersection_quads = 0, reflex_corners = 0;
@@ -265,7 +267,8 @@ void run_assembly(const WW::Polygon_soup& soup, const Mesh_options& opt, const P
   }
   run.regions = std::move(a.value());
   run.seconds["validate"] = now() - t0;
-  const WW::Make_hex_mesh_options mo = library_options(opt);
+  WW::Make_hex_mesh_options mo = library_options(opt);
+  mo.fixed_surface = opt.fixed_surface;  // otherwise the regions' loops are made simple together first
   const double t = now();
   WW::Result<WW::Assembly_mesh_result> mr = opt.policy == "none"
                                                 ? WW::make_hex_mesh_of_assembly(run.regions, WW::Null_weaving_policy(), mo)
@@ -278,7 +281,14 @@ void run_assembly(const WW::Polygon_soup& soup, const Mesh_options& opt, const P
   }
   WW::Assembly_mesh_result& m = mr.value();
   run.mesh = std::move(m.mesh);
-  run.surface = run.regions.complex;
+  if (m.simplify.modified)
+    run.notes.push_back("the regions' loops were made simple together (" +
+                        std::to_string(m.simplify.self_intersection_quads_before) + " self-intersection quads): " +
+                        std::to_string(run.regions.complex.quads.size()) + " -> " +
+                        std::to_string(m.assembly.complex.quads.size()) + " quads");
+  run.meshed = std::move(m.assembly);
+  run.assembly_simplify = m.simplify;
+  run.surface = run.meshed.complex;
   run.first_hex = m.first_hex;
   run.quality = m.quality;
   run.validity = m.validity;
@@ -632,13 +642,14 @@ py::dict report_assembly(const Run& run, double total) {
   in["empty_cavities"] = A.empty_cavities;
   rep["input"] = in;
   py::list per_region, per_interface;
+  const WW::Assembly& M = run.meshed;
   for (std::size_t k = 0; k < run.solids.size(); ++k) {
     const WW::Make_hex_mesh_result& r = run.solids[k];
     py::dict s;
     s["block"] = k + 1;
-    s["quads"] = A.regions[k].surface.quads.size();
-    s["cavities"] = A.regions[k].cavity_quads.size();
-    s["volume"] = A.regions[k].volume;
+    s["quads"] = M.regions[k].surface.quads.size();
+    s["cavities"] = M.regions[k].cavity_quads.size();
+    s["volume"] = M.regions[k].volume;
     s["hexes"] = (k + 1 < run.first_hex.size() ? run.first_hex[k + 1] : run.mesh.hexes.size()) - run.first_hex[k];
     s["valid"] = r.validity.valid;
     s["sj_min"] = r.quality.sj_min;
@@ -646,7 +657,7 @@ py::dict report_assembly(const Run& run, double total) {
     s["inverted"] = r.quality.inverted;
     per_region.append(s);
   }
-  for (const WW::Assembly_interface& i : A.interfaces) {
+  for (const WW::Assembly_interface& i : M.interfaces) {
     py::dict d;
     d["regions"] = py::make_tuple(i.a + 1, i.b + 1);
     d["quads"] = i.faces.size();
@@ -654,6 +665,14 @@ py::dict report_assembly(const Run& run, double total) {
   }
   rep["regions"] = per_region;
   rep["interfaces"] = per_interface;
+  py::dict sf;
+  sf["modified"] = run.assembly_simplify.modified;
+  sf["quads"] = M.complex.quads.size();
+  sf["self_intersection_quads_before"] = run.assembly_simplify.self_intersection_quads_before;
+  sf["collapsed"] = run.assembly_simplify.collapsed;
+  sf["pillowed_quads"] = run.assembly_simplify.pillowed_quads;
+  sf["doublets"] = run.assembly_simplify.doublets;
+  rep["surface"] = sf;
   py::dict m;
   m["hexes"] = run.mesh.hexes.size();
   m["nodes"] = run.mesh.points.size();

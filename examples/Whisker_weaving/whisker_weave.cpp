@@ -57,8 +57,9 @@ const char* usage_text =
     "boundary is that surface (Folwell & Mitchell, Reliable Whisker Weaving).\n"
     "Several bodies give one mesh with a block per body. An assembly (regions\n"
     "sharing interface quads: edges of three or more quads, or a part inside\n"
-    "another) gives one mesh with a block per region, every region meshed with\n"
-    "its surface kept as given, the interface nodes shared.\n"
+    "another) gives one mesh with a block per region, the interface nodes shared:\n"
+    "the regions' loops are first made simple together, each interface changed\n"
+    "alike for its two regions (--fixed-surface keeps the complex as given).\n"
     "\n"
     "INPUT formats: .off .obj .vtk (legacy polydata or unstructured quads, ASCII\n"
     "               or binary) .vtu .vtp (VTK XML: ascii, binary, appended, zlib)\n"
@@ -171,7 +172,7 @@ struct Options {
 };
 
 /// The library's options from the command line's (the fixed surface is the
-/// caller's: an assembly forces it)
+/// caller's to set)
 WW::Make_hex_mesh_options mesh_options(const Options& opt, bool progress) {
   WW::Make_hex_mesh_options mo;
   if (opt.paired_max_quads >= 0) mo.paired_elements_max_quads = std::size_t(opt.paired_max_quads);
@@ -693,18 +694,32 @@ int main(int argc, char** argv) {
       js.close();
       say("  %zu quads: %zu regions, %zu interfaces, %zu edges of three or more quads\n", A.complex.quads.size(),
           A.regions.size(), A.interfaces.size(), A.non_manifold_edges);
-      if (!opt.fixed_surface && !opt.quiet)
-        std::fprintf(stderr, "whisker_weave: note: an assembly is meshed with every region's surface kept as "
-                             "given (an interface must stay the same for the regions on both sides)\n");
       t = now();
       say("meshing %zu regions\n", A.regions.size());
-      const WW::Make_hex_mesh_options mo = mesh_options(opt, progress);
+      WW::Make_hex_mesh_options mo = mesh_options(opt, progress);
+      mo.fixed_surface = opt.fixed_surface;  // otherwise the regions' loops are made simple together first
       WW::Result<WW::Assembly_mesh_result> mr = opt.policy == "none"
                                                     ? WW::make_hex_mesh_of_assembly(A, WW::Null_weaving_policy(), mo)
                                                     : WW::make_hex_mesh_of_assembly(A, WW::Default_weaving_policy(), mo);
       seconds["regions"] = now() - t;
       if (!mr) return fail_reported(3, "cannot mesh: " + mr.error().message);
       const WW::Assembly_mesh_result& m = mr.value();
+      const WW::Simplify_report& simp = m.simplify;
+      js.open("surface");
+      js.boolean("modified", simp.modified);
+      js.integer("quads", long(m.assembly.complex.quads.size()));
+      js.integer("self_intersection_quads_before", simp.self_intersection_quads_before);
+      js.integer("collapsed", simp.collapsed);
+      js.integer("pillowed_quads", simp.pillowed_quads);
+      js.integer("doublets", simp.doublets);
+      js.close();
+      if (simp.modified && !opt.quiet)
+        std::fprintf(stderr,
+                     "whisker_weave: note: the regions' loops were made simple together (%d self-intersection "
+                     "quads, %d collapsed, %d quads pillowed): %zu -> %zu quads, each interface changed alike for "
+                     "its two regions (--fixed-surface keeps the complex as given)\n",
+                     simp.self_intersection_quads_before, simp.collapsed, simp.pillowed_quads,
+                     A.complex.quads.size(), m.assembly.complex.quads.size());
       std::vector<std::string> per_region, per_interface;
       std::string first_problem;
       for (std::size_t k = 0; k < m.regions.size(); ++k) {
@@ -717,21 +732,22 @@ int main(int argc, char** argv) {
         std::snprintf(buf, sizeof buf,
                       "{\"block\": %zu, \"quads\": %zu, \"cavities\": %zu, \"volume\": %.10g, \"hexes\": %zu, "
                       "\"valid\": %s, \"sj_min\": %.10g, \"sj_mean\": %.10g, \"inverted\": %zu}",
-                      k + 1, A.regions[k].surface.quads.size(), A.regions[k].cavity_quads.size(), A.regions[k].volume,
+                      k + 1, m.assembly.regions[k].surface.quads.size(), m.assembly.regions[k].cavity_quads.size(),
+                      m.assembly.regions[k].volume,
                       hexes, r.validity.valid ? "true" : "false", r.quality.sj_min, r.quality.sj_mean,
                       r.quality.inverted);
         per_region.push_back(buf);
         for (const auto& n : r.finish.notes)
           if (!opt.quiet) std::fprintf(stderr, "whisker_weave: note: region %zu: %s\n", k + 1, n.c_str());
       }
-      for (const WW::Assembly_interface& i : A.interfaces)
+      for (const WW::Assembly_interface& i : m.assembly.interfaces)
         per_interface.push_back("{\"regions\": [" + std::to_string(i.a + 1) + ", " + std::to_string(i.b + 1) +
                                 "], \"quads\": " + std::to_string(i.faces.size()) + "}");
       js.array("regions", per_region);
       js.array("interfaces", per_interface);
       if (first_problem.empty() && !m.validity.valid)
         first_problem = m.validity.problems.empty() ? std::string("invalid mesh") : m.validity.problems.front();
-      return write_blocks(m.mesh, A.complex, m.regions.size(), "regions", m.valid,
+      return write_blocks(m.mesh, m.assembly.complex, m.regions.size(), "regions", m.valid,
                           m.validity.euler_characteristic, m.quality, first_problem);
     };
 

@@ -1,6 +1,7 @@
 // Assemblies (assemblies.h): regions sharing interface quads, given as one
 // quad surface complex, found by decompose_assembly() and meshed by
 // make_hex_mesh_of_assembly() with every interface matched node for node.
+#include <CGAL/Whisker_weaving/IO/read_surface.h>
 #include <CGAL/Whisker_weaving/assemblies.h>
 #include <CGAL/Whisker_weaving/generators.h>
 
@@ -188,6 +189,58 @@ TEST_CASE("assembly: potting one element thick around a part", "[assemblies][!ma
   REQUIRE(m);
   CHECK(m.value().valid);
   check_conformal(a.value(), m.value());
+}
+
+TEST_CASE("assembly: unstructured regions get their loops made simple together", "[assemblies][simplify]") {
+  // two boxes sharing a face, Gmsh's unstructured quads (make_gmsh_assemblies.py):
+  // loops that cross themselves on both regions, on the interface too
+  Result<Polygon_soup> soup = read_polygon_soup(std::string(WW_TEST_DATA) + "/assemblies/gmsh_two_boxes_free.msh");
+  REQUIRE(soup);
+  Result<Assembly> a = decompose_assembly(soup.value());
+  REQUIRE(a);
+  REQUIRE(a.value().regions.size() == 2);
+  const Assembly& A = a.value();
+  Simplify_report sr;
+  Result<Assembly> s = simplify_assembly_loops(A, Simplify_options(), &sr);
+  REQUIRE(s);
+  const Assembly& S = s.value();
+  CHECK(sr.modified);
+  CHECK(sr.self_intersection_quads_before > 0);
+  CHECK(sr.self_intersection_quads_after == 0);
+  REQUIRE(S.regions.size() == 2);
+  REQUIRE(S.interfaces.size() == 1);
+  // the regions in the input's order (the same volumes, nearly), every loop
+  // of every region simple now, an even quad count each
+  for (std::size_t r = 0; r < 2; ++r) {
+    CHECK(S.regions[r].volume == Approx(A.regions[r].volume).epsilon(0.02));
+    CHECK(internal::compute_surface_stc(S.regions[r].surface, internal::build_quad_adjacency(S.regions[r].surface),
+                                        false)
+              .self_intersection_quads.empty());
+    CHECK(S.regions[r].surface.quads.size() % 2 == 0);
+  }
+  // the vertices kept in place have the input's coordinates bit for bit
+  std::set<std::array<double, 3>> given;
+  for (const Point_3d& p : A.complex.points) given.insert({{p[0], p[1], p[2]}});
+  std::size_t kept = 0;
+  for (const Point_3d& p : S.complex.points) kept += given.count({{p[0], p[1], p[2]}});
+  CHECK(kept > S.complex.points.size() / 2);
+  // meshed: every interface quad a face of a hex of each region
+  Make_hex_mesh_options o;
+  o.finish.threads = 2;
+  Result<Assembly_mesh_result> m = make_hex_mesh_of_assembly(A, o);
+  REQUIRE(m);
+  INFO((m.value().validity.problems.empty() ? std::string() : m.value().validity.problems.front()));
+  CHECK(m.value().valid);
+  CHECK(m.value().simplify.modified);
+  CHECK(m.value().assembly.complex.quads.size() == S.complex.quads.size());
+  CHECK(m.value().quality.inverted == 0);
+  check_conformal(m.value().assembly, m.value());
+  // with the surface fixed, nothing is simplified
+  o.fixed_surface = true;
+  o.paired_elements_max_quads = 1;  // and no paired-element layer (1 quad at most): refused at once
+  Result<Assembly_mesh_result> f = make_hex_mesh_of_assembly(A, o);
+  REQUIRE_FALSE(f);
+  CHECK(f.error().message.find("region") != std::string::npos);
 }
 
 TEST_CASE("assembly: what bounds no region is refused, naming the face", "[assemblies]") {

@@ -31,6 +31,7 @@
 #include <CGAL/Whisker_weaving/internal/handle_cuts.h>
 #include <CGAL/Whisker_weaving/internal/vec3.h>
 #include <CGAL/Whisker_weaving/make_hex_mesh.h>
+#include <CGAL/Whisker_weaving/simplify_loops.h>
 #include <CGAL/Whisker_weaving/solids.h>
 #include <CGAL/Whisker_weaving/validate_surface.h>
 
@@ -38,6 +39,7 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <iterator>
 #include <map>
 #include <numeric>
 #include <string>
@@ -531,6 +533,239 @@ inline Result<Assembly> decompose_assembly(const Polygon_soup& soup) {
   return A;
 }
 
+namespace internal {
+/// `A` with its regions renumbered: new region `i` is `A`'s region `old_of[i]`
+inline void assembly_renumber_regions(Assembly& A, const std::vector<int>& old_of) {
+  std::vector<int> new_of(old_of.size());
+  for (std::size_t i = 0; i < old_of.size(); ++i) new_of[std::size_t(old_of[i])] = int(i);
+  std::vector<Assembly_region> regions;
+  for (int o : old_of) regions.push_back(std::move(A.regions[std::size_t(o)]));
+  A.regions = std::move(regions);
+  for (auto& fr : A.face_regions)
+    for (int& r : fr)
+      if (r >= 0) r = new_of[std::size_t(r)];
+  for (Assembly_interface& i : A.interfaces) {
+    i.a = new_of[std::size_t(i.a)];
+    i.b = new_of[std::size_t(i.b)];
+    if (i.a > i.b) std::swap(i.a, i.b);
+  }
+  std::stable_sort(A.interfaces.begin(), A.interfaces.end(), [](const Assembly_interface& x, const Assembly_interface& y) {
+    return std::make_pair(x.a, x.b) < std::make_pair(y.a, y.b);
+  });
+}
+}  // namespace internal
+
+/// \ingroup PkgWhiskerWeavingRef
+/// Makes the loops of every region of `assembly` simple (paper §3, as
+/// `simplify_loops()` does for one surface), changing each interface in
+/// the same way for the two regions on its sides, so that the regions can
+/// then be meshed with their surfaces fixed and still match node for node.
+///
+/// The regions' boundaries are put side by side as one surface of several
+/// components (one copy of each interface quad per region). The quads of an
+/// interface are frozen: a self-intersection on one is collapsed only
+/// together with its twin on the other region's copy (mirrored, as the two
+/// copies of a cut disc of a handlebody, handles.h); the nodes shared by
+/// regions never move otherwise, and nodes in three or more regions never
+/// move. The quads no other region shares (the outer boundary) are
+/// simplified freely. The result is decomposed again (`decompose_assembly()`)
+/// with the regions in the order of `assembly`'s; a vertex of `assembly` kept
+/// in place keeps its coordinates bit for bit.
+///
+/// `report` (when given) receives the simplification of the union. An
+/// assembly whose loops are all simple (and without nodes in only two quads)
+/// comes back unchanged (`report->modified` false). Fails (`cannot_mesh`)
+/// when a self-intersection cannot be removed that way (for example one on
+/// an interface quad whose twin collapse would break the other region).
+inline Result<Assembly> simplify_assembly_loops(const Assembly& assembly, const Simplify_options& options = {},
+                                                Simplify_report* report = nullptr) {
+  const std::size_t V = assembly.complex.points.size();
+  const Coordinate_frame frame = unit_frame(assembly.complex);
+  // the union: one component per shell of every region
+  Quad_surface U;
+  std::vector<int> vertex_of, region_of_node;
+  std::vector<int> quad_region;
+  int shells = 0;
+  for (std::size_t r = 0; r < assembly.regions.size(); ++r) {
+    const Assembly_region& R = assembly.regions[r];
+    const int off = int(U.points.size());
+    for (std::size_t i = 0; i < R.surface.points.size(); ++i) {
+      U.points.push_back(frame.to_internal(R.surface.points[i]));
+      vertex_of.push_back(R.nodes[i]);
+      region_of_node.push_back(int(r));
+    }
+    for (std::size_t i = 0; i < R.surface.quads.size(); ++i) {
+      std::array<int, 4> q = R.surface.quads[i];
+      for (int& v : q) v += off;
+      U.quads.push_back(q);
+      quad_region.push_back(int(r));
+    }
+    shells += 1 + int(R.cavity_quads.size());
+  }
+  const std::vector<Point_3d> start = U.points;
+  // the copies of each complex vertex; frozen: a vertex of two regions or more
+  std::vector<std::vector<int>> copies(V);
+  for (std::size_t u = 0; u < vertex_of.size(); ++u) copies[std::size_t(vertex_of[u])].push_back(int(u));
+  std::vector<char> frozen(U.points.size(), 0);
+  std::vector<std::pair<int, int>> twins;
+  for (std::size_t v = 0; v < V; ++v) {
+    const std::vector<int>& c = copies[v];
+    if (c.size() < 2) continue;
+    for (int u : c) frozen[std::size_t(u)] = 1;
+    if (c.size() == 2 && region_of_node[std::size_t(c[0])] != region_of_node[std::size_t(c[1])])
+      twins.emplace_back(c[0], c[1]);
+  }
+  std::vector<std::array<int, 4>> frozen_quads;
+  for (std::size_t i = 0, k = 0; i < assembly.regions.size(); ++i) {
+    const Assembly_region& R = assembly.regions[i];
+    for (std::size_t j = 0; j < R.faces.size(); ++j, ++k) {
+      const std::array<int, 2>& fr = assembly.face_regions[R.faces[j]];
+      if (fr[0] >= 0 && fr[1] >= 0) frozen_quads.push_back(U.quads[k]);
+    }
+  }
+  internal::Loop_simplifier simplifier(U, options);
+  simplifier.expect_components(shells);
+  simplifier.allow_handles();  // a region's shells may have through-holes (the parity is checked below)
+  simplifier.freeze(frozen, frozen_quads, twins);
+  simplifier.allow_mirrored_pillows();
+  Result<Simplify_report> run = simplifier.run();
+  if (!run)
+    return Error(run.error().kind,
+                 "simplify_assembly_loops: the regions' loops could not all be made simple with every interface "
+                 "changed alike for its two regions (" +
+                     run.error().message +
+                     "); with --fixed-surface (Make_hex_mesh_options::fixed_surface) each region is meshed with "
+                     "its surface as given instead");
+  if (report) *report = run.value();
+  if (!run.value().modified) return assembly;
+  // the soup of the simplified complex: the complex vertices first (a
+  // frozen one that did not move keeps its coordinates), then the new nodes
+  const std::vector<int>& node_map = simplifier.node_map();
+  Polygon_soup soup;
+  soup.points = assembly.complex.points;
+  std::vector<long long> id(U.points.size(), -1);  // final node -> soup vertex
+  for (std::size_t u = 0; u < node_map.size(); ++u) {
+    const int f = node_map[u];
+    if (f < 0) continue;
+    const bool moved = !(U.points[std::size_t(f)] == start[u]);
+    if (frozen[u]) {
+      const std::size_t v = std::size_t(vertex_of[u]);
+      id[std::size_t(f)] = static_cast<long long>(v);
+      if (moved) soup.points[v] = frame.to_user(U.points[std::size_t(f)]);
+    } else if (!moved) {
+      // a vertex of one region only, in place
+      id[std::size_t(f)] = static_cast<long long>(vertex_of[u]);
+    }
+  }
+  // the other nodes are new (a node a pillow made) or moved: one vertex per
+  // point, since the twin copies that a mirrored pillow makes on an
+  // interface are placed alike, bit for bit (and two vertices at one point
+  // would not be a valid complex)
+  std::unordered_map<std::array<std::uint64_t, 3>, long long, internal::Point_bits_hash> new_at;
+  for (std::size_t f = 0; f < U.points.size(); ++f)
+    if (id[f] < 0) {
+      const auto ins = new_at.emplace(internal::point_bits(U.points[f]), static_cast<long long>(soup.points.size()));
+      if (ins.second) soup.points.push_back(frame.to_user(U.points[f]));
+      id[f] = ins.first->second;
+    }
+  // every quad once (an interface's two copies are one quad), and the
+  // regions whose boundary has it
+  std::map<std::array<long long, 4>, std::size_t> face_of;
+  std::vector<std::vector<int>> regions_of_face;
+  // the region of each final node: of its input node, or (a node a pillow
+  // made) of the nodes it shares a quad with, component by component
+  std::vector<int> region_of_final(U.points.size(), -1);
+  for (std::size_t u = 0; u < node_map.size(); ++u)
+    if (node_map[u] >= 0) region_of_final[std::size_t(node_map[u])] = region_of_node[u];
+  for (bool changed = true; changed;) {
+    changed = false;
+    for (const std::array<int, 4>& q : U.quads) {
+      int region = -1;
+      for (int v : q) region = (std::max)(region, region_of_final[std::size_t(v)]);
+      if (region < 0) continue;
+      for (int v : q)
+        if (region_of_final[std::size_t(v)] < 0) {
+          region_of_final[std::size_t(v)] = region;
+          changed = true;
+        }
+    }
+  }
+  for (const std::array<int, 4>& q : U.quads) {
+    std::vector<long long> f;
+    int region = -1;
+    for (int v : q) {
+      f.push_back(id[std::size_t(v)]);
+      if (region < 0) region = region_of_final[std::size_t(v)];
+    }
+    std::array<long long, 4> key{{f[0], f[1], f[2], f[3]}};
+    std::sort(key.begin(), key.end());
+    const auto ins = face_of.emplace(key, soup.faces.size());
+    if (ins.second) {
+      soup.faces.push_back(std::move(f));
+      regions_of_face.emplace_back();
+    }
+    regions_of_face[ins.first->second].push_back(region);
+  }
+  Result<Assembly> again = decompose_assembly(soup);
+  if (!again)
+    return Error(again.error().kind, "simplify_assembly_loops: the simplified complex: " + again.error().message);
+  Assembly B = std::move(again.value());
+  if (B.regions.size() != assembly.regions.size())
+    return Error(Error_kind::internal, "simplify_assembly_loops: the simplified complex has " +
+                                           std::to_string(B.regions.size()) + " regions, not " +
+                                           std::to_string(assembly.regions.size()));
+  // each new region is the old region whose boundary had all its quads (a
+  // part in potting: the regions of its quads are its own and the
+  // potting's, which the potting's other quads tell apart)
+  std::vector<std::vector<int>> candidates(B.regions.size());
+  for (std::size_t i = 0; i < B.regions.size(); ++i) {
+    bool first = true;
+    for (std::size_t f : B.regions[i].faces) {
+      std::vector<int> has = regions_of_face[f];
+      std::sort(has.begin(), has.end());
+      has.erase(std::unique(has.begin(), has.end()), has.end());
+      if (first) {
+        candidates[i] = has;
+        first = false;
+      } else {
+        std::vector<int> both;
+        std::set_intersection(candidates[i].begin(), candidates[i].end(), has.begin(), has.end(),
+                              std::back_inserter(both));
+        candidates[i].swap(both);
+      }
+    }
+  }
+  std::vector<int> old_of(B.regions.size(), -1);
+  for (bool progress = true; progress;) {
+    progress = false;
+    for (std::size_t i = 0; i < B.regions.size(); ++i) {
+      if (old_of[i] >= 0 || candidates[i].size() != 1) continue;
+      const int o = candidates[i].front();
+      old_of[i] = o;
+      progress = true;
+      for (std::size_t j = 0; j < B.regions.size(); ++j)
+        if (old_of[j] < 0) candidates[j].erase(std::remove(candidates[j].begin(), candidates[j].end(), o), candidates[j].end());
+    }
+  }
+  for (std::size_t i = 0; i < B.regions.size(); ++i)
+    if (old_of[i] < 0)
+      return Error(Error_kind::internal, "simplify_assembly_loops: region " + std::to_string(i + 1) +
+                                             " of the simplified complex matches no region of the input");
+  std::vector<int> order(old_of.size());
+  for (std::size_t i = 0; i < old_of.size(); ++i) order[std::size_t(old_of[i])] = int(i);
+  internal::assembly_renumber_regions(B, order);
+  for (std::size_t r = 0; r < B.regions.size(); ++r)
+    if (B.regions[r].surface.quads.size() % 2 != 0)
+      return Error(Error_kind::internal, "simplify_assembly_loops: region " + std::to_string(r + 1) +
+                                             " has an odd quad count after the simplification");
+  B.notes.push_back("loop simplification: " + std::to_string(run.value().self_intersection_quads_before) +
+                    " self-intersection quads, " + std::to_string(run.value().collapsed) + " collapsed, " +
+                    std::to_string(run.value().pillowed_quads) + " quads pillowed; " +
+                    std::to_string(assembly.complex.quads.size()) + " -> " + std::to_string(B.complex.quads.size()) +
+                    " quads");
+  return B;
+}
+
 /// \ingroup PkgWhiskerWeavingRef
 /// The result of `make_hex_mesh_of_assembly()`.
 struct Assembly_mesh_result {
@@ -554,24 +789,48 @@ struct Assembly_mesh_result {
   Validity_report validity;
   /// every region's mesh is valid and so is the joined mesh
   bool valid = false;
+  /// the assembly meshed: the input's, or its copy whose loops
+  /// `simplify_assembly_loops()` made simple (`simplify.modified`); its
+  /// complex is the surface complex the mesh conforms to
+  Assembly assembly;
+  /// the loop simplification of the regions (not run with
+  /// `Make_hex_mesh_options::fixed_surface`)
+  Simplify_report simplify;
 };
 
 
 /// \ingroup PkgWhiskerWeavingRef
-/// Meshes every region of `assembly` (`decompose_assembly()`) with its
-/// surface kept exactly (`Make_hex_mesh_options::fixed_surface` is forced:
-/// an interface must stay the same for the regions on both sides), the
+/// Meshes every region of `input` (`decompose_assembly()`) so that the
+/// meshes of two regions match node for node on the interface between them.
+/// Unless `Make_hex_mesh_options::fixed_surface` is set, the regions' loops
+/// are first made simple together (`simplify_assembly_loops()`: each
+/// interface changed alike for its two regions; `result.assembly` is the
+/// complex as meshed, `result.simplify` what was done). Then every region
+/// is meshed with its surface kept exactly (`fixed_surface` is forced), the
 /// regions in parallel on `options.finish.threads` threads
-/// (`make_hex_meshes()`), and joins the meshes on the complex's vertices
+/// (`make_hex_meshes()`), and the meshes are joined on the complex's vertices
 /// (a boundary node of a region's mesh is the complex vertex at the same
 /// point, bit for bit). The mesh does not depend on the number of threads.
 ///
-/// Returns an error naming the region when one cannot be meshed with its
-/// surface fixed (today: a region whose loops self-intersect, paper §7, or
-/// with a node in only two of its quads).
+/// Returns an error when the loops cannot be made simple that way, or
+/// naming the region when one cannot be meshed with its surface fixed (with
+/// `fixed_surface`: a region whose loops self-intersect goes through the
+/// paired-element layer, paper §7, which may fail; a region with a node in
+/// only two of its quads).
 template <class WeavingPolicy>
-Result<Assembly_mesh_result> make_hex_mesh_of_assembly(const Assembly& assembly, const WeavingPolicy& policy,
+Result<Assembly_mesh_result> make_hex_mesh_of_assembly(const Assembly& input, const WeavingPolicy& policy,
                                                        const Make_hex_mesh_options& options = {}) {
+  Assembly_mesh_result r;
+  // the regions' loops made simple first, each interface alike for its two
+  // regions (unless the surface is to be kept)
+  if (options.fixed_surface) {
+    r.assembly = input;
+  } else {
+    Result<Assembly> simple = simplify_assembly_loops(input, options.simplify, &r.simplify);
+    if (!simple) return simple.error();
+    r.assembly = std::move(simple.value());
+  }
+  const Assembly& assembly = r.assembly;
   // one decomposition with a solid per region
   Solid_decomposition d;
   for (std::size_t r = 0; r < assembly.regions.size(); ++r) {
@@ -597,7 +856,6 @@ Result<Assembly_mesh_result> make_hex_mesh_of_assembly(const Assembly& assembly,
     return Error(m.error().kind, msg);
   }
   Make_hex_meshes_result& M = m.value();
-  Assembly_mesh_result r;
   r.boundary = internal::assembly_boundary(assembly);
   // the joined nodes: the complex's vertices, then the regions' interior nodes
   std::unordered_map<std::array<std::uint64_t, 3>, int, internal::Point_bits_hash> vertex_at;

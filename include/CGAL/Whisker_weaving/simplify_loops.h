@@ -507,6 +507,19 @@ class Loop_simplifier {
   /// accept a closed surface of genus > 0 (its loops made simple; the
   /// quad count may stay odd)
   void allow_handles() { allow_handles_ = true; }
+  /// accept a surface of `n` closed components (the regions of an
+  /// assembly side by side, assemblies.h): an Euler characteristic of 2 `n`
+  /// (of less with `allow_handles()`)
+  void expect_components(int n) { components_ = (std::max)(n, 1); }
+  /// with `freeze()`: a self-intersection on a frozen quad whose collapse
+  /// needs a pillow first, or leaves a node in two quads, gets the same
+  /// pillows on both copies (the twins of the new nodes are paired), and
+  /// when no collapse lowers the count, a collapse of a frozen quad that
+  /// lowers the count on the frozen quads is taken even when it raises the
+  /// count elsewhere (the interfaces of an assembly, whose two copies bound
+  /// different regions: a crossing of a loop with itself on one side may be
+  /// one of two loops on the other)
+  void allow_mirrored_pillows() { mirrored_pillows_ = true; }
   /// after `run()`: the final index of each input node (-1: removed)
   const std::vector<int>& node_map() const { return node_map_; }
   /// after `run()`: the frozen quads as they are now (input numbering:
@@ -528,9 +541,13 @@ class Loop_simplifier {
                                                         " non-manifold edges");
       const long long chi = count_used_vertices() - adj.number_of_edges + (long long)s_.quads.size();
       chi_ = chi;
-      if (chi != 2 && !(allow_handles_ && chi < 2))
+      const long long spheres = 2LL * components_;
+      if (chi != spheres && !(allow_handles_ && chi < spheres))
         return Error(Error_kind::genus_not_zero,
-                     "simplify_loops: Euler characteristic " + std::to_string(chi) + " (a sphere has 2)");
+                     "simplify_loops: Euler characteristic " + std::to_string(chi) +
+                         (components_ == 1 ? std::string(" (a sphere has 2)")
+                                           : " (" + std::to_string(components_) + " spheres have " +
+                                                 std::to_string(spheres) + ")"));
     }
     Surface_stc stc = compute_surface_stc(s_, false);
     rep.self_intersection_quads_before = int(stc.self_intersection_quads.size());
@@ -570,7 +587,7 @@ class Loop_simplifier {
       stc = compute_surface_stc(s_, false);
     }
     const int cap = opt_.max_iterations > 0 ? opt_.max_iterations
-                                            : int(stc.self_intersection_quads.size()) + 16;
+                                            : (mirrored_pillows_ ? 4 : 1) * int(stc.self_intersection_quads.size()) + 16;
     int previous = int(stc.self_intersection_quads.size());
     int previous_frozen = frozen_self_intersections(stc);
     for (int iter = 0;; ++iter) {
@@ -584,7 +601,8 @@ class Loop_simplifier {
       rep.modified = true;
       stc = compute_surface_stc(s_, false);
       const int now = int(stc.self_intersection_quads.size()), now_frozen = frozen_self_intersections(stc);
-      if (now > previous || (now == previous && now_frozen >= previous_frozen))
+      const bool fewer_frozen = mirrored_pillows_ && now_frozen < previous_frozen;
+      if (!fewer_frozen && (now > previous || (now == previous && now_frozen >= previous_frozen)))
         return Error(Error_kind::internal, "simplify_loops: a collapse did not reduce the self-intersections (" +
                                                std::to_string(previous) + " -> " + std::to_string(now) + ")");
       previous = now;
@@ -618,7 +636,7 @@ class Loop_simplifier {
             if (q[i] == q[j]) return Error(Error_kind::internal, "simplify_loops: a quad with a repeated node");
       // on a sphere two simple closed loops cross an even number of times, so
       // no self-intersection implies an even quad count
-      if (s_.quads.size() % 2 != 0 && chi_ == 2)
+      if (s_.quads.size() % 2 != 0 && chi_ == 2LL * components_)
         return Error(Error_kind::internal, "simplify_loops: odd quad count without self-intersections");
     }
     finish(rep);
@@ -750,7 +768,7 @@ class Loop_simplifier {
         continue;
       }
       const State saved = save();
-      bool ok = disc_quad ? perform_mirrored(c) : (perform(c), true);
+      bool ok = disc_quad ? perform_mirrored_with_pillow(c) : (perform(c), true);
       ok = ok && frozen_intact();
       ok = ok && (disc_quad || !opt_.frozen_rim_corners || (rim_corners_open(A) && rim_corners_open(Q[(c.diagonal + 1) % 4]) &&
                                 rim_corners_open(Q[(c.diagonal + 3) % 4])));
@@ -763,6 +781,18 @@ class Loop_simplifier {
       }
       if (ok) return true;
       restore(saved);
+    }
+    if (mirrored_pillows_) {
+      // no collapse lowers the count: one on a frozen quad that lowers the
+      // count there (the run's iteration cap bounds these)
+      for (const Candidate& c : candidates) {
+        if (!is_frozen_quad(s_.quads[c.quad])) continue;
+        const State saved = save();
+        bool ok = perform_mirrored_with_pillow(c) && frozen_intact();
+        if (ok) ok = frozen_self_intersections(compute_surface_stc(s_, false)) < frozen_before;
+        if (ok) return true;
+        restore(saved);
+      }
     }
     return false;
   }
@@ -810,13 +840,20 @@ class Loop_simplifier {
     int collapsed, pillowed_quads, pillows;
     std::vector<std::array<int, 4>> frozen_quads;
     std::vector<std::pair<std::size_t, Point_3d>> frozen_points;
+    // what a mirrored pillow changes (allow_mirrored_pillows())
+    std::vector<char> frozen, disc_node;
+    std::vector<int> twin;
   };
   State save() const {
-    return State{s_, kind_, modified_, features_, collapsed_, pillowed_quads_, pillows_, frozen_quads_, frozen_points_};
+    return State{s_,           kind_,         modified_, features_, collapsed_, pillowed_quads_, pillows_,
+                 frozen_quads_, frozen_points_, frozen_,   disc_node_, twin_};
   }
   void restore(const State& st) {
     frozen_quads_ = st.frozen_quads;
     frozen_points_ = st.frozen_points;
+    frozen_ = st.frozen;
+    disc_node_ = st.disc_node;
+    twin_ = st.twin;
     s_ = st.s;
     kind_ = st.kind;
     modified_ = st.modified;
@@ -924,9 +961,13 @@ class Loop_simplifier {
     const auto Q = s_.quads[c.quad];
     const int d = c.diagonal;
     int A = Q[d], C = Q[(d + 2) % 4];
-    const int B = Q[(d + 1) % 4], D = Q[(d + 3) % 4];
+    int B = Q[(d + 1) % 4], D = Q[(d + 3) % 4];
     if (disc_node_[std::size_t(A)] == 2 && disc_node_[std::size_t(C)] == 2) return false;
-    if (disc_node_[std::size_t(C)] == 2) std::swap(A, C);
+    if (disc_node_[std::size_t(C)] == 2) {
+      // A, B, C, D stay in the quad's cyclic order (the twin is looked up by it)
+      std::swap(A, C);
+      std::swap(B, D);
+    }
     const int tA = twin_[std::size_t(A)], tC = twin_[std::size_t(C)], tB = twin_[std::size_t(B)],
               tD = twin_[std::size_t(D)];
     if (tA < 0 || tC < 0 || tB < 0 || tD < 0) return false;
@@ -956,6 +997,8 @@ class Loop_simplifier {
     s_.points[A] = pa;
     s_.points[tA] = pm;
     collapsed_ += 2;
+    if (mirrored_pillows_)
+      for (int X : {A, B, D, tA, tB, tD}) modified_.push_back(X);
     // the frozen bookkeeping: the two quads go, C and tC are merged away
     std::vector<std::array<int, 4>> fq;
     for (auto q : frozen_quads_) {
@@ -973,8 +1016,127 @@ class Loop_simplifier {
     }
     frozen_points_.swap(fp);
     inc_ = vertex_incidences(s_);
+    if (mirrored_pillows_) {
+      // a doublet on a frozen region: the pillows around the nodes opposite
+      // it, on both copies
+      for (int X : {B, D}) {
+        if (valence(X) != 2) continue;
+        std::vector<int> opposite;
+        for (const auto& qc : inc_[std::size_t(X)]) opposite.push_back(s_.quads[qc.first][(qc.second + 2) % 4]);
+        for (int Y : opposite) {
+          // the frozen quads around Y (all of them, unless Y is on the
+          // rim of the frozen region)
+          std::vector<int> star;
+          for (const auto& qc : inc_[std::size_t(Y)])
+            if (is_frozen_quad(s_.quads[qc.first])) star.push_back(qc.first);
+          std::sort(star.begin(), star.end());
+          star.erase(std::unique(star.begin(), star.end()), star.end());
+          if (!pillow_mirrored(star)) return false;
+        }
+      }
+    }
     for (int X : {B, D, tB, tD})
       if (valence(X) == 2) return false;  // a doublet on a disc: not mended here
+    return true;
+  }
+
+  /// `perform_mirrored()`, with a candidate that needs a pillow first (when
+  /// `allow_mirrored_pillows()`): the quad and its twin pillowed, then their
+  /// inner copies collapsed
+  bool perform_mirrored_with_pillow(const Candidate& c) {
+    if (!c.pillow_first) return perform_mirrored(c);
+    if (!mirrored_pillows_ || !pillow_mirrored({c.quad})) return false;
+    Candidate inner = c;
+    inner.pillow_first = false;
+    return perform_mirrored(inner);
+  }
+
+  /// the twin of quad q (the reversed quad of its nodes' twins), or -1
+  int twin_quad(int q) const {
+    const auto& Q = s_.quads[std::size_t(q)];
+    std::array<int, 4> t{};
+    for (int k = 0; k < 4; ++k) {
+      const int v = Q[std::size_t(k)];
+      if (std::size_t(v) >= twin_.size() || twin_[std::size_t(v)] < 0) return -1;
+      t[std::size_t(k)] = twin_[std::size_t(v)];
+    }
+    const std::array<int, 4> mirror{{t[0], t[3], t[2], t[1]}};
+    for (const auto& qc : inc_[std::size_t(t[0])]) {
+      const auto& R = s_.quads[qc.first];
+      for (int r = 0; r < 4; ++r)
+        if (R[std::size_t(r)] == mirror[0] && R[std::size_t((r + 1) % 4)] == mirror[1] &&
+            R[std::size_t((r + 2) % 4)] == mirror[2] && R[std::size_t((r + 3) % 4)] == mirror[3])
+          return int(qc.first);
+    }
+    return -1;
+  }
+
+  /// The same pillow on a set of frozen quads and on their twins (when
+  /// `allow_mirrored_pillows()`): the new nodes of the two copies are
+  /// paired as twins, frozen, and placed alike; the ring quads are frozen.
+  /// False (the caller restores its state) when a quad of the set has no
+  /// twin or the copies do not match. On the rim of the frozen region (an
+  /// edge of a frozen and a free quad) the ring quads are frozen quads: the
+  /// rim stays where it was on both copies.
+  bool pillow_mirrored(const std::vector<int>& set) {
+    if (!mirrored_pillows_ || set.empty()) return false;
+    std::vector<int> twins_q;
+    std::vector<std::array<int, 4>> at;  // position in the twin of each corner
+    for (int q : set) {
+      const auto Q = s_.quads[std::size_t(q)];
+      if (!is_frozen_quad(Q)) return false;
+      const int m = twin_quad(q);
+      if (m < 0 || std::find(set.begin(), set.end(), m) != set.end() ||
+          std::find(twins_q.begin(), twins_q.end(), m) != twins_q.end())
+        return false;
+      twins_q.push_back(m);
+      std::array<int, 4> a{};
+      const auto& M = s_.quads[std::size_t(m)];
+      for (int k = 0; k < 4; ++k)
+        for (int j = 0; j < 4; ++j)
+          if (M[std::size_t(j)] == twin_[std::size_t(Q[std::size_t(k)])]) a[std::size_t(k)] = j;
+      at.push_back(a);
+    }
+    std::vector<std::array<int, 4>> before;
+    for (int q : set) before.push_back(s_.quads[std::size_t(q)]);
+    for (int m : twins_q) before.push_back(s_.quads[std::size_t(m)]);
+    const std::size_t p0 = s_.points.size(), n0 = s_.quads.size();
+    std::vector<int> all = set;
+    all.insert(all.end(), twins_q.begin(), twins_q.end());
+    pillow(all);
+    const std::size_t P = s_.points.size();
+    twin_.resize(P, -1);
+    frozen_.resize(P, 0);
+    disc_node_.resize(P, 0);
+    for (std::size_t i = 0; i < set.size(); ++i) {
+      const auto& Qn = s_.quads[std::size_t(set[i])];
+      const auto& Mn = s_.quads[std::size_t(twins_q[i])];
+      for (int k = 0; k < 4; ++k) {
+        const int a = Qn[std::size_t(k)], b = Mn[std::size_t(at[i][std::size_t(k)])];
+        const bool na = std::size_t(a) >= p0, nb = std::size_t(b) >= p0;
+        if (na != nb) return false;
+        if (!na) continue;
+        if (twin_[std::size_t(a)] >= 0 && twin_[std::size_t(a)] != b) return false;
+        twin_[std::size_t(a)] = b;
+        twin_[std::size_t(b)] = a;
+        frozen_[std::size_t(a)] = frozen_[std::size_t(b)] = 1;
+        disc_node_[std::size_t(a)] = disc_node_[std::size_t(b)] = 1;
+        s_.points[std::size_t(b)] = s_.points[std::size_t(a)];
+        kind_[std::size_t(b)] = kind_[std::size_t(a)];
+      }
+    }
+    for (std::size_t v = p0; v < P; ++v)
+      if (twin_[v] < 0) return false;
+    // the frozen quads: the set's new versions and the ring quads
+    std::vector<std::array<int, 4>> fq;
+    for (const auto& q : frozen_quads_)
+      if (std::find(before.begin(), before.end(), q) == before.end()) fq.push_back(q);
+    for (int q : all) fq.push_back(s_.quads[std::size_t(q)]);
+    for (std::size_t q = n0; q < s_.quads.size(); ++q) fq.push_back(s_.quads[q]);
+    frozen_quads_.swap(fq);
+    for (std::size_t q = n0; q < s_.quads.size(); ++q)
+      if (twin_quad(int(q)) < 0) return false;
+    for (std::size_t v = p0; v < P; ++v) frozen_points_.push_back({v, s_.points[v]});
     return true;
   }
 
@@ -984,6 +1146,56 @@ class Loop_simplifier {
     inc_ = vertex_incidences(s_);
     smooth_around(modified_, opt_.smoothing_iterations);
     open_angles_around(modified_, opt_.smoothing_iterations);
+    if (mirrored_pillows_) smooth_mirrored(opt_.smoothing_iterations);
+  }
+
+  // The frozen nodes around the modified ones that have a twin and are
+  // inside their frozen region (not on its rim, not on a feature curve):
+  // the same Laplacian moves on both copies (with allow_mirrored_pillows(),
+  // the nodes of an interface that mirrored collapses and pillows changed,
+  // which would otherwise keep the corners those leave, reflex ones too). A
+  // move is kept when it lowers the smallest min(angle, 180 - angle) around
+  // neither copy.
+  void smooth_mirrored(int iterations) {
+    std::vector<char> in(s_.points.size(), 0);
+    std::vector<int> nodes;
+    auto take = [&](int w) {
+      if (in[std::size_t(w)]) return;
+      in[std::size_t(w)] = 1;
+      if (!is_frozen(w) || std::size_t(w) >= twin_.size() || twin_[std::size_t(w)] < 0) return;
+      const int t = twin_[std::size_t(w)];
+      if (disc_node_[std::size_t(w)] != 1 || kind_[std::size_t(w)] != surface_node || in[std::size_t(t)]) return;
+      in[std::size_t(t)] = 1;
+      nodes.push_back(w);
+    };
+    for (int v : modified_)
+      if (v < int(in.size()) && !inc_[std::size_t(v)].empty())
+        for (const auto& qc : inc_[std::size_t(v)])
+          for (int w : s_.quads[qc.first]) take(w);
+    if (nodes.empty()) return;
+    std::vector<std::size_t> slot(s_.points.size(), std::size_t(-1));
+    for (std::size_t i = 0; i < frozen_points_.size(); ++i) slot[frozen_points_[i].first] = i;
+    for (int it = 0; it < iterations; ++it)
+      for (int v : nodes) {
+        const int t = twin_[std::size_t(v)];
+        Point_3d target{{0, 0, 0}};
+        int n = 0;
+        for (const auto& qc : inc_[std::size_t(v)]) {
+          target = add(target, s_.points[s_.quads[qc.first][(qc.second + 1) % 4]]);
+          ++n;
+        }
+        if (n == 0) continue;
+        target = projector_.on_surface(scale(target, 1.0 / n));
+        const Point_3d old = s_.points[std::size_t(v)];
+        const double before_v = star_quality(v), before_t = star_quality(t);
+        s_.points[std::size_t(v)] = s_.points[std::size_t(t)] = target;
+        if (star_quality(v) < before_v || star_quality(t) < before_t) {
+          s_.points[std::size_t(v)] = s_.points[std::size_t(t)] = old;
+          continue;
+        }
+        for (int x : {v, t})
+          if (slot[std::size_t(x)] != std::size_t(-1)) frozen_points_[slot[std::size_t(x)]].second = target;
+      }
   }
 
   // `seeds` and the nodes of their quads, each once, in that order, without
@@ -1113,6 +1325,8 @@ class Loop_simplifier {
   std::vector<std::pair<std::size_t, Point_3d>> frozen_points_;
   std::vector<int> node_map_;
   bool allow_handles_ = false;
+  int components_ = 1;
+  bool mirrored_pillows_ = false;
   long long chi_ = 2;
   Surface_projector projector_;
   int collapsed_ = 0, pillowed_quads_ = 0, pillows_ = 0;

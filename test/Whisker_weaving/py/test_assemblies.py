@@ -2,14 +2,15 @@
 quads, given as one quad surface complex (test/Whisker_weaving/data/assemblies,
 made by its make_assemblies.py and, with Gmsh, make_gmsh_assemblies.py).
 
-Each region is meshed with its surface kept as given and the meshes are
-joined on the complex's nodes: the mesh read by VTK has only hexahedra, none
-inverted, a `block` per region; every quad of the complex written by
---surface-out is a face of one block (outside) or of two (an interface),
-every boundary face of a block is a quad of the complex; the report gives
-the regions, interfaces and quality per region. What the fixed-surface
-weave cannot mesh yet (a region with through-holes and self-intersecting
-loops, potting one element thick) exits 3 naming the region, with no file.
+The regions' loops are first made simple together (each interface changed
+alike for its two regions), then each region is meshed with that surface
+kept and the meshes are joined on the complex's nodes: the mesh read by VTK
+has only hexahedra, none inverted, a `block` per region; every quad of the
+complex written by --surface-out is a face of one block (outside) or of two
+(an interface), every boundary face of a block is a quad of the complex; the
+report gives the regions, interfaces and quality per region. What cannot be
+meshed yet (loops that cannot be made simple together, a potting region's
+cut pieces, potting one element thick) exits 3 with the reason, no file.
 """
 import json
 import os
@@ -31,6 +32,7 @@ MESHED = [
     ("potting.off", 2, 1, None),
     ("gmsh_two_boxes.msh", 2, 1, 128),
     ("gmsh_box_row.msh", 3, 2, 80),
+    ("gmsh_two_boxes_free.msh", 2, 1, None),  # unstructured: its loops made simple first
     (os.path.join("..", "multi", "inclusion.off"), 2, 1, None),
 ]
 for name, regions, interfaces, hexes in MESHED:
@@ -49,6 +51,9 @@ for name, regions, interfaces, hexes in MESHED:
         check(sum(r["hexes"] for r in rep["regions"]) == rep["mesh"]["hexes"], f"{name}: region hexes add up")
         if hexes is not None:
             check(rep["mesh"]["hexes"] == hexes, f"{name}: {hexes} hexes (got {rep['mesh']['hexes']})")
+        # structured inputs stay as given; the unstructured one is simplified
+        check(rep["surface"]["modified"] == (hexes is None and "free" in name),
+              f"{name}: report: surface modified {rep['surface']}")
         only_hexes, cells, _, sj_min = check_mesh(os.path.join(d, "m.vtk"), os.path.join(d, "s.off"))
         check(only_hexes and cells == rep["mesh"]["hexes"], f"{name}: hexahedra only, as many as reported")
         check(sj_min > 0, f"{name}: no inverted hex (VTK sj min {sj_min})")
@@ -58,11 +63,13 @@ for name, regions, interfaces, hexes in MESHED:
         print(f"{name}: {cells} hexes in {blocks} blocks, sj min {sj_min:.3f}, per region "
               f"{[(r['hexes'], round(r['sj_min'], 3)) for r in rep['regions']]}")
 
-# not meshed yet: exit 3 naming the region, nothing written (the cylinder
-# in potting: its potting region's cuts once searched an annulus forever;
-# the cylinder itself, a ball, now meshes with its surface fixed through
-# paired elements, and its potting, a solid with a cavity, is refused)
-for name, needles in [("gmsh_plate_pin.msh", ["region 1", "fixed surface"]),
+# not meshed yet: exit 3 with the reason, nothing written (the plate and
+# pin, and the box under a cylinder: self-intersections on an interface that
+# no collapse alike on both regions removes; the cylinder in potting: its
+# loops are made simple, but the potting, a solid with a cavity, is cut into
+# pieces whose loops cross themselves)
+for name, needles in [("gmsh_plate_pin.msh", ["loops", "interface", "--fixed-surface"]),
+                      ("gmsh_box_cylinder.msh", ["loops", "interface", "--fixed-surface"]),
                       ("gmsh_cylinder_potting.msh", ["region 2", "fixed surface", "cavit"]),
                       ("potting_tight.off", ["region 1"])]:
     with tempfile.TemporaryDirectory() as d:

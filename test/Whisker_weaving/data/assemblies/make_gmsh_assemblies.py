@@ -12,6 +12,11 @@ surface complex (each shared face once) and written as Gmsh 4.1 .msh.
                         a cylinder inside a potting box (2 volumes; the
                         cylinder's surface is the potting's cavity wall),
                         unstructured quads whose loops self-intersect
+  gmsh_two_boxes_free.msh
+                        two boxes sharing a face, unstructured quads whose
+                        loops self-intersect (on the interface too)
+  gmsh_box_cylinder.msh a cylinder standing on a box (its base disc is part
+                        of the box's top face), unstructured quads
 """
 import os
 import gmsh
@@ -84,9 +89,16 @@ def unstructured_surfaces(name, make, size):
     gmsh.write(os.path.join(here, name + ".msh"))
     gmsh.finalize()
 
+def box_cylinder(occ):
+    box = occ.addBox(-1, -1, 0, 2, 2, 0.6)
+    pin = occ.addCylinder(0, 0, 0.6, 0, 0, 0.8, 0.5)
+    occ.fragment([(3, box)], [(3, pin)])
+
 import sys
-which = sys.argv[1:] or ["two_boxes", "box_row", "plate_pin", "cylinder_potting"]
+which = sys.argv[1:] or ["two_boxes", "box_row", "plate_pin", "cylinder_potting", "two_boxes_free", "box_cylinder"]
 if "two_boxes" in which: build("gmsh_two_boxes", two_boxes, True)
 if "box_row" in which: build("gmsh_box_row", box_row, True)
 if "plate_pin" in which: unstructured_surfaces("gmsh_plate_pin", plate_pin, 0.25)
 if "cylinder_potting" in which: unstructured_surfaces("gmsh_cylinder_potting", cylinder_potting, 0.4)
+if "two_boxes_free" in which: unstructured_surfaces("gmsh_two_boxes_free", two_boxes, 0.45)
+if "box_cylinder" in which: unstructured_surfaces("gmsh_box_cylinder", box_cylinder, 0.45)

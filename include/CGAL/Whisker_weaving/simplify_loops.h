@@ -66,6 +66,12 @@ struct Simplify_options {
   /// leaves one is not taken. (`make_hex_mesh_of_handlebody()` simplifies a
   /// cut ball again without this rule when no collapse is left with it.)
   bool frozen_rim_corners = true;
+  /// the loops of an assembly's regions (`simplify_assembly_loops()`), when
+  /// no collapse lowers the count: each collapse on an interface (on both
+  /// regions) is tried followed by up to this many collapses away from the
+  /// interfaces, and the one leaving the fewest self-intersections on them
+  /// is taken
+  int lookahead_steps = 32;
 };
 
 /// \ingroup PkgWhiskerWeavingRef
@@ -761,6 +767,7 @@ class Loop_simplifier {
       const auto Q = s_.quads[c.quad];
       const int A = Q[c.diagonal], C = Q[(c.diagonal + 2) % 4];
       const bool disc_quad = is_frozen_quad(Q);
+      if (disc_quad && free_steps_only_) continue;
       // a collapse may merge a node into a frozen one (which stays in
       // place), never two frozen ones, never a frozen into another; a disc
       // quad only with its twin on the other copy (mirrored)
@@ -782,19 +789,48 @@ class Loop_simplifier {
       if (ok) return true;
       restore(saved);
     }
-    if (mirrored_pillows_) {
-      // no collapse lowers the count: one on a frozen quad that lowers the
-      // count there (the run's iteration cap bounds these)
-      for (const Candidate& c : candidates) {
+    if (mirrored_pillows_ && !free_steps_only_) {
+      // No collapse lowers the count: a collapse on a frozen quad (on both
+      // copies), followed by the collapses away from the frozen region that
+      // it allows (those can split the loops it merged on the other copy);
+      // the one leaving the fewest self-intersections on the frozen quads
+      // (then the fewest in all) is taken when that is fewer than now. The
+      // run's iteration cap bounds these steps.
+      int best = -1, best_frozen = frozen_before, best_total = 0;
+      for (std::size_t i = 0; i < candidates.size(); ++i) {
+        const Candidate& c = candidates[i];
         if (!is_frozen_quad(s_.quads[c.quad])) continue;
         const State saved = save();
-        bool ok = perform_mirrored_with_pillow(c) && frozen_intact();
-        if (ok) ok = frozen_self_intersections(compute_surface_stc(s_, false)) < frozen_before;
-        if (ok) return true;
+        if (perform_mirrored_with_pillow(c) && frozen_intact()) {
+          const Surface_stc now = free_steps(opt_.lookahead_steps);
+          const int f = frozen_self_intersections(now), t = int(now.self_intersection_quads.size());
+          if (f < best_frozen || (f == best_frozen && best >= 0 && t < best_total)) {
+            best = int(i);
+            best_frozen = f;
+            best_total = t;
+          }
+        }
         restore(saved);
+      }
+      if (best >= 0) {
+        const bool ok = perform_mirrored_with_pillow(candidates[std::size_t(best)]);
+        if (ok) free_steps(opt_.lookahead_steps);
+        return ok;
       }
     }
     return false;
+  }
+
+  // up to `n` steps away from the frozen region; the surface's loops after them
+  Surface_stc free_steps(int n) {
+    free_steps_only_ = true;
+    Surface_stc stc = compute_surface_stc(s_, false);
+    for (int k = 0; k < n && !stc.self_intersection_quads.empty(); ++k) {
+      if (!step(stc)) break;
+      stc = compute_surface_stc(s_, false);
+    }
+    free_steps_only_ = false;
+    return stc;
   }
 
   // ---- the frozen region (handles.h: the two copies of a cut disc)
@@ -1327,6 +1363,7 @@ class Loop_simplifier {
   bool allow_handles_ = false;
   int components_ = 1;
   bool mirrored_pillows_ = false;
+  bool free_steps_only_ = false;  // step() takes no collapse on a frozen quad (free_steps())
   long long chi_ = 2;
   Surface_projector projector_;
   int collapsed_ = 0, pillowed_quads_ = 0, pillows_ = 0;

@@ -33,6 +33,7 @@ MESHED = [
     ("gmsh_two_boxes.msh", 2, 1, 128),
     ("gmsh_box_row.msh", 3, 2, 80),
     ("gmsh_two_boxes_free.msh", 2, 1, None),  # unstructured: its loops made simple first
+    ("gmsh_box_cylinder.msh", 2, 1, None),  # the same (a collapse on the interface, then others, searched)
     (os.path.join("..", "multi", "inclusion.off"), 2, 1, None),
 ]
 for name, regions, interfaces, hexes in MESHED:
@@ -52,7 +53,7 @@ for name, regions, interfaces, hexes in MESHED:
         if hexes is not None:
             check(rep["mesh"]["hexes"] == hexes, f"{name}: {hexes} hexes (got {rep['mesh']['hexes']})")
         # structured inputs stay as given; the unstructured one is simplified
-        check(rep["surface"]["modified"] == (hexes is None and "free" in name),
+        check(rep["surface"]["modified"] == (name.startswith("gmsh_") and hexes is None),
               f"{name}: report: surface modified {rep['surface']}")
         only_hexes, cells, _, sj_min = check_mesh(os.path.join(d, "m.vtk"), os.path.join(d, "s.off"))
         check(only_hexes and cells == rep["mesh"]["hexes"], f"{name}: hexahedra only, as many as reported")
@@ -64,12 +65,11 @@ for name, regions, interfaces, hexes in MESHED:
               f"{[(r['hexes'], round(r['sj_min'], 3)) for r in rep['regions']]}")
 
 # not meshed yet: exit 3 with the reason, nothing written (the plate and
-# pin, and the box under a cylinder: self-intersections on an interface that
-# no collapse alike on both regions removes; the cylinder in potting: its
+# pin: self-intersections on an interface that no collapse alike on both
+# regions removes; the cylinder in potting: its
 # loops are made simple, but the potting, a solid with a cavity, is cut into
 # pieces whose loops cross themselves)
 for name, needles in [("gmsh_plate_pin.msh", ["loops", "interface", "--fixed-surface"]),
-                      ("gmsh_box_cylinder.msh", ["loops", "interface", "--fixed-surface"]),
                       ("gmsh_cylinder_potting.msh", ["region 2", "fixed surface", "cavit"]),
                       ("potting_tight.off", ["region 1"])]:
     with tempfile.TemporaryDirectory() as d:

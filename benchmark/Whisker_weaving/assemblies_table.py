@@ -1,8 +1,10 @@
 #!/usr/bin/python3
 """Table of assemblies (assemblies.h): the inputs of
-test/Whisker_weaving/data/assemblies and two larger ones made here (a 4x4x4
+test/Whisker_weaving/data/assemblies, two larger ones made here (a 4x4x4
 stack of 64 cubes of 6x6x6 quads; eight 2x2x2-quad parts in a 10x10x10-quad
-potting box). Runs BUILD/bin/whisker_weave on each with --threads 1 and with
+potting box) and, when python3-gmsh is there, five held-out unstructured
+ones made here with Gmsh (held_*: no test or tuning used them; see
+held_out_inputs()). Runs BUILD/bin/whisker_weave on each with --threads 1 and with
 --threads 2 and prints, per input, the exit status, regions and interfaces,
 hexes, the scaled Jacobian min / mean of the whole and of each region, the
 seconds on one thread and on two and the speed-up; when BLOCKCHECK and
@@ -39,6 +41,66 @@ def larger_inputs(folder):
     return [stack, potting]
 
 
+def held_out_inputs(folder):
+    """Five assemblies of unstructured Gmsh quads (Frontal-Delaunay triangles
+    recombined, one subdivision step), written into `folder`: none of them
+    was used to build or tune the joint loop simplification."""
+    try:
+        import gmsh
+    except ImportError:
+        return []
+
+    def cyl_stack(occ):
+        a = occ.addCylinder(0, 0, 0, 0, 0, 1, 1.0)
+        b = occ.addCylinder(0, 0, 1, 0, 0, 0.8, 0.6)
+        occ.fragment([(3, a)], [(3, b)])
+
+    def box_tower(occ):
+        a = occ.addBox(0, 0, 0, 2, 2, 0.5)
+        b = occ.addBox(0, 0, 0.5, 2, 2, 0.5)
+        c = occ.addBox(0, 0, 1.0, 2, 2, 0.7)
+        occ.fragment([(3, a)], [(3, b), (3, c)])
+
+    def box_boss(occ):
+        a = occ.addBox(0, 0, 0, 2, 1.5, 0.6)
+        b = occ.addBox(0.5, 0.4, 0.6, 0.8, 0.7, 0.7)
+        occ.fragment([(3, a)], [(3, b)])
+
+    def l_pair(occ):
+        a = occ.addBox(0, 0, 0, 2, 0.8, 0.8)
+        b = occ.addBox(0, 0, 0.8, 0.8, 0.8, 1.5)
+        occ.fragment([(3, a)], [(3, b)])
+
+    def sphere_cap(occ):
+        s = occ.addSphere(0, 0, 0, 1)
+        b = occ.addBox(-2, -2, -2, 4, 4, 2.5)
+        occ.fragment([(3, s)], [(3, b)])
+        occ.synchronize()
+        for dim, tag in occ.getEntities(3):
+            if occ.getBoundingBox(dim, tag)[3] > 1.5:  # the box around the sphere
+                occ.remove([(dim, tag)], recursive=True)
+
+    paths = []
+    for name, make, size in [("cyl_stack", cyl_stack, 0.3), ("box_tower", box_tower, 0.35),
+                             ("box_boss", box_boss, 0.25), ("l_pair", l_pair, 0.3),
+                             ("sphere_cap", sphere_cap, 0.3)]:
+        gmsh.initialize()
+        gmsh.option.setNumber("General.Terminal", 0)
+        gmsh.model.add(name)
+        make(gmsh.model.occ)
+        gmsh.model.occ.synchronize()
+        gmsh.option.setNumber("Mesh.RecombineAll", 1)
+        gmsh.option.setNumber("Mesh.Algorithm", 6)
+        gmsh.option.setNumber("Mesh.MeshSizeMax", size)
+        gmsh.option.setNumber("Mesh.SubdivisionAlgorithm", 1)
+        gmsh.option.setNumber("Mesh.MshFileVersion", 4.1)
+        gmsh.model.mesh.generate(2)
+        paths.append(os.path.join(folder, "held_" + name + ".msh"))
+        gmsh.write(paths[-1])
+        gmsh.finalize()
+    return paths
+
+
 def run(path, d, threads):
     out = os.path.join(d, f"m{threads}.vtk")
     t0 = time.time()
@@ -53,9 +115,11 @@ def run(path, d, threads):
 with tempfile.TemporaryDirectory() as big:
     inputs = [os.path.join(data, f) for f in sorted(os.listdir(data)) if f.endswith((".off", ".msh"))]
     inputs += larger_inputs(big)
-    print("| input | exit | regions | interfaces | hexes | sj min | sj mean | per region: hexes, sj min / mean "
-          "| s (1 thread) | s (2 threads) | speed-up | same | blockcheck | hexcheck |")
-    print("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|")
+    inputs += held_out_inputs(big)
+    print("| input | exit | regions | interfaces | quads: input -> meshed (self-intersection quads) | hexes | sj min "
+          "| sj mean | per region: hexes, sj min / mean | s (1 thread) | s (2 threads) | speed-up | same | blockcheck "
+          "| hexcheck |")
+    print("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|")
     for path in inputs:
         with tempfile.TemporaryDirectory() as d:
             p1, t1, r1, m1 = run(path, d, 1)
@@ -76,6 +140,9 @@ with tempfile.TemporaryDirectory() as big:
                                                 capture_output=True).returncode
                 hc = "exit %d" % subprocess.run(["/usr/bin/python3", checkers[1], m2], capture_output=True).returncode
             fmt = lambda x: "-" if x is None else (f"{x:.3f}" if isinstance(x, float) else str(x))
+            sf = r2.get("surface")
+            quads = "-" if not sf else (f"{i.get('quads')} -> {sf['quads']} ({sf['self_intersection_quads_before']})"
+                                        if sf["modified"] else f"{i.get('quads')}, kept")
             print(f"| {os.path.basename(path)} | {p2.returncode} | {fmt(i.get('regions'))} | {fmt(i.get('interfaces'))} | "
-                  f"{fmt(m.get('hexes'))} | {fmt(q.get('sj_min'))} | {fmt(q.get('sj_mean'))} | {per} | {t1:.2f} | "
+                  f"{quads} | {fmt(m.get('hexes'))} | {fmt(q.get('sj_min'))} | {fmt(q.get('sj_mean'))} | {per} | {t1:.2f} | "
                   f"{t2:.2f} | {t1 / t2:.2f} | {same} | {bc} | {hc} |")

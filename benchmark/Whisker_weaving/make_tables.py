@@ -80,10 +80,13 @@ TABLES = {
                 [PY, "benchmark/Whisker_weaving/solids_table.py", "BUILD", "SHARED/tools/hexcheck.py",
                  "--inputs"] + GENUS, True),
     "assemblies": ("assemblies.md", "Assemblies: regions sharing interface quads (assemblies.h)",
-                   "Every region of a quad surface complex meshed with its surface fixed, the regions side by "
-                   "side on the threads, the meshes joined on the complex's vertices (a `block` per region); "
-                   "1 and 2 threads; `blockcheck` and `hexcheck` = the independent checkers. Inputs: "
-                   "`test/Whisker_weaving/data/assemblies` and two larger ones the script makes.",
+                   "The regions' loops of a quad surface complex made simple together (each interface changed "
+                   "alike for its two regions: `simplify_assembly_loops()`; column quads), then every region "
+                   "meshed with that surface fixed, the regions side by side on the threads, the meshes joined "
+                   "on the complex's vertices (a `block` per region); 1 and 2 threads; `blockcheck` and "
+                   "`hexcheck` = the independent checkers. Inputs: `test/Whisker_weaving/data/assemblies`, two "
+                   "larger ones the script makes and five held-out unstructured ones it makes with Gmsh "
+                   "(held_*: not used to build or tune the simplification).",
                    [PY, "benchmark/Whisker_weaving/assemblies_table.py", "BUILD", "SHARED/tools/blockcheck.py",
                     "SHARED/tools/hexcheck.py"], True),
     "padding": ("padding.md", "Padding: the default next to the fewest layers that meet the goals (issue 24)",

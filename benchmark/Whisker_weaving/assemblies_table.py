@@ -46,59 +46,10 @@ def held_out_inputs(folder):
     recombined, one subdivision step), written into `folder`: none of them
     was used to build or tune the joint loop simplification."""
     try:
-        import gmsh
+        import make_gmsh_assemblies as mg  # from the test data's folder; needs python3-gmsh
     except ImportError:
         return []
-
-    def cyl_stack(occ):
-        a = occ.addCylinder(0, 0, 0, 0, 0, 1, 1.0)
-        b = occ.addCylinder(0, 0, 1, 0, 0, 0.8, 0.6)
-        occ.fragment([(3, a)], [(3, b)])
-
-    def box_tower(occ):
-        a = occ.addBox(0, 0, 0, 2, 2, 0.5)
-        b = occ.addBox(0, 0, 0.5, 2, 2, 0.5)
-        c = occ.addBox(0, 0, 1.0, 2, 2, 0.7)
-        occ.fragment([(3, a)], [(3, b), (3, c)])
-
-    def box_boss(occ):
-        a = occ.addBox(0, 0, 0, 2, 1.5, 0.6)
-        b = occ.addBox(0.5, 0.4, 0.6, 0.8, 0.7, 0.7)
-        occ.fragment([(3, a)], [(3, b)])
-
-    def l_pair(occ):
-        a = occ.addBox(0, 0, 0, 2, 0.8, 0.8)
-        b = occ.addBox(0, 0, 0.8, 0.8, 0.8, 1.5)
-        occ.fragment([(3, a)], [(3, b)])
-
-    def sphere_cap(occ):
-        s = occ.addSphere(0, 0, 0, 1)
-        b = occ.addBox(-2, -2, -2, 4, 4, 2.5)
-        occ.fragment([(3, s)], [(3, b)])
-        occ.synchronize()
-        for dim, tag in occ.getEntities(3):
-            if occ.getBoundingBox(dim, tag)[3] > 1.5:  # the box around the sphere
-                occ.remove([(dim, tag)], recursive=True)
-
-    paths = []
-    for name, make, size in [("cyl_stack", cyl_stack, 0.3), ("box_tower", box_tower, 0.35),
-                             ("box_boss", box_boss, 0.25), ("l_pair", l_pair, 0.3),
-                             ("sphere_cap", sphere_cap, 0.3)]:
-        gmsh.initialize()
-        gmsh.option.setNumber("General.Terminal", 0)
-        gmsh.model.add(name)
-        make(gmsh.model.occ)
-        gmsh.model.occ.synchronize()
-        gmsh.option.setNumber("Mesh.RecombineAll", 1)
-        gmsh.option.setNumber("Mesh.Algorithm", 6)
-        gmsh.option.setNumber("Mesh.MeshSizeMax", size)
-        gmsh.option.setNumber("Mesh.SubdivisionAlgorithm", 1)
-        gmsh.option.setNumber("Mesh.MshFileVersion", 4.1)
-        gmsh.model.mesh.generate(2)
-        paths.append(os.path.join(folder, "held_" + name + ".msh"))
-        gmsh.write(paths[-1])
-        gmsh.finalize()
-    return paths
+    return [mg.unstructured_surfaces("held_" + name, make, size, folder) for name, make, size in mg.HELD_OUT]
 
 
 def run(path, d, threads):

@@ -67,6 +67,16 @@ void check_conformal(const Assembly& A, const Assembly_mesh_result& m) {
   }
 }
 
+// `A` meshed on `threads` threads (by default, its loops made simple first), valid
+Assembly_mesh_result mesh_valid(const Assembly& A, int threads = 2) {
+  Make_hex_mesh_options o;
+  o.finish.threads = threads;
+  Result<Assembly_mesh_result> m = make_hex_mesh_of_assembly(A, o);
+  REQUIRE(m);
+  INFO((m.value().validity.problems.empty() ? std::string() : m.value().validity.problems.front()));
+  CHECK(m.value().valid);
+  return std::move(m.value());
+}
 }  // namespace
 
 TEST_CASE("assembly: two boxes sharing a face are two regions, meshed conformally", "[assemblies]") {
@@ -86,22 +96,15 @@ TEST_CASE("assembly: two boxes sharing a face are two regions, meshed conformall
     CHECK(r.volume == Approx(1.0));
     CHECK(r.cavity_quads.empty());
   }
-  Make_hex_mesh_options o;
-  o.finish.threads = 2;
-  Result<Assembly_mesh_result> m = make_hex_mesh_of_assembly(A, o);
-  REQUIRE(m);
-  INFO((m.value().validity.problems.empty() ? std::string() : m.value().validity.problems.front()));
-  CHECK(m.value().valid);
-  CHECK(m.value().mesh.hexes.size() == 16);  // 2 x 2^3: each region is its structured grid
-  CHECK(m.value().mesh.points.size() == 5 * 3 * 3);  // the nodes of the shared face once
-  CHECK(m.value().quality.sj_min == Approx(1.0));
-  check_conformal(A, m.value());
+  const Assembly_mesh_result m = mesh_valid(A);
+  CHECK(m.mesh.hexes.size() == 16);  // 2 x 2^3: each region is its structured grid
+  CHECK(m.mesh.points.size() == 5 * 3 * 3);  // the nodes of the shared face once
+  CHECK(m.quality.sj_min == Approx(1.0));
+  check_conformal(A, m);
   // the same mesh with one thread
-  o.finish.threads = 1;
-  Result<Assembly_mesh_result> one = make_hex_mesh_of_assembly(A, o);
-  REQUIRE(one);
-  CHECK(one.value().mesh.hexes == m.value().mesh.hexes);
-  CHECK(one.value().mesh.points == m.value().mesh.points);
+  const Assembly_mesh_result one = mesh_valid(A, 1);
+  CHECK(one.mesh.hexes == m.mesh.hexes);
+  CHECK(one.mesh.points == m.mesh.points);
 }
 
 TEST_CASE("assembly: a 3x3x3 stack of 27 cubes", "[assemblies]") {
@@ -225,17 +228,14 @@ TEST_CASE("assembly: unstructured regions get their loops made simple together",
   for (const Point_3d& p : S.complex.points) kept += given.count({{p[0], p[1], p[2]}});
   CHECK(kept > S.complex.points.size() / 2);
   // meshed: every interface quad a face of a hex of each region
+  const Assembly_mesh_result m = mesh_valid(A);
+  CHECK(m.simplify.modified);
+  CHECK(m.assembly.complex.quads.size() == S.complex.quads.size());
+  CHECK(m.quality.inverted == 0);
+  check_conformal(m.assembly, m);
+  // with the surface fixed, nothing is simplified
   Make_hex_mesh_options o;
   o.finish.threads = 2;
-  Result<Assembly_mesh_result> m = make_hex_mesh_of_assembly(A, o);
-  REQUIRE(m);
-  INFO((m.value().validity.problems.empty() ? std::string() : m.value().validity.problems.front()));
-  CHECK(m.value().valid);
-  CHECK(m.value().simplify.modified);
-  CHECK(m.value().assembly.complex.quads.size() == S.complex.quads.size());
-  CHECK(m.value().quality.inverted == 0);
-  check_conformal(m.value().assembly, m.value());
-  // with the surface fixed, nothing is simplified
   o.fixed_surface = true;
   o.paired_elements_max_quads = 1;  // and no paired-element layer (1 quad at most): refused at once
   Result<Assembly_mesh_result> f = make_hex_mesh_of_assembly(A, o);

@@ -71,10 +71,12 @@ def cylinder_potting(occ):
     pin = occ.addCylinder(0, 0, -0.5, 0, 0, 1.0, 0.4)
     occ.fragment([(3, box)], [(3, pin)])
 
-def unstructured_surfaces(name, make, size):
-    # Frontal-Delaunay triangles recombined, then one subdivision step: all
-    # quads (Gmsh 4.8.4's Frontal-Delaunay for quads, algorithm 8, crashes
-    # on the plate and pin)
+def unstructured_surfaces(name, make, size, folder=here):
+    """The surfaces of the volumes `make` builds, as NAME.msh in `folder`
+    (returned): Frontal-Delaunay triangles recombined, then one subdivision
+    step, all quads (Gmsh 4.8.4's Frontal-Delaunay for quads, algorithm 8,
+    crashes on the plate and pin). benchmark/Whisker_weaving/
+    assemblies_table.py makes its held-out assemblies with it."""
     gmsh.initialize()
     gmsh.option.setNumber("General.Terminal", 0)
     gmsh.model.add(name)
@@ -86,19 +88,63 @@ def unstructured_surfaces(name, make, size):
     gmsh.option.setNumber("Mesh.SubdivisionAlgorithm", 1)
     gmsh.option.setNumber("Mesh.MshFileVersion", 4.1)
     gmsh.model.mesh.generate(2)
-    gmsh.write(os.path.join(here, name + ".msh"))
+    path = os.path.join(folder, name + ".msh")
+    gmsh.write(path)
     gmsh.finalize()
+    return path
 
 def box_cylinder(occ):
     box = occ.addBox(-1, -1, 0, 2, 2, 0.6)
     pin = occ.addCylinder(0, 0, 0.6, 0, 0, 0.8, 0.5)
     occ.fragment([(3, box)], [(3, pin)])
 
-import sys
-which = sys.argv[1:] or ["two_boxes", "box_row", "plate_pin", "cylinder_potting", "two_boxes_free", "box_cylinder"]
-if "two_boxes" in which: build("gmsh_two_boxes", two_boxes, True)
-if "box_row" in which: build("gmsh_box_row", box_row, True)
-if "plate_pin" in which: unstructured_surfaces("gmsh_plate_pin", plate_pin, 0.25)
-if "cylinder_potting" in which: unstructured_surfaces("gmsh_cylinder_potting", cylinder_potting, 0.4)
-if "two_boxes_free" in which: unstructured_surfaces("gmsh_two_boxes_free", two_boxes, 0.45)
-if "box_cylinder" in which: unstructured_surfaces("gmsh_box_cylinder", box_cylinder, 0.45)
+# Held out (benchmark/Whisker_weaving/assemblies_table.py makes them at each
+# run; no test or tuning of the joint loop simplification used them)
+def cyl_stack(occ):
+    a = occ.addCylinder(0, 0, 0, 0, 0, 1, 1.0)
+    b = occ.addCylinder(0, 0, 1, 0, 0, 0.8, 0.6)
+    occ.fragment([(3, a)], [(3, b)])
+
+def box_tower(occ):
+    a = occ.addBox(0, 0, 0, 2, 2, 0.5)
+    b = occ.addBox(0, 0, 0.5, 2, 2, 0.5)
+    c = occ.addBox(0, 0, 1.0, 2, 2, 0.7)
+    occ.fragment([(3, a)], [(3, b), (3, c)])
+
+def box_boss(occ):
+    a = occ.addBox(0, 0, 0, 2, 1.5, 0.6)
+    b = occ.addBox(0.5, 0.4, 0.6, 0.8, 0.7, 0.7)
+    occ.fragment([(3, a)], [(3, b)])
+
+def l_pair(occ):
+    a = occ.addBox(0, 0, 0, 2, 0.8, 0.8)
+    b = occ.addBox(0, 0, 0.8, 0.8, 0.8, 1.5)
+    occ.fragment([(3, a)], [(3, b)])
+
+def sphere_cap(occ):
+    s = occ.addSphere(0, 0, 0, 1)
+    b = occ.addBox(-2, -2, -2, 4, 4, 2.5)
+    occ.fragment([(3, s)], [(3, b)])
+    occ.synchronize()
+    for dim, tag in occ.getEntities(3):
+        if occ.getBoundingBox(dim, tag)[3] > 1.5:  # the box around the sphere
+            occ.remove([(dim, tag)], recursive=True)
+
+
+HELD_OUT = [("cyl_stack", cyl_stack, 0.3), ("box_tower", box_tower, 0.35), ("box_boss", box_boss, 0.25),
+            ("l_pair", l_pair, 0.3), ("sphere_cap", sphere_cap, 0.3)]
+
+
+def main():
+    import sys
+    which = sys.argv[1:] or ["two_boxes", "box_row", "plate_pin", "cylinder_potting", "two_boxes_free", "box_cylinder"]
+    if "two_boxes" in which: build("gmsh_two_boxes", two_boxes, True)
+    if "box_row" in which: build("gmsh_box_row", box_row, True)
+    if "plate_pin" in which: unstructured_surfaces("gmsh_plate_pin", plate_pin, 0.25)
+    if "cylinder_potting" in which: unstructured_surfaces("gmsh_cylinder_potting", cylinder_potting, 0.4)
+    if "two_boxes_free" in which: unstructured_surfaces("gmsh_two_boxes_free", two_boxes, 0.45)
+    if "box_cylinder" in which: unstructured_surfaces("gmsh_box_cylinder", box_cylinder, 0.45)
+
+
+if __name__ == "__main__":
+    main()

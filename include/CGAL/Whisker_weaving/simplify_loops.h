@@ -775,8 +775,10 @@ class Loop_simplifier {
         continue;
       }
       const State saved = save();
+      const std::size_t touched = modified_.size();
       bool ok = disc_quad ? perform_mirrored_with_pillow(c) : (perform(c), true);
       ok = ok && frozen_intact();
+      ok = ok && (!disc_quad || !mirrored_pillows_ || rim_corners_open_since(touched));
       ok = ok && (disc_quad || !opt_.frozen_rim_corners || (rim_corners_open(A) && rim_corners_open(Q[(c.diagonal + 1) % 4]) &&
                                 rim_corners_open(Q[(c.diagonal + 3) % 4])));
       if (ok && disc_quad) {
@@ -801,7 +803,8 @@ class Loop_simplifier {
         const Candidate& c = candidates[i];
         if (!is_frozen_quad(s_.quads[c.quad])) continue;
         const State saved = save();
-        if (perform_mirrored_with_pillow(c) && frozen_intact()) {
+        const std::size_t touched = modified_.size();
+        if (perform_mirrored_with_pillow(c) && frozen_intact() && rim_corners_open_since(touched)) {
           const Surface_stc now = free_steps(opt_.lookahead_steps);
           const int f = frozen_self_intersections(now), t = int(now.self_intersection_quads.size());
           if (f < best_frozen || (f == best_frozen && best >= 0 && t < best_total)) {
@@ -846,6 +849,27 @@ class Loop_simplifier {
       if (is_frozen(R[0]) && is_frozen(R[1]) && is_frozen(R[2]) && is_frozen(R[3])) return false;
       for (int k = 0; k < 4; ++k)
         if (corner_angle(s_, R, k) >= (is_frozen(R[k]) ? 175.0 : 190.0)) return false;
+    }
+    return true;
+  }
+  // after a mirrored collapse or pillow (the nodes `modified_` got from
+  // index `since` on): no quad around those nodes has a corner of 175
+  // degrees or more at a node that never moves again (on the rim of the
+  // frozen region, or frozen without a twin): a quad with two edges along a
+  // straight rim there would carry a flat hex on both regions
+  bool rim_corners_open_since(std::size_t since) const {
+    for (std::size_t i = since; i < modified_.size(); ++i) {
+      const int v = modified_[i];
+      if (v < 0 || std::size_t(v) >= inc_.size()) continue;
+      for (const auto& qc : inc_[std::size_t(v)]) {
+        const auto& R = s_.quads[qc.first];
+        for (int k = 0; k < 4; ++k) {
+          const std::size_t w = std::size_t(R[std::size_t(k)]);
+          const bool fixed = (w < disc_node_.size() && disc_node_[w] == 2) ||
+                             (is_frozen(int(w)) && (w >= twin_.size() || twin_[w] < 0));
+          if (fixed && corner_angle(s_, R, k) >= 175.0) return false;
+        }
+      }
     }
     return true;
   }

@@ -191,7 +191,7 @@ int auto_or_count(const py::object& v, const char* name, long hi) {
 }
 
 /// The library's options from the module's (the fixed surface is the
-/// caller's: an assembly forces it)
+/// caller's to set)
 WW::Make_hex_mesh_options library_options(const Mesh_options& opt) {
   WW::Make_hex_mesh_options mo;
   mo.finish.padding = (std::max)(opt.padding, -1);
@@ -253,7 +253,8 @@ struct Run {
 };
 
 /// The whisker_weave program's steps on an assembly (assemblies.h): the
-/// regions found, each meshed with its surface fixed, joined on the complex
+/// regions found, their loops made simple together (unless the surface is
+/// fixed), each meshed with that surface kept, joined on the complex
 template <class Policy>
 void run_assembly(const WW::Polygon_soup& soup, const Mesh_options& opt, const Policy& policy, Run& run) {
   const double t0 = now();

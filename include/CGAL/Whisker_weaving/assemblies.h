@@ -584,7 +584,6 @@ inline Result<Assembly> simplify_assembly_loops(const Assembly& assembly, const 
   // the union: one component per shell of every region
   Quad_surface U;
   std::vector<int> vertex_of, region_of_node;
-  std::vector<int> quad_region;
   int shells = 0;
   for (std::size_t r = 0; r < assembly.regions.size(); ++r) {
     const Assembly_region& R = assembly.regions[r];
@@ -598,7 +597,6 @@ inline Result<Assembly> simplify_assembly_loops(const Assembly& assembly, const 
       std::array<int, 4> q = R.surface.quads[i];
       for (int& v : q) v += off;
       U.quads.push_back(q);
-      quad_region.push_back(int(r));
     }
     shells += 1 + int(R.cavity_quads.size());
   }

@@ -749,13 +749,15 @@ inline Finish_report finish_hex_mesh(Hex_mesh& mesh, const Quad_surface& surface
     const Finish_report resolved_rep = rep;
     std::map<std::string, double> seconds;
     std::vector<std::string> notes;
+    // back to the resolved mesh, with every attempt's seconds and notes
+    auto restore_resolved = [&] {
+      mesh = resolved;
+      rep = resolved_rep;
+      rep.seconds = seconds;
+      rep.notes = notes;
+    };
     for (int layers = 0; layers < auto_layers; ++layers) {
-      if (layers > 0) {
-        mesh = resolved;
-        rep = resolved_rep;
-        rep.seconds = seconds;
-        rep.notes = notes;
-      }
+      if (layers > 0) restore_resolved();
       const std::size_t left = internal::finish_attempt(mesh, surface, layers, options, rep);
       seconds = rep.seconds;
       notes = rep.notes;
@@ -764,11 +766,9 @@ inline Finish_report finish_hex_mesh(Hex_mesh& mesh, const Quad_surface& surface
       if (rep.topology_valid && left == 0) {
         const Quality_report q = compute_quality(mesh);
         if (q.sj_min >= options.goal_sj_min && q.sj_mean > options.goal_sj_mean) {
-          if (unpadded) {
-            rep.seconds = seconds;
+          if (unpadded)
             rep.notes.push_back("below the quality goals with fewer padding layers; kept the mesh with " +
                                 std::to_string(layers) + " layer(s), which meets them");
-          }
           return rep;
         }
         say("  scaled Jacobian min %.3f, mean %.3f %s, below the goals (%.2f, %.2f): again from the resolved "
@@ -784,10 +784,7 @@ inline Finish_report finish_hex_mesh(Hex_mesh& mesh, const Quad_surface& surface
             with.c_str(), layers + 1, layers + 1 == 1 ? "" : "s");
       }
     }
-    mesh = resolved;
-    rep = resolved_rep;
-    rep.seconds = seconds;
-    rep.notes = notes;
+    restore_resolved();
   }
   internal::finish_padded(mesh, surface, auto_layers, options, rep);
   if (unpadded) {

@@ -1031,14 +1031,7 @@ class Loop_simplifier {
     const int tA = twin_[std::size_t(A)], tC = twin_[std::size_t(C)], tB = twin_[std::size_t(B)],
               tD = twin_[std::size_t(D)];
     if (tA < 0 || tC < 0 || tB < 0 || tD < 0) return false;
-    const std::array<int, 4> mirror{{tA, tD, tC, tB}};
-    int qm = -1;
-    for (const auto& qc : inc_[std::size_t(tA)]) {
-      const auto& R = s_.quads[qc.first];
-      for (int r = 0; r < 4; ++r)
-        if (R[r] == mirror[0] && R[(r + 1) % 4] == mirror[1] && R[(r + 2) % 4] == mirror[2] && R[(r + 3) % 4] == mirror[3])
-          qm = qc.first;
-    }
+    const int qm = twin_quad(c.quad);
     if (qm < 0 || !collapse_is_valid(s_, inc_, c.quad, d)) return false;
     int dm = 0;
     while (s_.quads[std::size_t(qm)][std::size_t(dm)] != tA && s_.quads[std::size_t(qm)][std::size_t(dm)] != tC) ++dm;

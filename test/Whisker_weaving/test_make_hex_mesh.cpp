@@ -11,6 +11,7 @@
 #include <cmath>
 #include <map>
 #include <string>
+#include <vector>
 
 using namespace CGAL::Whisker_weaving;
 
@@ -23,6 +24,13 @@ Quad_surface load(const std::string& path) {
   Result<Validated_surface> v = validate_surface(soup.value());
   REQUIRE(v);
   return v.value().surface;
+}
+
+/// one of `lines` (notes, progress lines) contains `text`
+bool says(const std::vector<std::string>& lines, const std::string& text) {
+  for (const std::string& l : lines)
+    if (l.find(text) != std::string::npos) return true;
+  return false;
 }
 }  // namespace
 
@@ -187,11 +195,7 @@ TEST_CASE("make_hex_mesh with auto padding tries one layer fewer when more layer
   CHECK(m.quality.inverted == 0);
   CHECK(m.finish.padding_layers == 1);
   // the progress says why it went back to fewer layers
-  bool said = false;
-  for (const std::string& l : lines)
-    if (l.find("still inverted with 3 padding layers: again from the resolved mesh with 1") != std::string::npos)
-      said = true;
-  CHECK(said);
+  CHECK(says(lines, "still inverted with 3 padding layers: again from the resolved mesh with 1"));
 
   // with the padding fixed at two layers the same surface stays invalid:
   // the test above shows the retry, not a surface that meshes anyway
@@ -225,10 +229,7 @@ TEST_CASE("make_hex_mesh with auto padding tries one layer more when the quality
   CHECK(m.finish.padding_layers == 3);
   CHECK(std::min(m.quality.sj_min, 0.2) >= std::min(two.value().quality.sj_min, 0.2));
   CHECK(m.quality.sj_mean > two.value().quality.sj_mean);
-  bool said = false;
-  for (const std::string& n : m.finish.notes)
-    if (n.find("kept the mesh with 3, which is better") != std::string::npos) said = true;
-  CHECK(said);
+  CHECK(says(m.finish.notes, "kept the mesh with 3, which is better"));
   // a part that meets the goals with two layers is not redone
   Quad_surface sp = load(data + "/corpus/good/bent_pipe.off");
   Result<Make_hex_mesh_result> pipe = make_hex_mesh(sp);
@@ -274,12 +275,8 @@ TEST_CASE("make_hex_mesh with unpadded_first keeps the unpadded mesh when it mee
   CHECK(a.value().quality.sj_mean > 0.7);
   CHECK(b.value().finish.padding_layers == 2);
   CHECK(a.value().mesh.hexes.size() < b.value().mesh.hexes.size());
-  bool said = false;
-  for (const std::string& n : a.value().finish.notes)
-    if (n.find("below the quality goals with fewer padding layers; kept the mesh with 1 layer(s), which meets them") !=
-        std::string::npos)
-      said = true;
-  CHECK(said);
+  CHECK(says(a.value().finish.notes,
+             "below the quality goals with fewer padding layers; kept the mesh with 1 layer(s), which meets them"));
 
   // Schneiders' pyramid: below the goals with 0 and 1 layers (mean 0.39,
   // 0.54), so the padded attempts follow from the resolved mesh: the result
@@ -293,12 +290,8 @@ TEST_CASE("make_hex_mesh with unpadded_first keeps the unpadded mesh when it mee
   CHECK(c.value().finish.padding_layers == d.value().finish.padding_layers);
   CHECK(c.value().mesh.hexes == d.value().mesh.hexes);
   CHECK(c.value().mesh.points == d.value().mesh.points);
-  said = false;
-  for (const std::string& n : c.value().finish.notes)
-    if (n.find("below the quality goals with fewer than 2 padding layers; kept the mesh with 3 padding layer(s)") !=
-        std::string::npos)
-      said = true;
-  CHECK(said);
+  CHECK(says(c.value().finish.notes,
+             "below the quality goals with fewer than 2 padding layers; kept the mesh with 3 padding layer(s)"));
 }
 
 TEST_CASE("make_hex_mesh on a wall one quad thick: the pillows around inverted hexes close their pinches",
@@ -341,11 +334,8 @@ TEST_CASE("make_hex_mesh: a pillow round around inverted hexes that leaves more 
   Result<Make_hex_mesh_result> r1 = make_hex_mesh(s1, o);
   REQUIRE(r1);
   CHECK_FALSE(r1.value().validity.valid);
-  bool said = false;
-  for (const std::string& n : r1.value().finish.notes)
-    if (n.find("the pillows around inverted hexes left 2 inverted, more than the 1 after 0 round(s)") != std::string::npos)
-      said = true;
-  CHECK(said);
+  CHECK(says(r1.value().finish.notes,
+             "the pillows around inverted hexes left 2 inverted, more than the 1 after 0 round(s)"));
 }
 
 TEST_CASE("make_hex_mesh keeps the padding attempt with the fewest inverted hexes when none is valid",
@@ -363,11 +353,7 @@ TEST_CASE("make_hex_mesh keeps the padding attempt with the fewest inverted hexe
   CHECK_FALSE(m.validity.valid);
   CHECK(m.quality.inverted == 1);
   CHECK(m.finish.padding_layers == 2);
-  bool said = false;
-  for (const std::string& n : m.finish.notes)
-    if (n.find("kept the mesh with 2 layer(s), which has the fewest inverted hexes (1)") != std::string::npos)
-      said = true;
-  CHECK(said);
+  CHECK(says(m.finish.notes, "kept the mesh with 2 layer(s), which has the fewest inverted hexes (1)"));
 }
 
 TEST_CASE("make_hex_mesh smooths both ways from the weave's placement and keeps the less tangled one",

@@ -2,9 +2,10 @@
 """Table of assemblies (assemblies.h): the inputs of
 test/Whisker_weaving/data/assemblies, two larger ones made here (a 4x4x4
 stack of 64 cubes of 6x6x6 quads; eight 2x2x2-quad parts in a 10x10x10-quad
-potting box) and, when python3-gmsh is there, five held-out unstructured
-ones made here with Gmsh (held_*: no test or tuning used them; see
-held_out_inputs()). Runs BUILD/bin/whisker_weave on each with --threads 1 and with
+potting box) and, when python3-gmsh is there, unstructured ones made here
+with Gmsh: five used in tuning (tuned_*: held out at first, until a table
+run showed each one failing) and three held out (held_*: no test or tuning
+used them); see gmsh_inputs(). Runs BUILD/bin/whisker_weave on each with --threads 1 and with
 --threads 2 and prints, per input, the exit status, regions and interfaces,
 hexes, the scaled Jacobian min / mean of the whole and of each region, the
 seconds on one thread and on two and the speed-up; when BLOCKCHECK and
@@ -41,15 +42,16 @@ def larger_inputs(folder):
     return [stack, potting]
 
 
-def held_out_inputs(folder):
-    """Five assemblies of unstructured Gmsh quads (Frontal-Delaunay triangles
-    recombined, one subdivision step), written into `folder`: none of them
-    was used to build or tune the joint loop simplification."""
+def gmsh_inputs(folder):
+    """The assemblies of unstructured Gmsh quads (Frontal-Delaunay triangles
+    recombined, one subdivision step), written into `folder`: tuned_* (used
+    to build or tune the joint loop simplification) and held_* (not)."""
     try:
         import make_gmsh_assemblies as mg  # from the test data's folder; needs python3-gmsh
     except ImportError:
         return []
-    return [mg.unstructured_surfaces("held_" + name, make, size, folder) for name, make, size in mg.HELD_OUT]
+    return ([mg.unstructured_surfaces("tuned_" + name, make, size, folder) for name, make, size in mg.TUNED] +
+            [mg.unstructured_surfaces("held_" + name, make, size, folder) for name, make, size in mg.HELD_OUT])
 
 
 def run(path, d, threads):
@@ -66,7 +68,7 @@ def run(path, d, threads):
 with tempfile.TemporaryDirectory() as big:
     inputs = [os.path.join(data, f) for f in sorted(os.listdir(data)) if f.endswith((".off", ".msh"))]
     inputs += larger_inputs(big)
-    inputs += held_out_inputs(big)
+    inputs += gmsh_inputs(big)
     print("| input | exit | regions | interfaces | quads: input -> meshed (self-intersection quads) | hexes | sj min "
           "| sj mean | per region: hexes, sj min / mean | s (1 thread) | s (2 threads) | speed-up | same | blockcheck "
           "| hexcheck |")

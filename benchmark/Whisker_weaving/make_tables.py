@@ -85,8 +85,9 @@ TABLES = {
                    "meshed with that surface fixed, the regions side by side on the threads, the meshes joined "
                    "on the complex's vertices (a `block` per region); 1 and 2 threads; `blockcheck` and "
                    "`hexcheck` = the independent checkers. Inputs: `test/Whisker_weaving/data/assemblies`, two "
-                   "larger ones the script makes and five held-out unstructured ones it makes with Gmsh "
-                   "(held_*: not used to build or tune the simplification).",
+                   "larger ones the script makes and unstructured ones it makes with Gmsh: tuned_* (held out "
+                   "at first; each failed in a table run and was then used to build the simplification) and "
+                   "held_* (not used to build or tune it).",
                    [PY, "benchmark/Whisker_weaving/assemblies_table.py", "BUILD", "SHARED/tools/blockcheck.py",
                     "SHARED/tools/hexcheck.py"], True),
     "padding": ("padding.md", "Padding: the default next to the fewest layers that meet the goals (issue 24)",

@@ -243,6 +243,37 @@ TEST_CASE("assembly: unstructured regions get their loops made simple together",
   CHECK(f.error().message.find("region") != std::string::npos);
 }
 
+TEST_CASE("assembly: a loop crossing itself only on an interface is cut away from it", "[assemblies][simplify]") {
+  // a box on one end of a longer box, flush on three sides (Gmsh's
+  // unstructured quads): after the collapses alike on both regions, the
+  // last self-intersections are on the interface, where no collapse alike
+  // on both removes them; a collapse away from it merging such a loop with
+  // another, and the collapses that follow it (lookahead_steps), cut it
+  Result<Polygon_soup> soup = read_polygon_soup(std::string(WW_TEST_DATA) + "/assemblies/gmsh_l_pair.msh");
+  REQUIRE(soup);
+  Result<Assembly> a = decompose_assembly(soup.value());
+  REQUIRE(a);
+  REQUIRE(a.value().regions.size() == 2);
+  Simplify_report sr;
+  Result<Assembly> s = simplify_assembly_loops(a.value(), Simplify_options(), &sr);
+  REQUIRE(s);
+  CHECK(sr.self_intersection_quads_before > 0);
+  CHECK(sr.self_intersection_quads_after == 0);
+  REQUIRE(s.value().regions.size() == 2);
+  REQUIRE(s.value().interfaces.size() == 1);
+  for (const Assembly_region& r : s.value().regions) {
+    CHECK(internal::compute_surface_stc(r.surface, internal::build_quad_adjacency(r.surface), false)
+              .self_intersection_quads.empty());
+    CHECK(r.surface.quads.size() % 2 == 0);
+  }
+  // without the collapses that follow a trial one, no trial can help: refused
+  Simplify_options none;
+  none.lookahead_steps = 0;
+  Result<Assembly> refused = simplify_assembly_loops(a.value(), none);
+  REQUIRE_FALSE(refused);
+  CHECK(refused.error().message.find("no collapsible self-intersection quad") != std::string::npos);
+}
+
 TEST_CASE("assembly: what bounds no region is refused, naming the face", "[assemblies]") {
   Complex_builder c;
   c.add_box(1, 1.0, {{0, 0, 0}});

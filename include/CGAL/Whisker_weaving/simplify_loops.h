@@ -70,7 +70,10 @@ struct Simplify_options {
   /// no collapse lowers the count: each collapse on an interface (on both
   /// regions) is tried followed by up to this many collapses away from the
   /// interfaces, and the one leaving the fewest self-intersections on them
-  /// is taken
+  /// is taken; when none leaves fewer, each collapse away from the
+  /// interfaces where a loop crossing itself on one meets another loop (the
+  /// two merged, so that the collapses after it can cut them apart
+  /// elsewhere) is tried the same way
   int lookahead_steps = 32;
 };
 
@@ -820,8 +823,64 @@ class Loop_simplifier {
         if (ok) free_steps(opt_.lookahead_steps);
         return ok;
       }
+      if (reconnect(stc, frozen_before)) return true;
     }
     return false;
+  }
+
+  // No collapse on a frozen quad helps: a crossing on a frozen quad of a
+  // loop with itself stays unless the loop is cut elsewhere. A collapse of
+  // a free quad where that loop crosses another one merges the two, and the
+  // collapses that follow (the free steps) may split the merged loop
+  // elsewhere, leaving the two passes of the frozen quad on different
+  // loops. Each such first collapse is tried; the one leaving the fewest
+  // self-intersections on the frozen quads (then the fewest in all) is
+  // taken when that is fewer than now.
+  bool reconnect(const Surface_stc& stc, int frozen_before) {
+    std::vector<char> loop_at_frozen(stc.loops.size(), 0);
+    for (int q : stc.self_intersection_quads)
+      if (is_frozen_quad(s_.quads[std::size_t(q)])) loop_at_frozen[std::size_t(stc.quad_loops[q][0])] = 1;
+    std::vector<Candidate> tries;
+    for (int q = 0; q < int(s_.quads.size()); ++q) {
+      const auto& Q = s_.quads[std::size_t(q)];
+      const int l0 = stc.quad_loops[q][0], l1 = stc.quad_loops[q][1];
+      if (l0 == l1 || !(loop_at_frozen[std::size_t(l0)] || loop_at_frozen[std::size_t(l1)])) continue;
+      if (is_frozen_quad(Q)) continue;
+      for (int d = 0; d < 2; ++d) {
+        const int A = Q[d], C = Q[(d + 2) % 4];
+        Candidate c;
+        c.quad = q;
+        c.diagonal = d;
+        c.pillow_first = (kind_[A] != surface_node && kind_[C] != surface_node) || !collapse_is_valid(s_, inc_, q, d);
+        if ((is_frozen(A) && is_frozen(C)) || (c.pillow_first && (is_frozen(A) || is_frozen(C)))) continue;
+        tries.push_back(c);
+      }
+    }
+    int best = -1, best_frozen = frozen_before, best_total = 0;
+    for (std::size_t i = 0; i < tries.size(); ++i) {
+      const Candidate& c = tries[i];
+      const State saved = save();
+      const auto Q = s_.quads[std::size_t(c.quad)];
+      perform(c);
+      bool ok = frozen_intact();
+      ok = ok && (!opt_.frozen_rim_corners || (rim_corners_open(Q[std::size_t(c.diagonal)]) &&
+                                               rim_corners_open(Q[std::size_t((c.diagonal + 1) % 4)]) &&
+                                               rim_corners_open(Q[std::size_t((c.diagonal + 3) % 4)])));
+      if (ok) {
+        const Surface_stc now = free_steps(opt_.lookahead_steps);
+        const int f = frozen_self_intersections(now), t = int(now.self_intersection_quads.size());
+        if (f < best_frozen || (f == best_frozen && best >= 0 && t < best_total)) {
+          best = int(i);
+          best_frozen = f;
+          best_total = t;
+        }
+      }
+      restore(saved);
+    }
+    if (best < 0) return false;
+    perform(tries[std::size_t(best)]);
+    free_steps(opt_.lookahead_steps);
+    return true;
   }
 
   // up to `n` steps away from the frozen region; the surface's loops after them

@@ -34,6 +34,7 @@ MESHED = [
     ("gmsh_box_row.msh", 3, 2, 80),
     ("gmsh_two_boxes_free.msh", 2, 1, None),  # unstructured: its loops made simple first
     ("gmsh_box_cylinder.msh", 2, 1, None),  # the same (a collapse on the interface, then others, searched)
+    ("gmsh_l_pair.msh", 2, 1, None),  # the same (a collapse away from the interface, then others, searched)
     (os.path.join("..", "multi", "inclusion.off"), 2, 1, None),
 ]
 for name, regions, interfaces, hexes in MESHED:

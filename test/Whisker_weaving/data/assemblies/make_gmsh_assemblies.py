@@ -17,6 +17,11 @@ surface complex (each shared face once) and written as Gmsh 4.1 .msh.
                         loops self-intersect (on the interface too)
   gmsh_box_cylinder.msh a cylinder standing on a box (its base disc is part
                         of the box's top face), unstructured quads
+  gmsh_l_pair.msh       a box standing on one end of a longer box, flush on
+                        three sides, unstructured quads: every
+                        self-intersection is on the interface, and only a
+                        collapse away from it, merging two loops there,
+                        lets the collapses that follow split them apart
 """
 import os
 import gmsh
@@ -98,8 +103,9 @@ def box_cylinder(occ):
     pin = occ.addCylinder(0, 0, 0.6, 0, 0, 0.8, 0.5)
     occ.fragment([(3, box)], [(3, pin)])
 
-# Held out (benchmark/Whisker_weaving/assemblies_table.py makes them at each
-# run; no test or tuning of the joint loop simplification used them)
+# Made by benchmark/Whisker_weaving/assemblies_table.py at each run: TUNED
+# (held out at first; a table run showed each one failing, and the change
+# that meshes it was found on it) and HELD_OUT (no test or tuning used them)
 def cyl_stack(occ):
     a = occ.addCylinder(0, 0, 0, 0, 0, 1, 1.0)
     b = occ.addCylinder(0, 0, 1, 0, 0, 0.8, 0.6)
@@ -131,19 +137,42 @@ def sphere_cap(occ):
             occ.remove([(dim, tag)], recursive=True)
 
 
-HELD_OUT = [("cyl_stack", cyl_stack, 0.3), ("box_tower", box_tower, 0.35), ("box_boss", box_boss, 0.25),
-            ("l_pair", l_pair, 0.3), ("sphere_cap", sphere_cap, 0.3)]
+def blind_pin(occ):
+    box = occ.addBox(-1, -1, 0, 2, 2, 0.8)
+    pin = occ.addCylinder(0, 0, 0.4, 0, 0, 0.9, 0.3)
+    occ.fragment([(3, box)], [(3, pin)])
+
+def t_joint(occ):
+    a = occ.addBox(0, 0, 0, 3, 1, 0.6)
+    b = occ.addBox(1, 0, 0.6, 1, 1, 1.2)
+    occ.fragment([(3, a)], [(3, b)])
+
+def plate_on_blocks(occ):
+    a = occ.addBox(0, 0, 0, 0.8, 1.2, 0.7)
+    b = occ.addBox(1.7, 0, 0, 0.8, 1.2, 0.7)
+    c = occ.addBox(-0.2, -0.2, 0.7, 2.9, 1.6, 0.4)
+    occ.fragment([(3, c)], [(3, a), (3, b)])
+
+
+# Used to build the joint simplification (a table run showed each failing;
+# the step that meshes it was found on it)
+TUNED = [("cyl_stack", cyl_stack, 0.3), ("box_tower", box_tower, 0.35), ("box_boss", box_boss, 0.25),
+         ("l_pair", l_pair, 0.3), ("sphere_cap", sphere_cap, 0.3)]
+# Held out: made at each table run, looked at by no one before it
+HELD_OUT = [("blind_pin", blind_pin, 0.3), ("t_joint", t_joint, 0.3), ("plate_on_blocks", plate_on_blocks, 0.3)]
 
 
 def main():
     import sys
-    which = sys.argv[1:] or ["two_boxes", "box_row", "plate_pin", "cylinder_potting", "two_boxes_free", "box_cylinder"]
+    which = sys.argv[1:] or ["two_boxes", "box_row", "plate_pin", "cylinder_potting", "two_boxes_free", "box_cylinder",
+                             "l_pair"]
     if "two_boxes" in which: build("gmsh_two_boxes", two_boxes, True)
     if "box_row" in which: build("gmsh_box_row", box_row, True)
     if "plate_pin" in which: unstructured_surfaces("gmsh_plate_pin", plate_pin, 0.25)
     if "cylinder_potting" in which: unstructured_surfaces("gmsh_cylinder_potting", cylinder_potting, 0.4)
     if "two_boxes_free" in which: unstructured_surfaces("gmsh_two_boxes_free", two_boxes, 0.45)
     if "box_cylinder" in which: unstructured_surfaces("gmsh_box_cylinder", box_cylinder, 0.45)
+    if "l_pair" in which: unstructured_surfaces("gmsh_l_pair", l_pair, 0.3)
 
 
 if __name__ == "__main__":

@@ -565,6 +565,32 @@ TEST_CASE("every reader format reads a cube back") {
   }
 }
 
+TEST_CASE("Gmsh 4.1: faces of a surface that bounds none of the file's volumes are left out", "[readers]") {
+  // the cube on surface 1 and one more quad on surface 2 (as a Boolean
+  // fragment leaves of a cutting tool outside the volumes); `volume` is
+  // the $Entities line of volume 1, or none
+  const auto msh = [](const std::string& volume) {
+    std::string t = cube_msh41();
+    const auto replace = [&t](const std::string& from, const std::string& to) {
+      t.replace(t.find(from), from.size(), to);
+    };
+    // (the line after the point is a curve)
+    replace("$Entities\n1 0 1 0\n", std::string("$Entities\n1 1 2 ") + (volume.empty() ? "0" : "1") + "\n");
+    replace("1 0 0 0 1 1 1 0 0\n", "1 0 0 0 1 1 1 0 0\n2 0 0 1 1 1 1 0 0\n" + volume);
+    replace("$Elements\n3 8 1 8\n", "$Elements\n4 9 1 9\n");
+    replace("$EndElements", "2 2 3 1\n9 5 6 7 8\n$EndElements");
+    return t;
+  };
+  // volume 1 bounded by surface 1 (one physical tag, 7): the quad of surface 2 is left out
+  check_cube(read_ok(write_file("cube41_volume.msh", msh("1 0 0 0 1 1 1 1 7 1 -1\n"))));
+  // no volume: every face is kept (a quad surface file without volumes)
+  CHECK(read_ok(write_file("cube41_sheet.msh", msh(""))).faces.size() == 7);
+  // a volume line cut short is an error naming the section
+  auto bad = WW::read_polygon_soup(write_file("cube41_bad_volume.msh", msh("1 0 0 0 1 1 1 1 7 3 1\n")));
+  REQUIRE_FALSE(bad.ok());
+  CHECK(bad.error().message.find("bounding surfaces of a volume") != std::string::npos);
+}
+
 TEST_CASE("readers keep triangles so that validation reports them") {
   auto soup = read_ok(write_file("cube_tri.msh", cube_msh22(true)));
   CHECK(soup.faces.size() == 7);

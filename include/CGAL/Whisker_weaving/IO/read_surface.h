@@ -33,6 +33,7 @@
 #include <string_view>
 #include <system_error>
 #include <unordered_map>
+#include <unordered_set>
 #include <utility>
 #include <vector>
 
@@ -603,22 +604,30 @@ inline Result<Polygon_soup> read_vtk(const std::string& text) {
 
 // ------------------------------------------------------------------ Gmsh
 
-/// a surface element of a Gmsh file: its element tag and its corner node tags
+/// a surface element of a Gmsh file: its element tag, its corner node tags
+/// and the tag of its surface entity (format 4.1; -1 when unknown)
 struct Msh_raw_face {
   long long element;
   std::vector<long long> tags;
+  long long surface = -1;
 };
 
 /// The end of both Gmsh readers (ASCII and binary): both sections must have
 /// been seen, then every element's node tags become point indices through
 /// `node_index` (a tag not in $Nodes is named) and the soup must not be empty.
+/// When $Entities gave volumes bounded by surfaces (`volume_surfaces` not
+/// empty), the elements of a surface entity that bounds none of them are
+/// left out (what a Boolean fragment leaves of a cutting tool outside the
+/// volumes: open sheets, not part of any region's boundary).
 inline Result<Polygon_soup> msh_resolve_faces(Polygon_soup& soup, const std::vector<Msh_raw_face>& raw,
                                               const std::unordered_map<long long, long long>& node_index,
-                                              bool have_nodes, bool have_elements) {
+                                              bool have_nodes, bool have_elements,
+                                              const std::unordered_set<long long>& volume_surfaces = {}) {
   if (!have_nodes) return Error(Error_kind::unreadable_file, "no $Nodes section");
   if (!have_elements) return Error(Error_kind::unreadable_file, "no $Elements section");
   soup.faces.reserve(raw.size());
   for (const Msh_raw_face& f : raw) {
+    if (!volume_surfaces.empty() && f.surface >= 0 && volume_surfaces.count(f.surface) == 0) continue;
     std::vector<long long> face;
     for (long long t : f.tags) {
       auto it = node_index.find(t);
@@ -658,6 +667,7 @@ struct Msh_text_reader {
   std::vector<long long> iv;                            ///< the integers read by `ints()`
   std::unordered_map<long long, long long> node_index;  ///< node tag -> point index
   std::vector<Msh_raw_face> raw;                        ///< the surface elements, by node tags
+  std::unordered_set<long long> volume_surfaces;        ///< $Entities: the surfaces bounding a volume
   bool have_nodes = false, have_elements = false;
 
   Error line_err(const std::string& m) const { return parse_error(s, m); }
@@ -870,14 +880,52 @@ struct Msh_text_reader {
       if (!line_tokens(s, tk)) return truncated("$Elements");
       if (!(e = ints(0, 4, "entityDim entityTag elementType numElementsInBlock")).ok()) return e;
       long long type = iv[2], n = iv[3];
+      const long long surface = iv[0] == 2 ? iv[1] : -1;
       if (!count_ok(n, 4, 0, "the $Elements block " + std::to_string(b + 1), "elements", e)) return e;
       s.next_line();
       for (long long i = 0; i < n; ++i) {
         if (!line_tokens(s, tk)) return truncated("$Elements");
         if (!(e = ints(0, 1, "element tag")).ok()) return e;
+        const std::size_t before = raw.size();
         if (!(e = add_element(iv[0], type, tk, 1)).ok()) return e;
+        if (raw.size() > before) raw.back().surface = surface;
         s.next_line();
       }
+    }
+    return Error();
+  }
+
+  /// The body of $Entities, format 4.1: "numPoints numCurves numSurfaces
+  /// numVolumes", one line per entity; of a volume's line ("tag minX minY
+  /// minZ maxX maxY maxZ numPhysicalTags physicalTag... numBoundingSurfaces
+  /// surfaceTag...") the bounding surfaces go into `volume_surfaces`.
+  /// Refuses negative counts and malformed volume lines.
+  Error read_entities_4() {
+    Error e;
+    if (!line_tokens(s, tk)) return truncated("$Entities");
+    if (!(e = ints(0, 4, "numPoints numCurves numSurfaces numVolumes")).ok()) return e;
+    for (int k = 0; k < 4; ++k)
+      if (iv[std::size_t(k)] < 0) return line_err("$Entities declares a negative number of entities");
+    const std::array<long long, 3> skip{{iv[0], iv[1], iv[2]}};
+    const long long volumes = iv[3];
+    s.next_line();
+    for (long long n : skip)  // the points, curves and surfaces: one line each
+      for (long long i = 0; i < n; ++i) {
+        if (!line_tokens(s, tk)) return truncated("$Entities");
+        s.next_line();
+      }
+    for (long long i = 0; i < volumes; ++i) {
+      if (!line_tokens(s, tk)) return truncated("$Entities");
+      if (!(e = ints(7, 1, "numPhysicalTags of a volume")).ok()) return e;
+      const long long phys = iv[0];
+      if (phys < 0 || std::size_t(phys) > tk.size()) return line_err("a volume of $Entities has a bad numPhysicalTags");
+      const std::size_t at = 8 + std::size_t(phys);
+      if (!(e = ints(at, 1, "numBoundingSurfaces of a volume")).ok()) return e;
+      const long long n = iv[0];
+      if (n < 0 || std::size_t(n) > tk.size()) return line_err("a volume of $Entities has a bad numBoundingSurfaces");
+      if (!(e = ints(at + 1, std::size_t(n), "the bounding surfaces of a volume")).ok()) return e;
+      for (long long t : iv) volume_surfaces.insert(t < 0 ? -t : t);
+      s.next_line();
     }
     return Error();
   }
@@ -917,11 +965,13 @@ inline Result<Polygon_soup> read_msh_body(Scanner& s, Error& too_many) {
     } else if (name == "Elements") {
       if (!(e = r.major == 2 ? r.read_elements_2() : r.read_elements_4()).ok()) return e;
       r.have_elements = true;
+    } else if (name == "Entities" && r.major == 4) {
+      if (!(e = r.read_entities_4()).ok()) return e;
     }
     // skip to the end of the section (also the rest of $Nodes/$Elements, e.g. $EndNodes)
     if (!(e = r.skip_to_section_end(name)).ok()) return e;
   }
-  return msh_resolve_faces(r.soup, r.raw, r.node_index, r.have_nodes, r.have_elements);
+  return msh_resolve_faces(r.soup, r.raw, r.node_index, r.have_nodes, r.have_elements, r.volume_surfaces);
 }
 
 /// true when the $MeshFormat line of a Gmsh file says binary (file type 1)

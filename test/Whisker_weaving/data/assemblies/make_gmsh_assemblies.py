@@ -162,6 +162,39 @@ TUNED = [("cyl_stack", cyl_stack, 0.3), ("box_tower", box_tower, 0.35), ("box_bo
 HELD_OUT = [("blind_pin", blind_pin, 0.3), ("t_joint", t_joint, 0.3), ("plate_on_blocks", plate_on_blocks, 0.3)]
 
 
+# Gmsh's own multi-volume demos (package gmsh-doc), when installed
+GMSH_DOC = "/usr/share/doc/gmsh-doc/doc/gmsh"
+DEMOS = [("compsolid", "demos/boolean/compsolid.geo", 0.2), ("compsolid2", "demos/boolean/compsolid2.geo", 0.2),
+         ("simple5", "demos/boolean/simple5.geo", 0.12), ("t16", "tutorial/t16.geo", 0.1)]
+
+def demo_surfaces(name, geo, size, folder=here):
+    """The surfaces of Gmsh demo `geo` (a path under GMSH_DOC) meshed as
+    unstructured_surfaces() does but with Gmsh's simple recombination, every
+    mesh size set to `size` (the demos' own point sizes ignored), as NAME.msh in `folder` (returned); None when
+    gmsh-doc is not installed."""
+    path = os.path.join(GMSH_DOC, geo)
+    if not os.path.exists(path):
+        return None
+    gmsh.initialize()
+    gmsh.option.setNumber("General.Terminal", 0)
+    gmsh.open(path)
+    gmsh.option.setNumber("Mesh.MeshSizeFromPoints", 0)
+    gmsh.option.setNumber("Mesh.MeshSizeExtendFromBoundary", 0)
+    gmsh.option.setNumber("Mesh.MeshSizeMin", size)
+    gmsh.option.setNumber("Mesh.MeshSizeMax", size)
+    gmsh.option.setNumber("Mesh.RecombineAll", 1)
+    gmsh.option.setNumber("Mesh.Algorithm", 6)
+    gmsh.option.setNumber("Mesh.SubdivisionAlgorithm", 1)
+    gmsh.option.setNumber("Mesh.MshFileVersion", 4.1)
+    gmsh.option.setNumber("Mesh.SaveAll", 1)  # the demos' physical groups would keep only volumes
+    gmsh.option.setNumber("Mesh.RecombinationAlgorithm", 0)  # Blossom fails on t16's small spheres
+    gmsh.model.mesh.generate(2)
+    out = os.path.join(folder, name + ".msh")
+    gmsh.write(out)
+    gmsh.finalize()
+    return out
+
+
 def main():
     import sys
     which = sys.argv[1:] or ["two_boxes", "box_row", "plate_pin", "cylinder_potting", "two_boxes_free", "box_cylinder",

@@ -10,5 +10,5 @@ $SUDO apt-get install -y --no-install-recommends \
   libcgal-dev libboost-dev libeigen3-dev libgmp-dev libmpfr-dev \
   catch2 liblbfgspp-dev libtbb-dev libexodusii-dev libnetcdf-dev \
   python3 python3-dev python3-numpy python3-vtk9 python3-meshio python3-netcdf4 pybind11-dev \
-  zlib1g-dev python3-gmsh xvfb \
+  zlib1g-dev python3-gmsh gmsh-doc xvfb \
   doxygen

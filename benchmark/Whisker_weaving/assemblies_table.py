@@ -3,9 +3,10 @@
 test/Whisker_weaving/data/assemblies, two larger ones made here (a 4x4x4
 stack of 64 cubes of 6x6x6 quads; eight 2x2x2-quad parts in a 10x10x10-quad
 potting box) and, when python3-gmsh is there, unstructured ones made here
-with Gmsh: five used in tuning (tuned_*: held out at first, until a table
-run showed each one failing) and three held out (held_*: no test or tuning
-used them); see gmsh_inputs(). Runs BUILD/bin/whisker_weave on each with --threads 1 and with
+with Gmsh: four used in tuning (tuned_*: held out at first, until a table
+run showed each one failing), three held out (held_*: no test or tuning
+used them) and four of Gmsh's own multi-volume demos (demo_*, from
+gmsh-doc); see gmsh_inputs(). Runs BUILD/bin/whisker_weave on each with --threads 1 and with
 --threads 2 and prints, per input, the exit status, regions and interfaces,
 hexes, the scaled Jacobian min / mean of the whole and of each region, the
 seconds on one thread and on two and the speed-up; when BLOCKCHECK and
@@ -49,9 +50,17 @@ def gmsh_inputs(folder):
     try:
         import make_gmsh_assemblies as mg  # from the test data's folder; needs python3-gmsh
     except ImportError:
+        missing.append("the Gmsh assemblies (python3-gmsh not installed)")
         return []
+    demos = [mg.demo_surfaces("demo_" + name, geo, size, folder) for name, geo, size in mg.DEMOS]
+    if None in demos:
+        missing.append("Gmsh's demos (package gmsh-doc: not installed, not run)")
     return ([mg.unstructured_surfaces("tuned_" + name, make, size, folder) for name, make, size in mg.TUNED] +
-            [mg.unstructured_surfaces("held_" + name, make, size, folder) for name, make, size in mg.HELD_OUT])
+            [mg.unstructured_surfaces("held_" + name, make, size, folder) for name, make, size in mg.HELD_OUT] +
+            [d for d in demos if d])
+
+
+missing = []  # inputs not made on this machine, said under the table
 
 
 def run(path, d, threads):
@@ -84,8 +93,9 @@ with tempfile.TemporaryDirectory() as big:
             if len(regions) > 4:
                 per += f"; ... ({len(regions)} regions, sj min of the worst "
                 per += f"{min(r['sj_min'] for r in regions):.3f})"
-            if p2.returncode:
-                per = p2.stderr.strip().split("\n")[-1][:140].replace("|", "/")
+            if p2.returncode:  # the reason, without the program's name and the advice after it
+                why = p2.stderr.strip().split("\n")[-1].replace("whisker_weave: ", "").split("; with --fixed-surface")[0]
+                per = (why if len(why) <= 220 else why[:217] + "...").replace("|", "/")
             same = "-" if p1.returncode or p2.returncode else ("yes" if filecmp.cmp(m1, m2, shallow=False) else "NO")
             bc = hc = "-"
             if checkers and p2.returncode == 0:
@@ -99,3 +109,5 @@ with tempfile.TemporaryDirectory() as big:
             print(f"| {os.path.basename(path)} | {p2.returncode} | {fmt(i.get('regions'))} | {fmt(i.get('interfaces'))} | "
                   f"{quads} | {fmt(m.get('hexes'))} | {fmt(q.get('sj_min'))} | {fmt(q.get('sj_mean'))} | {per} | {t1:.2f} | "
                   f"{t2:.2f} | {t1 / t2:.2f} | {same} | {bc} | {hc} |")
+    for m in missing:
+        print(f"\nNot run: {m}.")

@@ -87,7 +87,9 @@ TABLES = {
                    "`hexcheck` = the independent checkers. Inputs: `test/Whisker_weaving/data/assemblies`, two "
                    "larger ones the script makes and unstructured ones it makes with Gmsh: tuned_* (held out "
                    "at first; each failed in a table run and was then used to build the simplification) and "
-                   "held_* (not used to build or tune it).",
+                   "held_* (not used to build or tune it), and Gmsh's multi-volume demos (demo_*: gmsh-doc's "
+                   "boolean/compsolid.geo, compsolid2.geo, simple5.geo and tutorial/t16.geo, every mesh size "
+                   "set by the script).",
                    [PY, "benchmark/Whisker_weaving/assemblies_table.py", "BUILD", "SHARED/tools/blockcheck.py",
                     "SHARED/tools/hexcheck.py"], True),
     "padding": ("padding.md", "Padding: the default next to the fewest layers that meet the goals (issue 24)",

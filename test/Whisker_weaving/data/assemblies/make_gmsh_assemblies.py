@@ -156,8 +156,9 @@ def plate_on_blocks(occ):
 
 # Used to build the joint simplification (a table run showed each failing;
 # the step that meshes it was found on it)
+# (l_pair too: it is gmsh_l_pair.msh of the test data)
 TUNED = [("cyl_stack", cyl_stack, 0.3), ("box_tower", box_tower, 0.35), ("box_boss", box_boss, 0.25),
-         ("l_pair", l_pair, 0.3), ("sphere_cap", sphere_cap, 0.3)]
+         ("sphere_cap", sphere_cap, 0.3)]
 # Held out: made at each table run, looked at by no one before it
 HELD_OUT = [("blind_pin", blind_pin, 0.3), ("t_joint", t_joint, 0.3), ("plate_on_blocks", plate_on_blocks, 0.3)]
 

@@ -32,6 +32,8 @@ MESHED = [
     ("potting.off", 2, 1, None),
     ("gmsh_two_boxes.msh", 2, 1, 128),
     ("gmsh_box_row.msh", 3, 2, 80),
+    ("gmsh_box_cut.msh", 2, 1, 128),  # the cutting rectangle outside the box bounds no volume: left out
+    ("gmsh_box_cut_binary.msh", 2, 1, 128),  # the same, binary
     ("gmsh_two_boxes_free.msh", 2, 1, None),  # unstructured: its loops made simple first
     ("gmsh_box_cylinder.msh", 2, 1, None),  # the same (a collapse on the interface, then others, searched)
     ("gmsh_l_pair.msh", 2, 1, None),  # the same (a collapse away from the interface, then others, searched)

@@ -28,6 +28,7 @@
 #include <string>
 #include <string_view>
 #include <unordered_map>
+#include <unordered_set>
 #include <utility>
 #include <vector>
 
@@ -458,6 +459,7 @@ struct Msh_binary_reader {
   int size_t_bytes = 4;  ///< the size of a Gmsh size_t: 4, or the data size of format 4.1
   std::unordered_map<long long, long long> node_index;  ///< node tag -> point index
   std::vector<Msh_raw_face> raw;                        ///< the surface elements, by node tags
+  std::unordered_set<long long> volume_surfaces;        ///< $Entities: the surfaces bounding a volume
   bool have_nodes = false, have_elements = false;
 
   /// The $MeshFormat section: "version 1 data-size" (version 2.x or 4.1,
@@ -711,7 +713,9 @@ struct Msh_binary_reader {
         if (!size_value(tag, "an element tag of " + what)) return false;
         for (auto& v : nodes)
           if (!size_value(v, "a node tag of " + what)) return false;
+        const std::size_t before = raw.size();
         add_element(tag, type, nodes);
+        if (raw.size() > before && dim == 2) raw.back().surface = etag;
       }
     }
     if (seen != total)
@@ -722,7 +726,41 @@ struct Msh_binary_reader {
     return true;
   }
 
-  /// Any other section ($Entities, $PhysicalNames, $NodeData, ...), whose
+  /// The body of $Entities, format 4.1: the numbers of points, curves,
+  /// surfaces and volumes (size_t), then each entity: its tag (int), its
+  /// coordinates (a point: 3 doubles) or bounding box (6), its physical tags
+  /// (a size_t count, then ints) and, but for a point, its bounding
+  /// entities (the same); those of a volume go into `volume_surfaces`.
+  /// Refuses counts the bytes left cannot hold.
+  bool read_entities_4() {
+    long long count[4];
+    for (long long& n : count)
+      if (!size_value(n, "the $Entities header")) return false;
+    const std::size_t sb = static_cast<std::size_t>(size_t_bytes);
+    static const char* const noun[4] = {"points", "curves", "surfaces", "volumes"};
+    for (int k = 0; k < 4; ++k) {
+      const std::size_t coordinates = k == 0 ? 24 : 48;
+      if (!check_binary_count(c, count[k], 4 + coordinates + (k == 0 ? 1 : 2) * sb, "$Entities", noun[k], err))
+        return false;
+      const std::string what = std::string("the ") + noun[k] + " of $Entities";
+      for (long long i = 0; i < count[k]; ++i) {
+        long long tag, n, t;
+        if (!int_value(tag, what)) return false;
+        if (!c.skip(coordinates)) return (err = binary_truncated(c, what)), false;
+        for (int list = 0; list < (k == 0 ? 1 : 2); ++list) {  // the physical tags, then the bounding entities
+          if (!size_value(n, what)) return false;
+          if (!check_binary_count(c, n, 4, what, "tags", err)) return false;
+          for (long long j = 0; j < n; ++j) {
+            if (!int_value(t, what)) return false;
+            if (k == 3 && list == 1) volume_surfaces.insert(t < 0 ? -t : t);
+          }
+        }
+      }
+    }
+    return true;
+  }
+
+  /// Any other section ($PhysicalNames, $NodeData, ...), whose
   /// header line `sec` (at byte `spos`) has been read: skipped up to its
   /// "$End<name>" line, which must exist.
   bool skip_section(std::string_view sec, std::size_t spos, const std::string& name) {
@@ -765,11 +803,13 @@ inline Result<Polygon_soup> read_msh_binary(const std::string& text) {
     } else if (name == "Elements") {
       if (!(r.major == 2 ? r.read_elements_2() : r.read_elements_4()) || !r.expect_end("Elements")) return r.err;
       r.have_elements = true;
+    } else if (name == "Entities" && r.major == 4) {
+      if (!r.read_entities_4() || !r.expect_end("Entities")) return r.err;
     } else if (!r.skip_section(sec, spos, name)) {
       return r.err;
     }
   }
-  return msh_resolve_faces(r.soup, r.raw, r.node_index, r.have_nodes, r.have_elements);
+  return msh_resolve_faces(r.soup, r.raw, r.node_index, r.have_nodes, r.have_elements, r.volume_surfaces);
 }
 
 // ------------------------------------------------------------------ MEDIT, binary

@@ -17,6 +17,10 @@ surface complex (each shared face once) and written as Gmsh 4.1 .msh.
                         loops self-intersect (on the interface too)
   gmsh_box_cylinder.msh a cylinder standing on a box (its base disc is part
                         of the box's top face), unstructured quads
+  gmsh_box_cut.msh, gmsh_box_cut_binary.msh
+                        a box cut in two by a larger rectangle, ASCII and
+                        binary: the rectangle's frame outside the box bounds
+                        no volume (left out by the readers, from $Entities)
   gmsh_l_pair.msh       a box standing on one end of a longer box, flush on
                         three sides, unstructured quads: every
                         self-intersection is on the interface, and only a
@@ -102,6 +106,36 @@ def box_cylinder(occ):
     box = occ.addBox(-1, -1, 0, 2, 2, 0.6)
     pin = occ.addCylinder(0, 0, 0.6, 0, 0, 0.8, 0.5)
     occ.fragment([(3, box)], [(3, pin)])
+
+def box_cut(binary):
+    """A box cut in two by a rectangle larger than it (BooleanFragments of a
+    volume and a surface): the rectangle's frame outside the box stays, a
+    surface bounding no volume (the readers leave it out, by $Entities);
+    transfinite quads on the box, unstructured ones on the frame. ASCII
+    gmsh_box_cut.msh, binary gmsh_box_cut_binary.msh."""
+    gmsh.initialize()
+    gmsh.option.setNumber("General.Terminal", 0)
+    gmsh.model.add("box_cut")
+    occ = gmsh.model.occ
+    box = occ.addBox(0, 0, 0, 2, 1, 1)
+    cut = occ.addRectangle(-0.5, -0.5, 0.5, 3, 2)
+    occ.fragment([(3, box)], [(2, cut)])
+    occ.synchronize()
+    m = gmsh.model
+    for dim, tag in m.getEntities(1):
+        lo = m.getBoundingBox(dim, tag)
+        length = max(abs(lo[3] - lo[0]), abs(lo[4] - lo[1]), abs(lo[5] - lo[2]))
+        m.mesh.setTransfiniteCurve(tag, max(2, int(round(length / 0.25)) + 1))
+    for dim, tag in m.getEntities(2):
+        if len(m.getBoundary([(dim, tag)], oriented=False)) == 4:
+            m.mesh.setTransfiniteSurface(tag)
+    gmsh.option.setNumber("Mesh.RecombineAll", 1)
+    gmsh.option.setNumber("Mesh.MshFileVersion", 4.1)
+    gmsh.option.setNumber("Mesh.Binary", 1 if binary else 0)
+    gmsh.model.mesh.generate(2)
+    gmsh.write(os.path.join(here, "gmsh_box_cut" + ("_binary" if binary else "") + ".msh"))
+    gmsh.finalize()
+
 
 # Made by benchmark/Whisker_weaving/assemblies_table.py at each run: TUNED
 # (held out at first; a table run showed each one failing, and the change
@@ -199,7 +233,7 @@ def demo_surfaces(name, geo, size, folder=here):
 def main():
     import sys
     which = sys.argv[1:] or ["two_boxes", "box_row", "plate_pin", "cylinder_potting", "two_boxes_free", "box_cylinder",
-                             "l_pair"]
+                             "l_pair", "box_cut"]
     if "two_boxes" in which: build("gmsh_two_boxes", two_boxes, True)
     if "box_row" in which: build("gmsh_box_row", box_row, True)
     if "plate_pin" in which: unstructured_surfaces("gmsh_plate_pin", plate_pin, 0.25)
@@ -207,6 +241,9 @@ def main():
     if "two_boxes_free" in which: unstructured_surfaces("gmsh_two_boxes_free", two_boxes, 0.45)
     if "box_cylinder" in which: unstructured_surfaces("gmsh_box_cylinder", box_cylinder, 0.45)
     if "l_pair" in which: unstructured_surfaces("gmsh_l_pair", l_pair, 0.3)
+    if "box_cut" in which:
+        box_cut(False)
+        box_cut(True)
 
 
 if __name__ == "__main__":

@@ -274,6 +274,44 @@ TEST_CASE("assembly: a loop crossing itself only on an interface is cut away fro
   CHECK(refused.error().message.find("no collapsible self-intersection quad") != std::string::npos);
 }
 
+TEST_CASE("assembly: interface quads at nodes of three regions collapse alike", "[assemblies][simplify]") {
+  // a cylinder through a plate (Gmsh, unstructured): the pin's middle piece
+  // has only interface quads, most with a corner on a rim where three
+  // regions meet (no twin there: its copies are found by the complex point)
+  Result<Polygon_soup> soup = read_polygon_soup(std::string(WW_TEST_DATA) + "/assemblies/gmsh_plate_pin.msh");
+  REQUIRE(soup);
+  Result<Assembly> a = decompose_assembly(soup.value());
+  REQUIRE(a);
+  REQUIRE(a.value().regions.size() == 4);
+  Simplify_report sr;
+  Result<Assembly> s = simplify_assembly_loops(a.value(), Simplify_options(), &sr);
+  REQUIRE(s);
+  CHECK(sr.self_intersection_quads_before > 0);
+  CHECK(sr.self_intersection_quads_after == 0);
+  REQUIRE(s.value().regions.size() == 4);
+  CHECK(s.value().interfaces.size() == a.value().interfaces.size());
+  for (const Assembly_region& r : s.value().regions)
+    CHECK(internal::compute_surface_stc(r.surface, internal::build_quad_adjacency(r.surface), false)
+              .self_intersection_quads.empty());
+}
+
+TEST_CASE("assembly: a cylinder through a plate", "[assemblies][!mayfail]") {
+  // Not yet: the loops are made simple together (above), but the plate, a
+  // solid with a hole whose surface is now fixed, is cut into a ball whose
+  // loops cross themselves (the cut discs would need the same joint
+  // simplification); exit 3, "region 1: make_hex_mesh_of_handlebody"
+  Result<Polygon_soup> soup = read_polygon_soup(std::string(WW_TEST_DATA) + "/assemblies/gmsh_plate_pin.msh");
+  REQUIRE(soup);
+  Result<Assembly> a = decompose_assembly(soup.value());
+  REQUIRE(a);
+  Make_hex_mesh_options o;
+  o.finish.threads = 2;
+  Result<Assembly_mesh_result> m = make_hex_mesh_of_assembly(a.value(), o);
+  REQUIRE(m);
+  CHECK(m.value().valid);
+  check_conformal(m.value().assembly, m.value());
+}
+
 TEST_CASE("assembly: what bounds no region is refused, naming the face", "[assemblies]") {
   Complex_builder c;
   c.add_box(1, 1.0, {{0, 0, 0}});

@@ -626,6 +626,7 @@ inline Result<Assembly> simplify_assembly_loops(const Assembly& assembly, const 
   simplifier.allow_handles();  // a region's shells may have through-holes (the parity is checked below)
   simplifier.freeze(frozen, frozen_quads, twins);
   simplifier.allow_mirrored_pillows();
+  simplifier.set_node_groups(vertex_of);  // the twin of an interface quad whose corners have no twins
   Result<Simplify_report> run = simplifier.run();
   if (!run)
     return Error(run.error().kind,

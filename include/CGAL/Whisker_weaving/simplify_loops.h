@@ -529,6 +529,19 @@ class Loop_simplifier {
   /// different regions: a crossing of a loop with itself on one side may be
   /// one of two loops on the other)
   void allow_mirrored_pillows() { mirrored_pillows_ = true; }
+  /// with `allow_mirrored_pillows()`: `group[v]` names the point of the
+  /// complex node `v` is a copy of (the same for all its copies, -1: none),
+  /// so that the twin of a frozen quad is found even when its corners are
+  /// nodes of three regions or more (which have no twin)
+  void set_node_groups(const std::vector<int>& group) {
+    group_ = group;
+    group_nodes_.clear();
+    for (std::size_t v = 0; v < group_.size(); ++v) {
+      if (group_[v] < 0) continue;
+      if (std::size_t(group_[v]) >= group_nodes_.size()) group_nodes_.resize(std::size_t(group_[v]) + 1);
+      group_nodes_[std::size_t(group_[v])].push_back(int(v));
+    }
+  }
   /// after `run()`: the final index of each input node (-1: removed)
   const std::vector<int>& node_map() const { return node_map_; }
   /// after `run()`: the frozen quads as they are now (input numbering:
@@ -962,12 +975,16 @@ class Loop_simplifier {
     // what a mirrored pillow changes (allow_mirrored_pillows())
     std::vector<char> frozen, disc_node;
     std::vector<int> twin;
+    std::vector<int> group;
+    std::vector<std::vector<int>> group_nodes;
   };
   State save() const {
     return State{s_,           kind_,         modified_, features_, collapsed_, pillowed_quads_, pillows_,
-                 frozen_quads_, frozen_points_, frozen_,   disc_node_, twin_};
+                 frozen_quads_, frozen_points_, frozen_,   disc_node_, twin_,    group_,     group_nodes_};
   }
   void restore(const State& st) {
+    group_ = st.group;
+    group_nodes_ = st.group_nodes;
     frozen_quads_ = st.frozen_quads;
     frozen_points_ = st.frozen_points;
     frozen_ = st.frozen;
@@ -1079,23 +1096,30 @@ class Loop_simplifier {
     if (c.pillow_first) return false;
     const auto Q = s_.quads[c.quad];
     const int d = c.diagonal;
-    int A = Q[d], C = Q[(d + 2) % 4];
-    int B = Q[(d + 1) % 4], D = Q[(d + 3) % 4];
-    if (disc_node_[std::size_t(A)] == 2 && disc_node_[std::size_t(C)] == 2) return false;
-    if (disc_node_[std::size_t(C)] == 2) {
-      // A, B, C, D stay in the quad's cyclic order (the twin is looked up by it)
-      std::swap(A, C);
-      std::swap(B, D);
+    // the twin quad and the copy there of each corner
+    const std::pair<int, std::array<int, 4>> twin = twin_corners(c.quad);
+    const int qm = twin.first;
+    if (qm < 0) return false;
+    int iA = d, iC = (d + 2) % 4, iB = (d + 1) % 4, iD = (d + 3) % 4;
+    // a node that stays: on the rim of the frozen region, or one of three
+    // regions or more (frozen without a twin: its copies elsewhere stay)
+    const auto stays = [&](int v) {
+      return disc_node_[std::size_t(v)] == 2 || std::size_t(v) >= twin_.size() || twin_[std::size_t(v)] < 0;
+    };
+    if (stays(Q[iA]) && stays(Q[iC])) return false;
+    if (stays(Q[iC])) {
+      // A, B, C, D stay in the quad's cyclic order
+      std::swap(iA, iC);
+      std::swap(iB, iD);
     }
-    const int tA = twin_[std::size_t(A)], tC = twin_[std::size_t(C)], tB = twin_[std::size_t(B)],
-              tD = twin_[std::size_t(D)];
-    if (tA < 0 || tC < 0 || tB < 0 || tD < 0) return false;
-    const int qm = twin_quad(c.quad);
-    if (qm < 0 || !collapse_is_valid(s_, inc_, c.quad, d)) return false;
+    const int A = Q[iA], C = Q[iC], B = Q[iB], D = Q[iD];
+    const int tA = twin.second[std::size_t(iA)], tC = twin.second[std::size_t(iC)],
+              tB = twin.second[std::size_t(iB)], tD = twin.second[std::size_t(iD)];
+    if (!collapse_is_valid(s_, inc_, c.quad, d)) return false;
     int dm = 0;
     while (s_.quads[std::size_t(qm)][std::size_t(dm)] != tA && s_.quads[std::size_t(qm)][std::size_t(dm)] != tC) ++dm;
     if (!collapse_is_valid(s_, inc_, qm, dm % 2)) return false;
-    const bool keep_a = disc_node_[std::size_t(A)] == 2;
+    const bool keep_a = stays(A);
     const Point_3d pa = keep_a ? s_.points[A] : scale(add(s_.points[A], s_.points[C]), 0.5);
     const Point_3d pm = keep_a ? s_.points[tA] : scale(add(s_.points[tA], s_.points[tC]), 0.5);
     const std::array<int, 4> Qt = s_.quads[c.quad], Mt = s_.quads[std::size_t(qm)];
@@ -1164,23 +1188,68 @@ class Loop_simplifier {
   }
 
   /// the twin of quad q (the reversed quad of its nodes' twins), or -1
-  int twin_quad(int q) const {
+  int twin_quad(int q) const { return twin_corners(q).first; }
+
+  /// The twin of quad q (the reversed quad of its nodes' twins) and, for
+  /// each corner of q, the twin's node at it; {-1, ...} when there is none.
+  /// With `allow_mirrored_pillows()`, a frozen corner without a twin (a node
+  /// of three regions or more of an assembly, whose copies are not paired)
+  /// matches a frozen node without a twin at its place in the twin, when two
+  /// corners or more have twins.
+  std::pair<int, std::array<int, 4>> twin_corners(int q) const {
+    const std::pair<int, std::array<int, 4>> none{-1, {{-1, -1, -1, -1}}};
     const auto& Q = s_.quads[std::size_t(q)];
+    if (mirrored_pillows_ && !group_.empty()) {
+      // the other frozen quad on the same complex points, in reversed order
+      const auto group_of = [&](int v) { return std::size_t(v) < group_.size() ? group_[std::size_t(v)] : -1; };
+      std::array<int, 4> g{};
+      for (int k = 0; k < 4; ++k)
+        if ((g[std::size_t(k)] = group_of(Q[std::size_t(k)])) < 0) return none;
+      for (int u : group_nodes_[std::size_t(g[0])]) {
+        if (u == Q[0] || std::size_t(u) >= inc_.size()) continue;
+        for (const auto& qc : inc_[std::size_t(u)]) {
+          const auto& R = s_.quads[qc.first];
+          const int r = qc.second;  // R[r] == u: corner 0 of q
+          std::array<int, 4> corners{};
+          bool match = true;
+          for (int k = 0; k < 4 && match; ++k) {
+            corners[std::size_t(k)] = R[std::size_t((r - k + 4) % 4)];
+            match = group_of(corners[std::size_t(k)]) == g[std::size_t(k)];
+          }
+          if (match && is_frozen_quad(R)) return {int(qc.first), corners};
+        }
+      }
+      return none;
+    }
+    const auto twin_of = [&](int v) { return std::size_t(v) < twin_.size() ? twin_[std::size_t(v)] : -1; };
     std::array<int, 4> t{};
+    int known = 0, first = -1;
     for (int k = 0; k < 4; ++k) {
       const int v = Q[std::size_t(k)];
-      if (std::size_t(v) >= twin_.size() || twin_[std::size_t(v)] < 0) return -1;
-      t[std::size_t(k)] = twin_[std::size_t(v)];
+      t[std::size_t(k)] = twin_of(v);
+      if (t[std::size_t(k)] >= 0) {
+        ++known;
+        if (first < 0) first = k;
+      } else if (!(mirrored_pillows_ && is_frozen(v))) {
+        return none;
+      }
     }
-    const std::array<int, 4> mirror{{t[0], t[3], t[2], t[1]}};
-    for (const auto& qc : inc_[std::size_t(t[0])]) {
+    if (known < (mirrored_pillows_ ? 2 : 4)) return none;
+    // corner k of q meets corner (r - k) mod 4 of the twin (the reversed order)
+    for (const auto& qc : inc_[std::size_t(t[std::size_t(first)])]) {
       const auto& R = s_.quads[qc.first];
-      for (int r = 0; r < 4; ++r)
-        if (R[std::size_t(r)] == mirror[0] && R[std::size_t((r + 1) % 4)] == mirror[1] &&
-            R[std::size_t((r + 2) % 4)] == mirror[2] && R[std::size_t((r + 3) % 4)] == mirror[3])
-          return int(qc.first);
+      for (int r = 0; r < 4; ++r) {
+        bool match = true;
+        std::array<int, 4> corners{};
+        for (int k = 0; k < 4 && match; ++k) {
+          const int w = R[std::size_t((r - k + 4) % 4)];
+          corners[std::size_t(k)] = w;
+          match = t[std::size_t(k)] >= 0 ? w == t[std::size_t(k)] : (is_frozen(w) && twin_of(w) < 0 && w != Q[std::size_t(k)]);
+        }
+        if (match) return {int(qc.first), corners};
+      }
     }
-    return -1;
+    return none;
   }
 
   /// The same pillow on a set of frozen quads and on their twins (when
@@ -1197,7 +1266,8 @@ class Loop_simplifier {
     for (int q : set) {
       const auto Q = s_.quads[std::size_t(q)];
       if (!is_frozen_quad(Q)) return false;
-      const int m = twin_quad(q);
+      const std::pair<int, std::array<int, 4>> twin = twin_corners(q);
+      const int m = twin.first;
       if (m < 0 || std::find(set.begin(), set.end(), m) != set.end() ||
           std::find(twins_q.begin(), twins_q.end(), m) != twins_q.end())
         return false;
@@ -1206,7 +1276,7 @@ class Loop_simplifier {
       const auto& M = s_.quads[std::size_t(m)];
       for (int k = 0; k < 4; ++k)
         for (int j = 0; j < 4; ++j)
-          if (M[std::size_t(j)] == twin_[std::size_t(Q[std::size_t(k)])]) a[std::size_t(k)] = j;
+          if (M[std::size_t(j)] == twin.second[std::size_t(k)]) a[std::size_t(k)] = j;
       at.push_back(a);
     }
     std::vector<std::array<int, 4>> before;
@@ -1231,6 +1301,11 @@ class Loop_simplifier {
         if (twin_[std::size_t(a)] >= 0 && twin_[std::size_t(a)] != b) return false;
         twin_[std::size_t(a)] = b;
         twin_[std::size_t(b)] = a;
+        if (!group_.empty()) {
+          group_.resize(P, -1);
+          group_[std::size_t(a)] = group_[std::size_t(b)] = int(group_nodes_.size());
+          group_nodes_.push_back({a, b});
+        }
         frozen_[std::size_t(a)] = frozen_[std::size_t(b)] = 1;
         disc_node_[std::size_t(a)] = disc_node_[std::size_t(b)] = 1;
         s_.points[std::size_t(b)] = s_.points[std::size_t(a)];
@@ -1432,6 +1507,8 @@ class Loop_simplifier {
   std::vector<int> modified_;
   std::vector<char> frozen_;
   std::vector<int> twin_;
+  std::vector<int> group_;                     // set_node_groups(): the complex point of each node
+  std::vector<std::vector<int>> group_nodes_;  // the nodes of each group
   std::vector<char> disc_node_;  // 1: a disc node inside its loop, 2: a loop node
   std::vector<std::array<int, 4>> frozen_quads_;
   std::vector<std::pair<std::size_t, Point_3d>> frozen_points_;

@@ -68,11 +68,10 @@ for name, regions, interfaces, hexes in MESHED:
               f"{[(r['hexes'], round(r['sj_min'], 3)) for r in rep['regions']]}")
 
 # not meshed yet: exit 3 with the reason, nothing written (the plate and
-# pin: self-intersections on an interface that no collapse alike on both
-# regions removes; the cylinder in potting: its
-# loops are made simple, but the potting, a solid with a cavity, is cut into
-# pieces whose loops cross themselves)
-for name, needles in [("gmsh_plate_pin.msh", ["loops", "interface", "--fixed-surface"]),
+# pin: the loops are made simple, but the plate, a solid with a hole, is
+# cut into a ball whose loops cross themselves; the cylinder in potting: the
+# same with the potting, a solid with a cavity, cut into pieces)
+for name, needles in [("gmsh_plate_pin.msh", ["region 1", "fixed surface", "cut solid"]),
                       ("gmsh_cylinder_potting.msh", ["region 2", "fixed surface", "cavit"]),
                       ("potting_tight.off", ["region 1"])]:
     with tempfile.TemporaryDirectory() as d:

@@ -738,9 +738,8 @@ class Loop_simplifier {
       const int x0 = (loop.entry_edges[i] + 2) % 4, f_in = loop.entry_edges[j];
       for (int d = 0; d < 2; ++d) {
         const auto& Q = s_.quads[q];
-        const int A = Q[d], C = Q[(d + 2) % 4], B = Q[(d + 1) % 4], D = Q[(d + 3) % 4];
-        const bool both_features = kind_[A] != surface_node && kind_[C] != surface_node;
-        const bool pillow_first = both_features || !collapse_is_valid(s_, inc_, q, d);
+        const int B = Q[(d + 1) % 4], D = Q[(d + 3) % 4];
+        const bool pillow_first = needs_pillow_first(q, d);
         int pillows = 0;
         double cost = 0;
         if (pillow_first) {
@@ -780,23 +779,12 @@ class Loop_simplifier {
     const int before = int(stc.self_intersection_quads.size());
     const int frozen_before = frozen_self_intersections(stc);
     for (const Candidate& c : candidates) {
-      const auto Q = s_.quads[c.quad];
-      const int A = Q[c.diagonal], C = Q[(c.diagonal + 2) % 4];
-      const bool disc_quad = is_frozen_quad(Q);
+      const bool disc_quad = is_frozen_quad(s_.quads[c.quad]);
       if (disc_quad && free_steps_only_) continue;
-      // a collapse may merge a node into a frozen one (which stays in
-      // place), never two frozen ones, never a frozen into another; a disc
-      // quad only with its twin on the other copy (mirrored)
-      if (!disc_quad && ((is_frozen(A) && is_frozen(C)) || (c.pillow_first && (is_frozen(A) || is_frozen(C))))) {
-        continue;
-      }
+      // a disc quad only with its twin on the other copy (mirrored)
+      if (!disc_quad && !free_collapse_allowed(c)) continue;
       const State saved = save();
-      const std::size_t touched = modified_.size();
-      bool ok = disc_quad ? perform_mirrored_with_pillow(c) : (perform(c), true);
-      ok = ok && frozen_intact();
-      ok = ok && (!disc_quad || !mirrored_pillows_ || rim_corners_open_since(touched));
-      ok = ok && (disc_quad || !opt_.frozen_rim_corners || (rim_corners_open(A) && rim_corners_open(Q[(c.diagonal + 1) % 4]) &&
-                                rim_corners_open(Q[(c.diagonal + 3) % 4])));
+      bool ok = disc_quad ? perform_frozen(c) : perform_free(c);
       if (ok && disc_quad) {
         // fewer self-intersections, or as many with fewer on the discs (a
         // crossing moved off the discs, where the other collapses reach it)
@@ -814,31 +802,74 @@ class Loop_simplifier {
       // the one leaving the fewest self-intersections on the frozen quads
       // (then the fewest in all) is taken when that is fewer than now. The
       // run's iteration cap bounds these steps.
-      int best = -1, best_frozen = frozen_before, best_total = 0;
-      for (std::size_t i = 0; i < candidates.size(); ++i) {
-        const Candidate& c = candidates[i];
-        if (!is_frozen_quad(s_.quads[c.quad])) continue;
-        const State saved = save();
-        const std::size_t touched = modified_.size();
-        if (perform_mirrored_with_pillow(c) && frozen_intact() && rim_corners_open_since(touched)) {
-          const Surface_stc now = free_steps(opt_.lookahead_steps);
-          const int f = frozen_self_intersections(now), t = int(now.self_intersection_quads.size());
-          if (f < best_frozen || (f == best_frozen && best >= 0 && t < best_total)) {
-            best = int(i);
-            best_frozen = f;
-            best_total = t;
-          }
-        }
-        restore(saved);
-      }
-      if (best >= 0) {
-        const bool ok = perform_mirrored_with_pillow(candidates[std::size_t(best)]);
-        if (ok) free_steps(opt_.lookahead_steps);
-        return ok;
-      }
+      std::vector<Candidate> frozen;
+      for (const Candidate& c : candidates)
+        if (is_frozen_quad(s_.quads[c.quad])) frozen.push_back(c);
+      if (take_best_lookahead(frozen, frozen_before, [this](const Candidate& c) { return perform_frozen(c); }))
+        return true;
       if (reconnect(stc, frozen_before)) return true;
     }
     return false;
+  }
+
+  // the collapse of c (its diagonal) needs a pillow first: both ends on
+  // feature curves, or the collapse itself would not be valid
+  bool needs_pillow_first(int q, int d) const {
+    const auto& Q = s_.quads[std::size_t(q)];
+    return (kind_[Q[d]] != surface_node && kind_[Q[(d + 2) % 4]] != surface_node) ||
+           !collapse_is_valid(s_, inc_, q, d);
+  }
+  // a collapse of a quad outside the frozen region may merge a node into a
+  // frozen one (which stays in place), never two frozen ones, never a
+  // frozen into another
+  bool free_collapse_allowed(const Candidate& c) const {
+    const auto& Q = s_.quads[std::size_t(c.quad)];
+    const int A = Q[c.diagonal], C = Q[(c.diagonal + 2) % 4];
+    return !((is_frozen(A) && is_frozen(C)) || (c.pillow_first && (is_frozen(A) || is_frozen(C))));
+  }
+  // perform(c) on a quad outside the frozen region; false (the caller
+  // restores its state) when it moved the frozen region or left a quad
+  // around A, B, D that rim_corners_open() refuses
+  bool perform_free(const Candidate& c) {
+    const auto Q = s_.quads[std::size_t(c.quad)];
+    perform(c);
+    return frozen_intact() &&
+           (!opt_.frozen_rim_corners ||
+            (rim_corners_open(Q[c.diagonal]) && rim_corners_open(Q[(c.diagonal + 1) % 4]) &&
+             rim_corners_open(Q[(c.diagonal + 3) % 4])));
+  }
+  // perform_mirrored_with_pillow(c) on a frozen quad; false (the caller
+  // restores its state) when it failed, moved the frozen region or (mirrored
+  // pillows) left a corner rim_corners_open_since() refuses
+  bool perform_frozen(const Candidate& c) {
+    const std::size_t touched = modified_.size();
+    return perform_mirrored_with_pillow(c) && frozen_intact() &&
+           (!mirrored_pillows_ || rim_corners_open_since(touched));
+  }
+  // Each of `tries` made by `apply` (false: not possible) and followed by
+  // up to lookahead_steps collapses away from the frozen region; the one
+  // leaving the fewest self-intersections on the frozen quads (then the
+  // fewest in all), when that is fewer than `frozen_before`, is made again
+  // with its free steps. False (nothing changed) when none is.
+  template <class Apply>
+  bool take_best_lookahead(const std::vector<Candidate>& tries, int frozen_before, Apply apply) {
+    int best = -1, best_frozen = frozen_before, best_total = 0;
+    for (std::size_t i = 0; i < tries.size(); ++i) {
+      const State saved = save();
+      if (apply(tries[i])) {
+        const Surface_stc now = free_steps(opt_.lookahead_steps);
+        const int f = frozen_self_intersections(now), t = int(now.self_intersection_quads.size());
+        if (f < best_frozen || (f == best_frozen && best >= 0 && t < best_total)) {
+          best = int(i);
+          best_frozen = f;
+          best_total = t;
+        }
+      }
+      restore(saved);
+    }
+    if (best < 0 || !apply(tries[std::size_t(best)])) return false;
+    free_steps(opt_.lookahead_steps);
+    return true;
   }
 
   // No collapse on a frozen quad helps: a crossing on a frozen quad of a
@@ -855,45 +886,18 @@ class Loop_simplifier {
       if (is_frozen_quad(s_.quads[std::size_t(q)])) loop_at_frozen[std::size_t(stc.quad_loops[q][0])] = 1;
     std::vector<Candidate> tries;
     for (int q = 0; q < int(s_.quads.size()); ++q) {
-      const auto& Q = s_.quads[std::size_t(q)];
       const int l0 = stc.quad_loops[q][0], l1 = stc.quad_loops[q][1];
       if (l0 == l1 || !(loop_at_frozen[std::size_t(l0)] || loop_at_frozen[std::size_t(l1)])) continue;
-      if (is_frozen_quad(Q)) continue;
+      if (is_frozen_quad(s_.quads[std::size_t(q)])) continue;
       for (int d = 0; d < 2; ++d) {
-        const int A = Q[d], C = Q[(d + 2) % 4];
         Candidate c;
         c.quad = q;
         c.diagonal = d;
-        c.pillow_first = (kind_[A] != surface_node && kind_[C] != surface_node) || !collapse_is_valid(s_, inc_, q, d);
-        if ((is_frozen(A) && is_frozen(C)) || (c.pillow_first && (is_frozen(A) || is_frozen(C)))) continue;
-        tries.push_back(c);
+        c.pillow_first = needs_pillow_first(q, d);
+        if (free_collapse_allowed(c)) tries.push_back(c);
       }
     }
-    int best = -1, best_frozen = frozen_before, best_total = 0;
-    for (std::size_t i = 0; i < tries.size(); ++i) {
-      const Candidate& c = tries[i];
-      const State saved = save();
-      const auto Q = s_.quads[std::size_t(c.quad)];
-      perform(c);
-      bool ok = frozen_intact();
-      ok = ok && (!opt_.frozen_rim_corners || (rim_corners_open(Q[std::size_t(c.diagonal)]) &&
-                                               rim_corners_open(Q[std::size_t((c.diagonal + 1) % 4)]) &&
-                                               rim_corners_open(Q[std::size_t((c.diagonal + 3) % 4)])));
-      if (ok) {
-        const Surface_stc now = free_steps(opt_.lookahead_steps);
-        const int f = frozen_self_intersections(now), t = int(now.self_intersection_quads.size());
-        if (f < best_frozen || (f == best_frozen && best >= 0 && t < best_total)) {
-          best = int(i);
-          best_frozen = f;
-          best_total = t;
-        }
-      }
-      restore(saved);
-    }
-    if (best < 0) return false;
-    perform(tries[std::size_t(best)]);
-    free_steps(opt_.lookahead_steps);
-    return true;
+    return take_best_lookahead(tries, frozen_before, [this](const Candidate& c) { return perform_free(c); });
   }
 
   // up to `n` steps away from the frozen region; the surface's loops after them

@@ -91,13 +91,16 @@ def unstructured_surfaces(name, make, size, folder=here):
     gmsh.model.add(name)
     make(gmsh.model.occ)
     gmsh.model.occ.synchronize()
-    gmsh.option.setNumber("Mesh.RecombineAll", 1)
-    gmsh.option.setNumber("Mesh.Algorithm", 6)
-    gmsh.option.setNumber("Mesh.MeshSizeMax", size)
-    gmsh.option.setNumber("Mesh.SubdivisionAlgorithm", 1)
-    gmsh.option.setNumber("Mesh.MshFileVersion", 4.1)
+    return write_unstructured_quads(os.path.join(folder, name + ".msh"), {"Mesh.MeshSizeMax": size})
+
+def write_unstructured_quads(path, options):
+    """Meshes the surfaces of the open Gmsh model (Frontal-Delaunay
+    triangles recombined, one subdivision step, with `options` on top),
+    writes them to `path` (Gmsh 4.1) and closes Gmsh; returns `path`."""
+    for name, value in [("Mesh.RecombineAll", 1), ("Mesh.Algorithm", 6), ("Mesh.SubdivisionAlgorithm", 1),
+                        ("Mesh.MshFileVersion", 4.1)] + list(options.items()):
+        gmsh.option.setNumber(name, value)
     gmsh.model.mesh.generate(2)
-    path = os.path.join(folder, name + ".msh")
     gmsh.write(path)
     gmsh.finalize()
     return path
@@ -213,21 +216,11 @@ def demo_surfaces(name, geo, size, folder=here):
     gmsh.initialize()
     gmsh.option.setNumber("General.Terminal", 0)
     gmsh.open(path)
-    gmsh.option.setNumber("Mesh.MeshSizeFromPoints", 0)
-    gmsh.option.setNumber("Mesh.MeshSizeExtendFromBoundary", 0)
-    gmsh.option.setNumber("Mesh.MeshSizeMin", size)
-    gmsh.option.setNumber("Mesh.MeshSizeMax", size)
-    gmsh.option.setNumber("Mesh.RecombineAll", 1)
-    gmsh.option.setNumber("Mesh.Algorithm", 6)
-    gmsh.option.setNumber("Mesh.SubdivisionAlgorithm", 1)
-    gmsh.option.setNumber("Mesh.MshFileVersion", 4.1)
-    gmsh.option.setNumber("Mesh.SaveAll", 1)  # the demos' physical groups would keep only volumes
-    gmsh.option.setNumber("Mesh.RecombinationAlgorithm", 0)  # Blossom fails on t16's small spheres
-    gmsh.model.mesh.generate(2)
-    out = os.path.join(folder, name + ".msh")
-    gmsh.write(out)
-    gmsh.finalize()
-    return out
+    return write_unstructured_quads(os.path.join(folder, name + ".msh"), {
+        "Mesh.MeshSizeFromPoints": 0, "Mesh.MeshSizeExtendFromBoundary": 0, "Mesh.MeshSizeMin": size,
+        "Mesh.MeshSizeMax": size,
+        "Mesh.SaveAll": 1,  # the demos' physical groups would keep only volumes
+        "Mesh.RecombinationAlgorithm": 0})  # Blossom fails on t16's small spheres
 
 
 def main():

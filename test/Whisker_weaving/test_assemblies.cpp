@@ -77,6 +77,20 @@ Assembly_mesh_result mesh_valid(const Assembly& A, int threads = 2) {
   CHECK(m.value().valid);
   return std::move(m.value());
 }
+// the assembly of the test file assemblies/`name`
+Assembly read_assembly(const std::string& name) {
+  Result<Polygon_soup> soup = read_polygon_soup(std::string(WW_TEST_DATA) + "/assemblies/" + name);
+  REQUIRE(soup);
+  Result<Assembly> a = decompose_assembly(soup.value());
+  REQUIRE(a);
+  return a.value();
+}
+
+// no loop of `s` crosses itself
+bool loops_simple(const Quad_surface& s) {
+  return internal::compute_surface_stc(s, internal::build_quad_adjacency(s), false).self_intersection_quads.empty();
+}
+
 }  // namespace
 
 TEST_CASE("assembly: two boxes sharing a face are two regions, meshed conformally", "[assemblies]") {
@@ -197,12 +211,8 @@ TEST_CASE("assembly: potting one element thick around a part", "[assemblies][!ma
 TEST_CASE("assembly: unstructured regions get their loops made simple together", "[assemblies][simplify]") {
   // two boxes sharing a face, Gmsh's unstructured quads (make_gmsh_assemblies.py):
   // loops that cross themselves on both regions, on the interface too
-  Result<Polygon_soup> soup = read_polygon_soup(std::string(WW_TEST_DATA) + "/assemblies/gmsh_two_boxes_free.msh");
-  REQUIRE(soup);
-  Result<Assembly> a = decompose_assembly(soup.value());
-  REQUIRE(a);
-  REQUIRE(a.value().regions.size() == 2);
-  const Assembly& A = a.value();
+  const Assembly A = read_assembly("gmsh_two_boxes_free.msh");
+  REQUIRE(A.regions.size() == 2);
   Simplify_report sr;
   Result<Assembly> s = simplify_assembly_loops(A, Simplify_options(), &sr);
   REQUIRE(s);
@@ -216,9 +226,7 @@ TEST_CASE("assembly: unstructured regions get their loops made simple together",
   // of every region simple now, an even quad count each
   for (std::size_t r = 0; r < 2; ++r) {
     CHECK(S.regions[r].volume == Approx(A.regions[r].volume).epsilon(0.02));
-    CHECK(internal::compute_surface_stc(S.regions[r].surface, internal::build_quad_adjacency(S.regions[r].surface),
-                                        false)
-              .self_intersection_quads.empty());
+    CHECK(loops_simple(S.regions[r].surface));
     CHECK(S.regions[r].surface.quads.size() % 2 == 0);
   }
   // the vertices kept in place have the input's coordinates bit for bit
@@ -249,27 +257,23 @@ TEST_CASE("assembly: a loop crossing itself only on an interface is cut away fro
   // last self-intersections are on the interface, where no collapse alike
   // on both removes them; a collapse away from it merging such a loop with
   // another, and the collapses that follow it (lookahead_steps), cut it
-  Result<Polygon_soup> soup = read_polygon_soup(std::string(WW_TEST_DATA) + "/assemblies/gmsh_l_pair.msh");
-  REQUIRE(soup);
-  Result<Assembly> a = decompose_assembly(soup.value());
-  REQUIRE(a);
-  REQUIRE(a.value().regions.size() == 2);
+  const Assembly A = read_assembly("gmsh_l_pair.msh");
+  REQUIRE(A.regions.size() == 2);
   Simplify_report sr;
-  Result<Assembly> s = simplify_assembly_loops(a.value(), Simplify_options(), &sr);
+  Result<Assembly> s = simplify_assembly_loops(A, Simplify_options(), &sr);
   REQUIRE(s);
   CHECK(sr.self_intersection_quads_before > 0);
   CHECK(sr.self_intersection_quads_after == 0);
   REQUIRE(s.value().regions.size() == 2);
   REQUIRE(s.value().interfaces.size() == 1);
   for (const Assembly_region& r : s.value().regions) {
-    CHECK(internal::compute_surface_stc(r.surface, internal::build_quad_adjacency(r.surface), false)
-              .self_intersection_quads.empty());
+    CHECK(loops_simple(r.surface));
     CHECK(r.surface.quads.size() % 2 == 0);
   }
   // without the collapses that follow a trial one, no trial can help: refused
   Simplify_options none;
   none.lookahead_steps = 0;
-  Result<Assembly> refused = simplify_assembly_loops(a.value(), none);
+  Result<Assembly> refused = simplify_assembly_loops(A, none);
   REQUIRE_FALSE(refused);
   CHECK(refused.error().message.find("no collapsible self-intersection quad") != std::string::npos);
 }
@@ -278,21 +282,16 @@ TEST_CASE("assembly: interface quads at nodes of three regions collapse alike", 
   // a cylinder through a plate (Gmsh, unstructured): the pin's middle piece
   // has only interface quads, most with a corner on a rim where three
   // regions meet (no twin there: its copies are found by the complex point)
-  Result<Polygon_soup> soup = read_polygon_soup(std::string(WW_TEST_DATA) + "/assemblies/gmsh_plate_pin.msh");
-  REQUIRE(soup);
-  Result<Assembly> a = decompose_assembly(soup.value());
-  REQUIRE(a);
-  REQUIRE(a.value().regions.size() == 4);
+  const Assembly A = read_assembly("gmsh_plate_pin.msh");
+  REQUIRE(A.regions.size() == 4);
   Simplify_report sr;
-  Result<Assembly> s = simplify_assembly_loops(a.value(), Simplify_options(), &sr);
+  Result<Assembly> s = simplify_assembly_loops(A, Simplify_options(), &sr);
   REQUIRE(s);
   CHECK(sr.self_intersection_quads_before > 0);
   CHECK(sr.self_intersection_quads_after == 0);
   REQUIRE(s.value().regions.size() == 4);
-  CHECK(s.value().interfaces.size() == a.value().interfaces.size());
-  for (const Assembly_region& r : s.value().regions)
-    CHECK(internal::compute_surface_stc(r.surface, internal::build_quad_adjacency(r.surface), false)
-              .self_intersection_quads.empty());
+  CHECK(s.value().interfaces.size() == A.interfaces.size());
+  for (const Assembly_region& r : s.value().regions) CHECK(loops_simple(r.surface));
 }
 
 TEST_CASE("assembly: a cylinder through a plate", "[assemblies][!mayfail]") {
@@ -300,13 +299,10 @@ TEST_CASE("assembly: a cylinder through a plate", "[assemblies][!mayfail]") {
   // solid with a hole whose surface is now fixed, is cut into a ball whose
   // loops cross themselves (the cut discs would need the same joint
   // simplification); exit 3, "region 1: make_hex_mesh_of_handlebody"
-  Result<Polygon_soup> soup = read_polygon_soup(std::string(WW_TEST_DATA) + "/assemblies/gmsh_plate_pin.msh");
-  REQUIRE(soup);
-  Result<Assembly> a = decompose_assembly(soup.value());
-  REQUIRE(a);
+  const Assembly A = read_assembly("gmsh_plate_pin.msh");
   Make_hex_mesh_options o;
   o.finish.threads = 2;
-  Result<Assembly_mesh_result> m = make_hex_mesh_of_assembly(a.value(), o);
+  Result<Assembly_mesh_result> m = make_hex_mesh_of_assembly(A, o);
   REQUIRE(m);
   CHECK(m.value().valid);
   check_conformal(m.value().assembly, m.value());
